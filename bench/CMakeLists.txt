@@ -1,0 +1,7 @@
+# Benchmarks: print side-by-side figures measured in one run; never part of the test suite.
+function(plan3d_add_bench name)
+  add_executable(${name} ${name}.cpp)
+  target_link_libraries(${name} PRIVATE ${ARGN} plan3d::warnings)
+endfunction()
+
+plan3d_add_bench(bench_integration plan3d::pipeline)

@@ -1,0 +1,9 @@
+# Core modules, bottom to top; each depends only on modules listed before it.
+foreach(module core scene mapping viewpoints scoring motion planning eval io pipeline)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${module}/CMakeLists.txt)
+    add_subdirectory(${module})
+  endif()
+endforeach()
+if(PLAN3D_BUILD_DDS AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/dds/CMakeLists.txt)
+  add_subdirectory(dds)
+endif()

@@ -1,0 +1,3 @@
+plan3d_add_module(core
+  SOURCES error.cpp geometry.cpp camera.cpp parallel.cpp files.cpp
+  PUBLIC_DEPS Eigen3::Eigen TBB::tbb)

@@ -1,0 +1,19 @@
+#pragma once
+/// File helpers: every output file is written whole or not at all.
+
+#include <functional>
+#include <ostream>
+#include <string>
+
+namespace plan3d {
+
+/// Writes `path` through `write` into a temporary file beside it, then renames it into place, so
+/// that a failure never leaves a partial file. Creates missing parent folders. Throws InputError
+/// (field `what`) when the file cannot be written.
+void writeFileAtomic(const std::string& path, const std::function<void(std::ostream&)>& write,
+                     const std::string& what = "output file");
+
+/// Reads a whole file; throws InputError (field `what`) if it is missing or unreadable.
+std::string readFile(const std::string& path, const std::string& what = "input file");
+
+}  // namespace plan3d

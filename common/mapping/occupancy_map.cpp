@@ -1,0 +1,282 @@
+#include "mapping/occupancy_map.hpp"
+
+#include <tbb/blocked_range.h>
+#include <tbb/enumerable_thread_specific.h>
+#include <tbb/parallel_for.h>
+#include <tbb/parallel_sort.h>
+
+#include <cmath>
+#include <deque>
+#include <filesystem>
+#include <fstream>
+#include <unordered_map>
+
+#include "core/error.hpp"
+#include "core/files.hpp"
+#include "core/timer.hpp"
+#include "mapping/voxel_grid.hpp"
+
+namespace plan3d {
+namespace {
+
+// Local Morton code of a 4-bit coordinate (bit i -> bit 3i).
+constexpr uint32_t kSpread4[16] = {0x000, 0x001, 0x008, 0x009, 0x040, 0x041, 0x048, 0x049,
+                                   0x200, 0x201, 0x208, 0x209, 0x240, 0x241, 0x248, 0x249};
+
+// The bricks one thread marked while walking its share of the rays.
+struct ThreadBricks {
+  std::unordered_map<uint64_t, VoxelBrick*> index;
+  std::deque<VoxelBrick> bricks;  // stable addresses
+  uint64_t last_code = ~0ull;
+  VoxelBrick* last = nullptr;
+  octomap::KeyRay ray;
+
+  VoxelBrick* brickOf(const octomap::OcTreeKey& key) {
+    const uint64_t code = (uint64_t(key[0] >> 4)) | (uint64_t(key[1] >> 4) << 16) |
+                          (uint64_t(key[2] >> 4) << 32);
+    if (code == last_code) return last;  // consecutive voxels of a ray share bricks
+    auto it = index.find(code);
+    if (it == index.end()) {
+      VoxelBrick& b = bricks.emplace_back();
+      b.brick_key = {static_cast<uint16_t>(key[0] >> 4), static_cast<uint16_t>(key[1] >> 4),
+                     static_cast<uint16_t>(key[2] >> 4)};
+      b.morton = morton3(b.brick_key[0], b.brick_key[1], b.brick_key[2]);
+      it = index.emplace(code, &b).first;
+    }
+    last_code = code;
+    last = it->second;
+    return last;
+  }
+  static unsigned bitOf(const octomap::OcTreeKey& key) {
+    return kSpread4[key[0] & 15] | (kSpread4[key[1] & 15] << 1) | (kSpread4[key[2] & 15] << 2);
+  }
+  void mark(const octomap::OcTreeKey& key, bool hit) {
+    VoxelBrick* b = brickOf(key);
+    const unsigned bit = bitOf(key);
+    (hit ? b->hit : b->miss)[bit / 64] |= 1ull << (bit % 64);
+  }
+};
+
+}  // namespace
+
+const char* toString(VoxelState s) {
+  switch (s) {
+    case VoxelState::kUnknown: return "unknown";
+    case VoxelState::kFree: return "free";
+    case VoxelState::kOccupied: return "occupied";
+  }
+  return "?";
+}
+
+void MapParams::check() const {
+  requireInRange(resolution_m, 0.01, 10.0, "map.resolution");
+  requireInRange(prob_hit, 0.5 + 1e-9, 1.0 - 1e-9, "map.prob_hit");
+  requireInRange(prob_miss, 1e-9, 0.5 - 1e-9, "map.prob_miss");
+  requireInRange(clamp_min, 1e-9, 0.5, "map.clamp_min");
+  requireInRange(clamp_max, 0.5, 1.0 - 1e-9, "map.clamp_max");
+  requireInRange(free_below, clamp_min, 0.5, "map.free_below");
+  requirePositive(max_range_m, "map.max_range");
+}
+
+void ScanPoints::check(const std::string& field) const {
+  if (origins_m.size() != 1 && origins_m.size() != points_m.size()) {
+    throw InputError(field + ".origins", toText(origins_m.size()),
+                     "need one origin or one per point (" + toText(points_m.size()) + " points)");
+  }
+  for (size_t i = 0; i < origins_m.size(); ++i) {
+    if (!origins_m[i].allFinite())
+      throw InputError(field + ".origins[" + toText(i) + "]", "non-finite", "must be finite");
+  }
+  for (size_t i = 0; i < points_m.size(); ++i) {
+    if (!points_m[i].allFinite())
+      throw InputError(field + ".points[" + toText(i) + "]", "non-finite", "must be finite");
+  }
+}
+
+ScanPoints pointsFromDepth(const PosedDepth& image) {
+  ScanPoints scan;
+  const Eigen::Matrix3d rot = image.world_from_camera.linear();
+  const Vec3 t = image.world_from_camera.translation();
+  scan.origins_m.push_back(t.cast<float>());
+  scan.points_m.reserve(image.depth.depth_m.size());
+  for (int v = 0; v < image.depth.height_px; ++v) {
+    for (int u = 0; u < image.depth.width_px; ++u) {
+      const float z = image.depth.at(u, v);
+      if (!(z > 0.f) || !std::isfinite(z)) continue;
+      scan.points_m.push_back((rot * (image.intrinsics.rayCamera(u, v) * z) + t).cast<float>());
+    }
+  }
+  return scan;
+}
+
+void configureTree(octomap::OcTree& tree, const MapParams& p) {
+  tree.setProbHit(p.prob_hit);
+  tree.setProbMiss(p.prob_miss);
+  tree.setClampingThresMin(p.clamp_min);
+  tree.setClampingThresMax(p.clamp_max);
+  tree.setOccupancyThres(p.free_below);
+}
+
+namespace {
+void configureObserved(ObservedOcTree& tree, const MapParams& p) {
+  tree.setProbHit(p.prob_hit);
+  tree.setProbMiss(p.prob_miss);
+  tree.setClampingThresMin(p.clamp_min);
+  tree.setClampingThresMax(p.clamp_max);
+  // "Occupied" in OctoMap's sense = not free in Plan3D's: anything at or above free_below.
+  tree.setOccupancyThres(p.free_below);
+}
+}  // namespace
+
+OccupancyMap::OccupancyMap(const MapParams& params) : params_(params) {
+  params_.check();
+  tree_ = std::make_unique<ObservedOcTree>(params_.resolution_m);
+  configureObserved(*tree_, params_);
+}
+
+void OccupancyMap::integrate(const ScanPoints& scan, IntegrationTimes* times) {
+  scan.check("scan");
+  Stopwatch watch;
+  const ObservedOcTree& tree = *tree_;
+  const float max_range = static_cast<float>(params_.max_range_m);
+  tbb::enumerable_thread_specific<ThreadBricks> locals;
+
+  // 1. Ray keys, in parallel; each thread marks its own bricks. The arithmetic mirrors
+  //    OccupancyOcTreeBase::computeUpdate (float point3d, the same range test) so that the
+  //    result equals insertPointCloud's.
+  tbb::parallel_for(tbb::blocked_range<size_t>(0, scan.points_m.size(), 2048), [&](const auto& r) {
+    ThreadBricks& local = locals.local();
+    for (size_t i = r.begin(); i < r.end(); ++i) {
+      const Eigen::Vector3f& o = scan.originOf(i);
+      const Eigen::Vector3f& q = scan.points_m[i];
+      const octomap::point3d origin(o.x(), o.y(), o.z());
+      const octomap::point3d p(q.x(), q.y(), q.z());
+      if ((p - origin).norm() <= max_range) {
+        if (tree.computeRayKeys(origin, p, local.ray)) {
+          for (const octomap::OcTreeKey& k : local.ray) local.mark(k, false);
+        }
+        octomap::OcTreeKey key;
+        if (tree.coordToKeyChecked(p, key)) local.mark(key, true);
+      } else {
+        const octomap::point3d new_end = origin + (p - origin).normalized() * max_range;
+        if (tree.computeRayKeys(origin, new_end, local.ray)) {
+          for (const octomap::OcTreeKey& k : local.ray) local.mark(k, false);
+        }
+      }
+    }
+  });
+
+  if (times) times->rays_s += watch.seconds();
+  watch.reset();
+  // 2. Merge the threads' bricks in Morton order; a hit wins over a miss.
+  std::vector<VoxelBrick*> all;
+  for (ThreadBricks& local : locals) {
+    for (VoxelBrick& b : local.bricks) all.push_back(&b);
+  }
+  tbb::parallel_sort(all.begin(), all.end(),
+                     [](const VoxelBrick* a, const VoxelBrick* b) { return a->morton < b->morton; });
+  std::vector<const VoxelBrick*> unique;
+  unique.reserve(all.size());
+  for (size_t i = 0; i < all.size();) {
+    VoxelBrick* head = all[i];
+    size_t j = i + 1;
+    for (; j < all.size() && all[j]->morton == head->morton; ++j) {
+      for (unsigned w = 0; w < VoxelBrick::kWords; ++w) {
+        head->hit[w] |= all[j]->hit[w];
+        head->miss[w] |= all[j]->miss[w];
+      }
+    }
+    unique.push_back(head);
+    i = j;
+  }
+  tbb::parallel_for(size_t(0), unique.size(), [&](size_t i) {
+    auto* b = const_cast<VoxelBrick*>(unique[i]);
+    for (unsigned w = 0; w < VoxelBrick::kWords; ++w) b->miss[w] &= ~b->hit[w];
+  });
+
+  if (times) {
+    times->merge_s += watch.seconds();
+    times->bricks += unique.size();
+  }
+  watch.reset();
+  // 3. One descent of the tree for all updates.
+  tree_->applyBricks(unique);
+  if (times) times->update_s += watch.seconds();
+  ++scans_;
+}
+
+VoxelState OccupancyMap::state(const octomap::OcTreeKey& key) const {
+  const ObservedNode* node = tree_->search(key);
+  return node ? classify(*node) : VoxelState::kUnknown;
+}
+
+VoxelState OccupancyMap::state(const Vec3& p) const {
+  octomap::OcTreeKey key;
+  if (!tree_->coordToKeyChecked(p.x(), p.y(), p.z(), key)) return VoxelState::kUnknown;
+  return state(key);
+}
+
+uint16_t OccupancyMap::observations(const octomap::OcTreeKey& key) const {
+  const ObservedNode* node = tree_->search(key);
+  return node ? node->observations() : 0;
+}
+
+VoxelCounts OccupancyMap::counts(const Region& region) const {
+  const VoxelGrid grid = VoxelGrid::fromMap(*this, region.bounds());
+  VoxelCounts c;
+  const Eigen::Vector3i n = grid.dims();
+  for (int z = 0; z < n.z(); ++z) {
+    for (int y = 0; y < n.y(); ++y) {
+      for (int x = 0; x < n.x(); ++x) {
+        if (region.kind != Region::Kind::kBox && !region.contains(grid.center(x, y, z))) continue;
+        switch (grid.at(x, y, z)) {
+          case VoxelState::kFree: ++c.free; break;
+          case VoxelState::kOccupied: ++c.occupied; break;
+          case VoxelState::kUnknown: ++c.unknown; break;
+        }
+      }
+    }
+  }
+  return c;
+}
+
+void OccupancyMap::save(const std::string& path) const {
+  writeFileAtomic(path, [&](std::ostream& out) {
+    if (!tree_->write(out)) throw InputError("map file", path, "OctoMap could not write the tree");
+  }, "map file");
+}
+
+OccupancyMap OccupancyMap::load(const std::string& path, const MapParams& params) {
+  std::error_code ec;
+  if (!std::filesystem::is_regular_file(path, ec)) throw InputError("map file", path, "no such file");
+  MapParams p = params;
+  const bool binary = path.size() >= 3 && path.substr(path.size() - 3) == ".bt";
+  if (binary) {
+    octomap::OcTree plain(p.resolution_m);
+    if (!plain.readBinary(path)) throw InputError("map file", path, "not a readable OctoMap .bt file");
+    p.resolution_m = plain.getResolution();
+    OccupancyMap map(p);
+    map.tree_->assignFrom(plain, 1);
+    return map;
+  }
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw InputError("map file", path, "cannot open for reading");
+  std::unique_ptr<octomap::AbstractOcTree> read(octomap::AbstractOcTree::read(in));
+  if (!read) throw InputError("map file", path, "not a readable OctoMap .ot file");
+  p.resolution_m = read->getResolution();
+  OccupancyMap map(p);
+  if (auto* observed = dynamic_cast<ObservedOcTree*>(read.get())) {
+    map.tree_.reset(observed);
+    read.release();
+    configureObserved(*map.tree_, p);
+  } else if (auto* plain = dynamic_cast<octomap::OcTree*>(read.get())) {
+    map.tree_->assignFrom(*plain, 1);
+  } else {
+    throw InputError("map file", path,
+                     "holds an OctoMap tree of type " + read->getTreeType() +
+                         " (expected ObservedOcTree or OcTree)");
+  }
+  return map;
+}
+
+}  // namespace plan3d

@@ -1,0 +1,92 @@
+#include "pipeline/job.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "core/error.hpp"
+#include "core/timer.hpp"
+#include "io/colmap.hpp"
+#include "io/json_io.hpp"
+#include "scene/capture.hpp"
+#include "scene/raycaster.hpp"
+
+namespace plan3d {
+
+Job loadJob(const SiteOptions& options) {
+  Job job;
+  job.scene = loadScene(options.scene, options.mesh);
+  job.roi = job.scene.roi;
+  job.space = defaultFlightSpace(job.scene);
+  if (!options.site_file.empty()) {
+    const Site site = loadSite(options.site_file);
+    if (site.has_roi) job.roi = site.roi;
+    job.space.no_fly = site.no_fly;
+    if (site.has_flight_bounds) job.space.bounds = site.flight_bounds;
+    if (site.has_min_altitude) job.space.min_altitude_m = site.min_altitude_m;
+  }
+  if (options.roi) job.roi = *options.roi;
+  for (const Region& z : options.no_fly) job.space.no_fly.push_back(z);
+  if (options.flight_bounds) job.space.bounds = *options.flight_bounds;
+  if (options.min_altitude_m) job.space.min_altitude_m = *options.min_altitude_m;
+  job.roi.check("roi");
+  job.space.check("flight_space");
+  return job;
+}
+
+void ScanOptions::check() const {
+  if (pattern != "circle" && pattern != "meander")
+    throw InputError("pattern", pattern, "must be circle or meander");
+  if (views < 1 || views > 100000) throw InputError("views", toText(views), "must be within [1, 100000]");
+  if (radius_m) requirePositive(*radius_m, "radius");
+  if (altitude_m) requirePositive(*altitude_m, "altitude");
+  if (extent_m) requirePositive(*extent_m, "extent");
+  camera.check("camera");
+}
+
+ViewPose viewPoseOf(const Eigen::Isometry3d& world_from_camera) {
+  const Vec3 forward = world_from_camera.linear().col(2);
+  const Vec3 position = world_from_camera.translation();
+  return ViewPose::lookingAt(position, position + forward);
+}
+
+InitialScan runInitialScan(const Job& job, const ScanOptions& options) {
+  options.check();
+  InitialScan scan;
+  if (!options.colmap_workspace.empty()) {
+    ColmapWorkspace ws = readColmapWorkspace(options.colmap_workspace, options.depth_type);
+    scan.source = "colmap " + options.colmap_workspace;
+    scan.images = std::move(ws.images);
+    scan.skipped = std::move(ws.skipped);
+    for (const PosedDepth& im : scan.images) scan.views.push_back(viewPoseOf(im.world_from_camera));
+    return scan;
+  }
+  const Box3 roi = job.roi.bounds();
+  const double ground = job.scene.ground_z_m;
+  if (options.pattern == "circle") {
+    CirclePattern p = CirclePattern::defaultFor(roi, ground);
+    p.views = options.views;
+    if (options.radius_m) p.radius_m = *options.radius_m;
+    if (options.altitude_m) p.altitude_m = *options.altitude_m;
+    scan.views = circleViews(roi, ground, p);
+  } else {
+    MeanderPattern p = MeanderPattern::defaultFor(roi, ground);
+    p.views = options.views;
+    if (options.extent_m) p.extent_x_m = p.extent_y_m = *options.extent_m;
+    if (options.altitude_m) p.altitude_m = *options.altitude_m;
+    scan.views = meanderViews(roi, ground, p);
+  }
+  scan.source = "simulated " + options.pattern;
+  const MeshRaycaster raycaster(job.scene.mesh);
+  scan.images = simulateCapture(raycaster, options.camera, scan.views);
+  return scan;
+}
+
+OccupancyMap buildMap(const InitialScan& scan, const MapParams& params, double* integration_s) {
+  OccupancyMap map(params);
+  Stopwatch watch;
+  for (const PosedDepth& image : scan.images) map.integrate(image);
+  if (integration_s) *integration_s = watch.seconds();
+  return map;
+}
+
+}  // namespace plan3d

@@ -1,0 +1,63 @@
+#pragma once
+/// The parts of a planning job that every command and service shares: the scene and site
+/// (ROI, no-fly zones, flight space), the initial scan, and the occupancy map built from it.
+
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "core/camera.hpp"
+#include "core/geometry.hpp"
+#include "mapping/occupancy_map.hpp"
+#include "scene/scene.hpp"
+
+namespace plan3d {
+
+struct SiteOptions {
+  std::string scene = "builtin:house";  ///< "builtin:NAME" or a mesh file
+  MeshLoadOptions mesh;
+  std::string site_file;                ///< optional JSON site file (see docs/FORMATS.md)
+  std::optional<Region> roi;            ///< overrides the scene's default and the site file
+  std::vector<Region> no_fly;           ///< added to the site file's zones
+  std::optional<Box3> flight_bounds;
+  std::optional<double> min_altitude_m;
+};
+
+struct Job {
+  Scene scene;
+  Region roi;
+  FlightSpace space;
+};
+
+/// Loads the scene and the site and validates them. Throws InputError naming the field.
+Job loadJob(const SiteOptions& options);
+
+struct ScanOptions {
+  std::string pattern = "circle";  ///< circle | meander
+  int views = 20;                  ///< Plan3D Sec. 5: 20 initial views
+  std::optional<double> radius_m;  ///< circle
+  std::optional<double> altitude_m;
+  std::optional<double> extent_m;  ///< meander: side of the square it covers
+  CameraIntrinsics camera;
+  std::string colmap_workspace;    ///< read a real scan instead of simulating one
+  std::string depth_type = "geometric";
+  void check() const;
+};
+
+struct InitialScan {
+  std::string source;             ///< "simulated circle", "colmap <dir>" ...
+  std::vector<ViewPose> views;    ///< where the images were taken (roll dropped)
+  std::vector<PosedDepth> images;
+  std::vector<std::string> skipped;  ///< COLMAP images without depth maps
+};
+
+/// Simulates the initial pattern over the scene, or reads the COLMAP workspace.
+InitialScan runInitialScan(const Job& job, const ScanOptions& options);
+
+/// The view pose (position, yaw, pitch) closest to a camera pose: its optical axis, roll dropped.
+ViewPose viewPoseOf(const Eigen::Isometry3d& world_from_camera);
+
+/// Integrates all images into a new map. Writes the integration time (s) if asked.
+OccupancyMap buildMap(const InitialScan& scan, const MapParams& params, double* integration_s = nullptr);
+
+}  // namespace plan3d

@@ -1,0 +1,63 @@
+#pragma once
+/// Embree ray casting over triangle meshes: depth rendering and first-hit queries.
+
+#include <embree3/rtcore.h>
+
+#include <memory>
+
+#include "core/camera.hpp"
+#include "scene/mesh.hpp"
+
+namespace plan3d {
+
+/// The process-wide Embree device (created on first use, with one error callback).
+/// Thread safe.
+RTCDevice embreeDevice();
+
+/// RAII owner of a committed Embree scene. Movable, not copyable.
+class EmbreeScene {
+ public:
+  EmbreeScene() = default;
+  explicit EmbreeScene(RTCScene scene) : scene_(scene) {}
+  ~EmbreeScene();
+  EmbreeScene(EmbreeScene&& other) noexcept : scene_(other.scene_) { other.scene_ = nullptr; }
+  EmbreeScene& operator=(EmbreeScene&& other) noexcept;
+  EmbreeScene(const EmbreeScene&) = delete;
+  EmbreeScene& operator=(const EmbreeScene&) = delete;
+  RTCScene get() const { return scene_; }
+
+ private:
+  RTCScene scene_ = nullptr;
+};
+
+/// Per-pixel result of rendering a mesh: z-depth and the unit geometric normal of the hit
+/// triangle (world frame, oriented towards the camera). depth 0 = no hit.
+struct DepthNormalImage {
+  DepthImage depth;
+  std::vector<Eigen::Vector3f> normal;  ///< row-major like depth
+};
+
+/// A triangle mesh in an Embree BVH. Queries are thread safe (the scene is immutable).
+class MeshRaycaster {
+ public:
+  explicit MeshRaycaster(const TriangleMesh& mesh);
+  /// Z-depth image of the mesh seen by the camera, TBB-parallel over 16 x 16 tiles, packets of
+  /// 16 rays. Hits farther than max_range_m (along the ray) are dropped (depth 0).
+  DepthImage renderDepth(const CameraIntrinsics& camera, const Eigen::Isometry3d& world_from_camera,
+                         double max_range_m = 1e9) const;
+  DepthNormalImage renderDepthNormal(const CameraIntrinsics& camera,
+                                     const Eigen::Isometry3d& world_from_camera,
+                                     double max_range_m = 1e9) const;
+  /// Distance along the unit direction to the first hit, or +inf. Thread safe.
+  double castRay(const Vec3& origin, const Vec3& unit_direction, double max_range_m = 1e9) const;
+  RTCScene scene() const { return scene_.get(); }
+  const TriangleMesh& mesh() const { return mesh_; }
+
+ private:
+  void render(const CameraIntrinsics& camera, const Eigen::Isometry3d& world_from_camera,
+              double max_range_m, DepthImage* depth, std::vector<Eigen::Vector3f>* normal) const;
+  TriangleMesh mesh_;  // Embree shares (does not copy) the vertex and index buffers
+  EmbreeScene scene_;
+};
+
+}  // namespace plan3d

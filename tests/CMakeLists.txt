@@ -1,0 +1,37 @@
+# One test binary per module; each Catch2 test case is its own CTest entry.
+add_library(plan3d_test_main STATIC test_main.cpp)
+target_link_libraries(plan3d_test_main PUBLIC Catch2::Catch2 plan3d::core)
+
+function(plan3d_add_test name)
+  cmake_parse_arguments(ARG "" "" "SOURCES;DEPS" ${ARGN})
+  add_executable(${name} ${ARG_SOURCES})
+  target_link_libraries(${name} PRIVATE plan3d_test_main ${ARG_DEPS} plan3d::warnings)
+  target_compile_definitions(${name} PRIVATE
+    PLAN3D_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data"
+    PLAN3D_BINARY_DIR="${CMAKE_BINARY_DIR}")
+  catch_discover_tests(${name} PROPERTIES LABELS ${name})
+endfunction()
+
+plan3d_add_test(test_core SOURCES core/test_geometry.cpp core/test_camera.cpp DEPS plan3d::core)
+plan3d_add_test(test_scene SOURCES scene/test_scene.cpp scene/test_raycaster.cpp scene/test_capture.cpp
+  DEPS plan3d::scene)
+plan3d_add_test(test_mapping SOURCES mapping/test_sensor_model.cpp mapping/test_integration.cpp
+  mapping/test_map_io.cpp DEPS plan3d::mapping plan3d::scene)
+plan3d_add_test(test_io SOURCES io/test_colmap.cpp io/test_site.cpp DEPS plan3d::pipeline)
+
+# Real third-party scenes (../shared/scenes): one test per file, only when they are there.
+file(GLOB PLAN3D_SHARED_SCENES ${PLAN3D_SHARED_DIR}/scenes/*.obj)
+if(PLAN3D_SHARED_SCENES)
+  add_executable(test_shared_scene scene/test_shared_scene.cpp)
+  target_link_libraries(test_shared_scene PRIVATE plan3d_test_main plan3d::scene plan3d::warnings)
+  foreach(scene_file ${PLAN3D_SHARED_SCENES})
+    get_filename_component(scene_name ${scene_file} NAME_WE)
+    add_test(NAME shared_scene_loads_and_renders.${scene_name} COMMAND test_shared_scene)
+    set_tests_properties(shared_scene_loads_and_renders.${scene_name} PROPERTIES
+      ENVIRONMENT "PLAN3D_SCENE_FILE=${scene_file}" LABELS shared)
+  endforeach()
+else()
+  message(STATUS "No scenes in ${PLAN3D_SHARED_DIR}/scenes: shared-scene tests not registered")
+endif()
+
+add_subdirectory(cli)

@@ -1,0 +1,37 @@
+# End-to-end checks of the plan3d binary: exit codes and messages for good and bad input.
+set(PLAN3D_CLI $<TARGET_FILE:plan3d>)
+set(CLI_OUT ${CMAKE_BINARY_DIR}/test_out/cli)
+
+function(plan3d_cli_test name expect_regex)
+  add_test(NAME cli.${name} COMMAND ${PLAN3D_CLI} ${ARGN})
+  set_tests_properties(cli.${name} PROPERTIES LABELS cli)
+  if(expect_regex)
+    set_tests_properties(cli.${name} PROPERTIES PASS_REGULAR_EXPRESSION "${expect_regex}")
+  endif()
+endfunction()
+
+# A failing command must exit non-zero with the named field: wrap it so both are checked.
+function(plan3d_cli_error_test name expect_regex)
+  string(REPLACE ";" "|" joined "${ARGN}")  # a list cannot cross the command line as is
+  add_test(NAME cli.${name} COMMAND ${CMAKE_COMMAND}
+    -DCMD=${PLAN3D_CLI} "-DARGS=${joined}" "-DEXPECT=${expect_regex}" -DOUT=${CLI_OUT}/${name}
+    -P ${CMAKE_CURRENT_SOURCE_DIR}/expect_failure.cmake)
+  set_tests_properties(cli.${name} PROPERTIES LABELS cli)
+endfunction()
+
+plan3d_cli_test(help "map" --help)
+plan3d_cli_test(map_help "--pattern" map --help)
+plan3d_cli_test(map_small "ROI voxels: [0-9]+ free" map --scene builtin:house --views 4 --width 150 --height 112
+  --focal 86.25 --max-range 40 --out ${CLI_OUT}/map.ot --json ${CLI_OUT}/map.json)
+plan3d_cli_error_test(missing_scene_file "scene = /nonexistent/x.obj: no such file"
+  map --scene /nonexistent/x.obj --out ${CLI_OUT}/missing/map.ot)
+plan3d_cli_error_test(malformed_mesh "scene = .*malformed.obj"
+  map --scene ${CMAKE_CURRENT_SOURCE_DIR}/../data/malformed.obj --out ${CLI_OUT}/malformed/map.ot)
+plan3d_cli_error_test(bad_roi "--roi.max.x = -1: must be greater than --roi.min.x"
+  map --roi 0,0,0,-1,1,1 --out ${CLI_OUT}/bad_roi/map.ot)
+plan3d_cli_error_test(bad_roi_text "not a number"
+  map --roi 0,0,zero,1,1,1 --out ${CLI_OUT}/bad_roi_text/map.ot)
+plan3d_cli_error_test(unknown_builtin "unknown built-in scene" map --scene builtin:castle --out ${CLI_OUT}/castle/map.ot)
+plan3d_cli_error_test(bad_pattern "pattern = spiral" map --pattern spiral --out ${CLI_OUT}/spiral/map.ot)
+plan3d_cli_error_test(bad_colmap "no such folder"
+  map --colmap /nonexistent/workspace --out ${CLI_OUT}/colmap/map.ot)

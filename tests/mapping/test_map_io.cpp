@@ -1,0 +1,81 @@
+#include <catch2/catch.hpp>
+#include <filesystem>
+#include <fstream>
+
+#include "core/error.hpp"
+#include "mapping/occupancy_map.hpp"
+
+using namespace plan3d;
+namespace fs = std::filesystem;
+
+namespace {
+OccupancyMap sampleMap() {
+  OccupancyMap map;
+  for (int k = 0; k < 3; ++k) {
+    ScanPoints s;
+    s.origins_m.push_back(Eigen::Vector3f(0.05f * k, 0.f, 1.f));
+    for (int i = 0; i < 400; ++i) s.points_m.push_back(Eigen::Vector3f(3.f, -2.f + 0.01f * i, 0.5f + 0.002f * i));
+    map.integrate(s);
+  }
+  return map;
+}
+std::string tempPath(const std::string& name) {
+  const fs::path dir = fs::temp_directory_path() / "plan3d_test_map_io";
+  fs::create_directories(dir);
+  return (dir / name).string();
+}
+}  // namespace
+
+TEST_CASE("maps save to .ot and load back with the same log-odds and counts", "[mapping]") {
+  const OccupancyMap map = sampleMap();
+  const std::string path = tempPath("map.ot");
+  map.save(path);
+  CHECK_FALSE(fs::exists(path + ".tmp"));
+  const OccupancyMap back = OccupancyMap::load(path);
+  CHECK(back.tree().size() == map.tree().size());
+  CHECK(back.resolution() == map.resolution());
+  size_t leaves = 0;
+  for (auto it = map.tree().begin_leafs(), end = map.tree().end_leafs(); it != end; ++it) {
+    const ObservedNode* n = back.tree().search(it.getKey(), it.getDepth());
+    REQUIRE(n != nullptr);
+    CHECK(n->getLogOdds() == it->getLogOdds());
+    CHECK(n->observations() == it->observations());
+    ++leaves;
+  }
+  CHECK(leaves > 100);
+  // The loaded map keeps integrating with the same sensor model.
+  CHECK(back.tree().getClampingThresMax() == Approx(0.97));
+  CHECK(back.tree().getOccupancyThres() == Approx(0.25));
+}
+
+TEST_CASE("plain OctoMap trees (.ot and .bt) load too", "[mapping]") {
+  octomap::OcTree plain(0.2);
+  configureTree(plain, MapParams());
+  octomap::Pointcloud c;
+  for (int i = 0; i < 100; ++i) c.push_back(2.0f, -1.0f + 0.02f * i, 0.5f);
+  plain.insertPointCloud(c, octomap::point3d(0, 0, 0.5f));
+  const std::string ot = tempPath("plain.ot"), bt = tempPath("plain.bt");
+  REQUIRE(plain.write(ot));
+  octomap::OcTree copy(plain);  // writeBinary turns the tree it writes into maximum likelihood
+  REQUIRE(copy.writeBinary(bt));
+  const OccupancyMap a = OccupancyMap::load(ot);
+  const OccupancyMap b = OccupancyMap::load(bt);
+  for (auto it = plain.begin_leafs(), end = plain.end_leafs(); it != end; ++it) {
+    CHECK(a.tree().search(it.getKey(), it.getDepth())->getLogOdds() == it->getLogOdds());
+    // .bt keeps only free/occupied: states agree.
+    CHECK(b.state(it.getKey()) == (it->getOccupancy() >= 0.25 ? VoxelState::kOccupied : VoxelState::kFree));
+  }
+}
+
+TEST_CASE("missing or malformed map files are clear errors; failed saves leave no file", "[mapping]") {
+  CHECK_THROWS_WITH(OccupancyMap::load("/nonexistent/map.ot"), Catch::Contains("/nonexistent/map.ot") &&
+                                                                  Catch::Contains("no such file"));
+  const std::string junk = tempPath("junk.ot");
+  std::ofstream(junk) << "this is not an octree\n";
+  CHECK_THROWS_WITH(OccupancyMap::load(junk), Catch::Contains("junk.ot"));
+  const OccupancyMap map = sampleMap();
+  const std::string blocked = tempPath("a_file");
+  std::ofstream(blocked) << "x";
+  CHECK_THROWS_AS(map.save(blocked + "/sub/map.ot"), InputError);  // parent is a file
+  CHECK_FALSE(fs::exists(blocked + "/sub/map.ot"));
+}

@@ -44,9 +44,8 @@ class FlushDenormalsObserver : public tbb::task_scheduler_observer {
 void enableFlushDenormalsInWorkers() {
   static std::once_flag once;
   std::call_once(once, [] {
-    // Leaked on purpose: it must outlive every TBB worker, which live until process exit.
-    static FlushDenormalsObserver* observer = new FlushDenormalsObserver();
-    (void)observer;
+    // A static object: it detaches itself from TBB at process exit.
+    static FlushDenormalsObserver observer;
     setFlushDenormals();
   });
 }

@@ -9,6 +9,7 @@
 #include <deque>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <unordered_map>
 
 #include "core/error.hpp"
@@ -23,28 +24,40 @@ namespace {
 constexpr uint32_t kSpread4[16] = {0x000, 0x001, 0x008, 0x009, 0x040, 0x041, 0x048, 0x049,
                                    0x200, 0x201, 0x208, 0x209, 0x240, 0x241, 0x248, 0x249};
 
-// The bricks one thread marked while walking its share of the rays.
+// The bricks one thread marked while walking its share of the rays. Bricks are found through a
+// dense table over the scan's key bounds (a hash map only for scans too large for a table).
 struct ThreadBricks {
+  // Set once per scan, shared by all threads.
+  const octomap::OcTreeKey* table_min = nullptr;  // brick coordinates of the table's corner
+  Eigen::Vector3i table_dims{0, 0, 0};
+  std::vector<VoxelBrick*> table;
   std::unordered_map<uint64_t, VoxelBrick*> index;
   std::deque<VoxelBrick> bricks;  // stable addresses
   uint64_t last_code = ~0ull;
   VoxelBrick* last = nullptr;
-  octomap::KeyRay ray;
 
+  VoxelBrick* create(uint64_t code) {
+    VoxelBrick& b = bricks.emplace_back();
+    b.brick_key = {static_cast<uint16_t>(code & 0xFFFF), static_cast<uint16_t>((code >> 16) & 0xFFFF),
+                   static_cast<uint16_t>(code >> 32)};
+    b.morton = morton3(b.brick_key[0], b.brick_key[1], b.brick_key[2]);
+    return &b;
+  }
   VoxelBrick* brickOf(const octomap::OcTreeKey& key) {
     const uint64_t code = (uint64_t(key[0] >> 4)) | (uint64_t(key[1] >> 4) << 16) |
                           (uint64_t(key[2] >> 4) << 32);
     if (code == last_code) return last;  // consecutive voxels of a ray share bricks
-    auto it = index.find(code);
-    if (it == index.end()) {
-      VoxelBrick& b = bricks.emplace_back();
-      b.brick_key = {static_cast<uint16_t>(key[0] >> 4), static_cast<uint16_t>(key[1] >> 4),
-                     static_cast<uint16_t>(key[2] >> 4)};
-      b.morton = morton3(b.brick_key[0], b.brick_key[1], b.brick_key[2]);
-      it = index.emplace(code, &b).first;
+    VoxelBrick** slot;
+    if (!table.empty()) {
+      const int bx = (key[0] >> 4) - (*table_min)[0], by = (key[1] >> 4) - (*table_min)[1],
+                bz = (key[2] >> 4) - (*table_min)[2];
+      slot = &table[(static_cast<size_t>(bz) * table_dims.y() + by) * table_dims.x() + bx];
+    } else {
+      slot = &index[code];
     }
+    if (*slot == nullptr) *slot = create(code);
     last_code = code;
-    last = it->second;
+    last = *slot;
     return last;
   }
   static unsigned bitOf(const octomap::OcTreeKey& key) {
@@ -56,6 +69,52 @@ struct ThreadBricks {
     (hit ? b->hit : b->miss)[bit / 64] |= 1ull << (bit % 64);
   }
 };
+
+// Calls free_voxel(key) for the voxels a ray passes from origin up to (not including) the end
+// voxel. The same traversal, with the same float/double arithmetic, as OctoMap's computeRayKeys
+// (Amanatides & Woo), so that the voxels are exactly OctoMap's; inlined to skip its key buffer.
+template <typename F>
+bool walkRay(const ObservedOcTree& tree, const octomap::point3d& origin, const octomap::point3d& end,
+             F&& free_voxel) {
+  octomap::OcTreeKey key_origin, key_end;
+  if (!tree.coordToKeyChecked(origin, key_origin) || !tree.coordToKeyChecked(end, key_end)) return false;
+  if (key_origin == key_end) return true;
+  free_voxel(key_origin);
+  octomap::point3d direction = end - origin;
+  const float length = static_cast<float>(direction.norm());
+  direction /= length;
+  const double resolution = tree.getResolution();
+  int step[3];
+  double t_max[3], t_delta[3];
+  octomap::OcTreeKey current = key_origin;
+  for (unsigned i = 0; i < 3; ++i) {
+    step[i] = direction(i) > 0.0 ? 1 : (direction(i) < 0.0 ? -1 : 0);
+    if (step[i] != 0) {
+      double border = tree.keyToCoord(current[i]);
+      border += static_cast<float>(step[i] * resolution * 0.5);
+      t_max[i] = (border - origin(i)) / direction(i);
+      t_delta[i] = resolution / std::fabs(direction(i));
+    } else {
+      t_max[i] = std::numeric_limits<double>::max();
+      t_delta[i] = std::numeric_limits<double>::max();
+    }
+  }
+  while (true) {
+    unsigned dim;
+    if (t_max[0] < t_max[1]) {
+      dim = t_max[0] < t_max[2] ? 0 : 2;
+    } else {
+      dim = t_max[1] < t_max[2] ? 1 : 2;
+    }
+    current[dim] += step[dim];
+    t_max[dim] += t_delta[dim];
+    if (current == key_end) break;
+    // Past the end point without meeting its voxel (rounding): stop as OctoMap does.
+    if (std::min(std::min(t_max[0], t_max[1]), t_max[2]) > length) break;
+    free_voxel(current);
+  }
+  return true;
+}
 
 }  // namespace
 
@@ -139,29 +198,56 @@ void OccupancyMap::integrate(const ScanPoints& scan, IntegrationTimes* times) {
   Stopwatch watch;
   const ObservedOcTree& tree = *tree_;
   const float max_range = static_cast<float>(params_.max_range_m);
-  tbb::enumerable_thread_specific<ThreadBricks> locals;
+  // The scan's key bounds: a dense brick table per thread when they are small enough.
+  octomap::OcTreeKey kmin(UINT16_MAX, UINT16_MAX, UINT16_MAX), kmax(0, 0, 0);
+  auto extend = [&](const Eigen::Vector3f& p) {
+    octomap::OcTreeKey k;
+    if (!tree.coordToKeyChecked(octomap::point3d(p.x(), p.y(), p.z()), k)) return;
+    for (int i = 0; i < 3; ++i) {
+      kmin[i] = std::min(kmin[i], k[i]);
+      kmax[i] = std::max(kmax[i], k[i]);
+    }
+  };
+  for (const auto& o : scan.origins_m) {
+    extend(o - Eigen::Vector3f::Constant(max_range));
+    extend(o + Eigen::Vector3f::Constant(max_range));
+  }
+  octomap::OcTreeKey table_min;
+  Eigen::Vector3i table_dims(0, 0, 0);
+  for (int i = 0; i < 3; ++i) {
+    table_min[i] = kmin[i] >> 4;
+    table_dims[i] = kmin[i] <= kmax[i] ? (kmax[i] >> 4) - table_min[i] + 1 : 0;
+  }
+  const double table_size = double(table_dims.x()) * table_dims.y() * table_dims.z();
+  const bool use_table = scan.origins_m.size() == 1 && table_size > 0 && table_size <= (1 << 22);
+  tbb::enumerable_thread_specific<ThreadBricks> locals([&] {
+    ThreadBricks t;
+    if (use_table) {
+      t.table_min = &table_min;
+      t.table_dims = table_dims;
+      t.table.assign(static_cast<size_t>(table_size), nullptr);
+    }
+    return t;
+  });
 
   // 1. Ray keys, in parallel; each thread marks its own bricks. The arithmetic mirrors
   //    OccupancyOcTreeBase::computeUpdate (float point3d, the same range test) so that the
   //    result equals insertPointCloud's.
   tbb::parallel_for(tbb::blocked_range<size_t>(0, scan.points_m.size(), 2048), [&](const auto& r) {
     ThreadBricks& local = locals.local();
+    auto free_voxel = [&local](const octomap::OcTreeKey& k) { local.mark(k, false); };
     for (size_t i = r.begin(); i < r.end(); ++i) {
       const Eigen::Vector3f& o = scan.originOf(i);
       const Eigen::Vector3f& q = scan.points_m[i];
       const octomap::point3d origin(o.x(), o.y(), o.z());
       const octomap::point3d p(q.x(), q.y(), q.z());
       if ((p - origin).norm() <= max_range) {
-        if (tree.computeRayKeys(origin, p, local.ray)) {
-          for (const octomap::OcTreeKey& k : local.ray) local.mark(k, false);
-        }
+        walkRay(tree, origin, p, free_voxel);
         octomap::OcTreeKey key;
         if (tree.coordToKeyChecked(p, key)) local.mark(key, true);
       } else {
         const octomap::point3d new_end = origin + (p - origin).normalized() * max_range;
-        if (tree.computeRayKeys(origin, new_end, local.ray)) {
-          for (const octomap::OcTreeKey& k : local.ray) local.mark(k, false);
-        }
+        walkRay(tree, origin, new_end, free_voxel);
       }
     }
   });

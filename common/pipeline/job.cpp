@@ -34,8 +34,8 @@ Job loadJob(const SiteOptions& options) {
 }
 
 void ScanOptions::check() const {
-  if (pattern != "circle" && pattern != "meander")
-    throw InputError("pattern", pattern, "must be circle or meander");
+  if (pattern != "circle" && pattern != "meander" && pattern != "auto")
+    throw InputError("pattern", pattern, "must be circle, meander or auto");
   if (views < 1 || views > 100000) throw InputError("views", toText(views), "must be within [1, 100000]");
   if (radius_m) requirePositive(*radius_m, "radius");
   if (altitude_m) requirePositive(*altitude_m, "altitude");
@@ -62,7 +62,11 @@ InitialScan runInitialScan(const Job& job, const ScanOptions& options) {
   }
   const Box3 roi = job.roi.bounds();
   const double ground = job.scene.ground_z_m;
-  if (options.pattern == "circle") {
+  std::string pattern = options.pattern;
+  if (pattern == "auto") {
+    pattern = std::max(roi.size().x(), roi.size().y()) <= ScanOptions::kCircleMaxExtent_m ? "circle" : "meander";
+  }
+  if (pattern == "circle") {
     CirclePattern p = CirclePattern::defaultFor(roi, ground);
     p.views = options.views;
     if (options.radius_m) p.radius_m = *options.radius_m;
@@ -75,10 +79,22 @@ InitialScan runInitialScan(const Job& job, const ScanOptions& options) {
     if (options.altitude_m) p.altitude_m = *options.altitude_m;
     scan.views = meanderViews(roi, ground, p);
   }
-  scan.source = "simulated " + options.pattern;
+  scan.source = "simulated " + pattern;
   const MeshRaycaster raycaster(job.scene.mesh);
   scan.images = simulateCapture(raycaster, options.camera, scan.views);
   return scan;
+}
+
+double autoMaxRange(const std::vector<ViewPose>& views, const Box3& roi) {
+  double farthest = 0;
+  for (const ViewPose& v : views) {
+    for (int c = 0; c < 8; ++c) {
+      const Vec3 corner((c & 1) ? roi.max_m.x() : roi.min_m.x(), (c & 2) ? roi.max_m.y() : roi.min_m.y(),
+                        (c & 4) ? roi.max_m.z() : roi.min_m.z());
+      farthest = std::max(farthest, (corner - v.position_m).norm());
+    }
+  }
+  return std::clamp(1.1 * farthest, 20.0, 300.0);
 }
 
 OccupancyMap buildMap(const InitialScan& scan, const MapParams& params, double* integration_s) {

@@ -33,7 +33,10 @@ struct Job {
 Job loadJob(const SiteOptions& options);
 
 struct ScanOptions {
-  std::string pattern = "circle";  ///< circle | meander
+  /// circle | meander | auto (a circle for ROIs up to kCircleMaxExtent_m across, else a meander:
+  /// from a circle around a large block the far side is out of range).
+  std::string pattern = "auto";
+  static constexpr double kCircleMaxExtent_m = 80.0;
   int views = 20;                  ///< Plan3D Sec. 5: 20 initial views
   std::optional<double> radius_m;  ///< circle
   std::optional<double> altitude_m;
@@ -56,6 +59,9 @@ InitialScan runInitialScan(const Job& job, const ScanOptions& options);
 
 /// The view pose (position, yaw, pitch) closest to a camera pose: its optical axis, roll dropped.
 ViewPose viewPoseOf(const Eigen::Isometry3d& world_from_camera);
+
+/// The max range that reaches every ROI corner from every view (+10%), within [20, 300] m.
+double autoMaxRange(const std::vector<ViewPose>& views, const Box3& roi);
 
 /// Integrates all images into a new map. Writes the integration time (s) if asked.
 OccupancyMap buildMap(const InitialScan& scan, const MapParams& params, double* integration_s = nullptr);

@@ -211,12 +211,14 @@ Scene loadScene(const std::string& spec, const MeshLoadOptions& options) {
 FlightSpace defaultFlightSpace(const Scene& scene) {
   const Box3 roi = scene.roi.bounds();
   const double extent = std::max(roi.size().x(), roi.size().y());
-  const double margin = std::max(15.0, 0.5 * extent);
+  // Room to fly around the ROI, growing with its size up to 40 m (the dense grids downstream
+  // scale with this volume).
+  const double margin = std::max(15.0, std::min(0.5 * extent, 40.0));
   FlightSpace space;
   space.ground_z_m = scene.ground_z_m;
   space.bounds.min_m = Vec3(roi.min_m.x() - margin, roi.min_m.y() - margin, scene.ground_z_m);
   space.bounds.max_m = Vec3(roi.max_m.x() + margin, roi.max_m.y() + margin,
-                            roi.max_m.z() + std::max(20.0, 0.5 * extent));
+                            roi.max_m.z() + std::max(20.0, std::min(0.5 * extent, 40.0)));
   return space;
 }
 

@@ -74,7 +74,8 @@ SiteOptions SiteArgs::toOptions() const {
 }
 
 void ScanArgs::add(CLI::App& cmd) {
-  cmd.add_option("--pattern", pattern, "initial overhead pattern: circle|meander")->capture_default_str();
+  cmd.add_option("--pattern", pattern, "initial overhead pattern: circle|meander|auto (circle up to 80 m)")
+      ->capture_default_str();
   cmd.add_option("--views", views, "views of the initial pattern")->capture_default_str();
   cmd.add_option("--radius", radius_m, "circle radius (m); default scales with the ROI");
   cmd.add_option("--altitude", altitude_m, "pattern altitude above ground (m); default clears the roof");
@@ -85,8 +86,8 @@ void ScanArgs::add(CLI::App& cmd) {
   cmd.add_option("--height", height_px, "camera height (px)")->capture_default_str();
   cmd.add_option("--focal", focal_px, "camera focal length (px)")->capture_default_str();
   cmd.add_option("--resolution", resolution_m, "map voxel size (m)")->capture_default_str();
-  cmd.add_option("--max-range", max_range_m, "depth beyond this only clears space up to it (m)")
-      ->capture_default_str();
+  cmd.add_option("--max-range", max_range_m,
+                 "depth beyond this only clears space up to it (m); default: reaches the whole ROI");
 }
 
 ScanOptions ScanArgs::toOptions() const {
@@ -103,10 +104,10 @@ ScanOptions ScanArgs::toOptions() const {
   return o;
 }
 
-MapParams ScanArgs::mapParams() const {
+MapParams ScanArgs::mapParams(const InitialScan& scan, const Job& job) const {
   MapParams p;
   p.resolution_m = resolution_m;
-  p.max_range_m = max_range_m;
+  p.max_range_m = max_range_m ? *max_range_m : autoMaxRange(scan.views, job.roi.bounds());
   p.check();
   return p;
 }

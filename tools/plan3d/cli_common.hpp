@@ -31,7 +31,7 @@ struct SiteArgs {
 /// Initial-scan and map options (--pattern, --views, --radius, --altitude, --extent, --colmap,
 /// --resolution, --max-range, camera size).
 struct ScanArgs {
-  std::string pattern = "circle";
+  std::string pattern = "auto";
   int views = 20;
   std::optional<double> radius_m, altitude_m, extent_m;
   std::string colmap;
@@ -40,11 +40,12 @@ struct ScanArgs {
   int height_px = CameraIntrinsics::kDefaultHeightPx;
   double focal_px = CameraIntrinsics::kDefaultFocalPx;
   double resolution_m = MapParams::kDefaultResolution_m;
-  double max_range_m = MapParams::kDefaultMaxRange_m;
+  std::optional<double> max_range_m;
 
   void add(CLI::App& cmd);
   ScanOptions toOptions() const;
-  MapParams mapParams() const;
+  /// The map's sensor model; an unset max range reaches the whole ROI from the scan's views.
+  MapParams mapParams(const InitialScan& scan, const Job& job) const;
 };
 
 /// "x0,y0,z0,x1,y1,z1" -> box; throws InputError naming `field`.

@@ -24,6 +24,7 @@ Json mapSummary(const Job& job, const InitialScan& scan, const OccupancyMap& map
   j["scene"] = job.scene.name;
   j["source"] = scan.source;
   j["resolution_m"] = map.resolution();
+  j["max_range_m"] = map.params().max_range_m;
   j["roi"] = toJson(job.roi);
   j["flight_space"] = toJson(job.space);
   j["counts"] = toJson(counts);
@@ -42,9 +43,9 @@ Json mapSummary(const Job& job, const InitialScan& scan, const OccupancyMap& map
 void run(const MapArgs& a) {
   const Job job = loadJob(a.site.toOptions());
   const ScanOptions scan_options = a.scan.toOptions();
-  const MapParams params = a.scan.mapParams();
   Stopwatch total;
   const InitialScan scan = runInitialScan(job, scan_options);
+  const MapParams params = a.scan.mapParams(scan, job);
   double integration_s = 0;
   const OccupancyMap map = buildMap(scan, params, &integration_s);
   if (!a.out.empty()) map.save(a.out);

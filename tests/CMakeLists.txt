@@ -17,6 +17,9 @@ plan3d_add_test(test_scene SOURCES scene/test_scene.cpp scene/test_raycaster.cpp
   DEPS plan3d::scene)
 plan3d_add_test(test_mapping SOURCES mapping/test_sensor_model.cpp mapping/test_integration.cpp
   mapping/test_map_io.cpp DEPS plan3d::mapping plan3d::scene)
+plan3d_add_test(test_viewpoints SOURCES viewpoints/test_candidates.cpp DEPS plan3d::pipeline plan3d::viewpoints)
+plan3d_add_test(test_scoring SOURCES scoring/test_information.cpp scoring/test_scorer.cpp
+  DEPS plan3d::pipeline plan3d::scoring plan3d::viewpoints)
 plan3d_add_test(test_io SOURCES io/test_colmap.cpp io/test_site.cpp DEPS plan3d::pipeline)
 
 # Real third-party scenes (../shared/scenes): one test per file, only when they are there.

@@ -102,11 +102,29 @@ ObservedNode* ObservedOcTree::ensureChild(ObservedNode* node, bool node_just_cre
   return getNodeChild(node, child);
 }
 
+bool ObservedOcTree::collapsible(const ObservedNode* node) const {
+  if (!nodeChildExists(node, 0)) return false;
+  const ObservedNode* first = getNodeChild(node, 0);
+  if (nodeHasChildren(first)) return false;
+  const bool free = !isNodeOccupied(first);
+  for (unsigned k = 1; k < 8; ++k) {
+    if (!nodeChildExists(node, k)) return false;
+    const ObservedNode* c = getNodeChild(node, k);
+    if (nodeHasChildren(c) || c->getValue() != first->getValue()) return false;
+    // Counts matter for the information model only where a voxel is not free.
+    if (!free && c->observations_ != first->observations_) return false;
+  }
+  return true;
+}
+
 void ObservedOcTree::finishInner(ObservedNode* node, Counts* counts) {
   // lazy_eval = false semantics: prune if the eight children are equal leaves, else take the
   // maximum of the children.
-  if (isNodeCollapsible(node)) {
+  if (collapsible(node)) {
+    uint16_t max_obs = 0;
+    for (unsigned k = 0; k < 8; ++k) max_obs = std::max(max_obs, getNodeChild(node, k)->observations_);
     node->copyData(*getNodeChild(node, 0));
+    node->observations_ = max_obs;
     for (unsigned k = 0; k < 8; ++k) {
       delete static_cast<ObservedNode*>(node->children[k]);
       node->children[k] = nullptr;

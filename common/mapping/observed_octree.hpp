@@ -17,13 +17,15 @@ class ObservedOcTree;
 /// Occupancy node (log-odds, as octomap::OcTreeNode) plus the number of scans (depth images or
 /// point clouds) that updated it, saturating at 65535. Inner nodes hold the maximum of their
 /// children, as OctoMap does for occupancy.
+/// NOTE: eight equal free children are pruned into one even when their counts differ (the parent
+/// keeps the largest): free space needs no count, and without pruning a large map does not fit
+/// in memory. Non-free voxels keep exact counts.
 class ObservedNode : public octomap::OcTreeNode {
  public:
   ObservedNode() = default;
   ObservedNode(const ObservedNode& rhs) : octomap::OcTreeNode(rhs), observations_(rhs.observations_) {}
   ObservedNode& operator=(const ObservedNode&) = delete;
 
-  /// Equal occupancy and equal count: only then may eight children be pruned into one.
   bool operator==(const ObservedNode& rhs) const {
     return rhs.value == value && rhs.observations_ == observations_;
   }
@@ -96,6 +98,7 @@ class ObservedOcTree : public octomap::OccupancyOcTreeBase<ObservedNode> {
   ObservedNode* ensureChild(ObservedNode* node, bool node_just_created, unsigned child,
                             bool* child_created, Counts* counts);
   void finishInner(ObservedNode* node, Counts* counts);
+  bool collapsible(const ObservedNode* node) const;
   void updateLeaf(ObservedNode* leaf, bool hit);
 
   // Registers the tree type once per process (OctoMap's pattern for custom trees).

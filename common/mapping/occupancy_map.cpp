@@ -71,7 +71,7 @@ struct ThreadBricks {
 };
 
 // Calls free_voxel(key) for the voxels a ray passes from origin up to (not including) the end
-// voxel. The same traversal, with the same float/double arithmetic, as OctoMap's computeRayKeys
+// voxel, until it returns false. The same traversal, with the same float/double arithmetic, as OctoMap's computeRayKeys
 // (Amanatides & Woo), so that the voxels are exactly OctoMap's; inlined to skip its key buffer.
 template <typename F>
 bool walkRay(const ObservedOcTree& tree, const octomap::point3d& origin, const octomap::point3d& end,
@@ -79,7 +79,7 @@ bool walkRay(const ObservedOcTree& tree, const octomap::point3d& origin, const o
   octomap::OcTreeKey key_origin, key_end;
   if (!tree.coordToKeyChecked(origin, key_origin) || !tree.coordToKeyChecked(end, key_end)) return false;
   if (key_origin == key_end) return true;
-  free_voxel(key_origin);
+  if (!free_voxel(key_origin)) return true;
   octomap::point3d direction = end - origin;
   const float length = static_cast<float>(direction.norm());
   direction /= length;
@@ -111,7 +111,7 @@ bool walkRay(const ObservedOcTree& tree, const octomap::point3d& origin, const o
     if (current == key_end) break;
     // Past the end point without meeting its voxel (rounding): stop as OctoMap does.
     if (std::min(std::min(t_max[0], t_max[1]), t_max[2]) > length) break;
-    free_voxel(current);
+    if (!free_voxel(current)) break;
   }
   return true;
 }
@@ -135,6 +135,7 @@ void MapParams::check() const {
   requireInRange(clamp_max, 0.5, 1.0 - 1e-9, "map.clamp_max");
   requireInRange(free_below, clamp_min, 0.5, "map.free_below");
   requirePositive(max_range_m, "map.max_range");
+  if (bounded) bounds.check("map.bounds");
 }
 
 void ScanPoints::check(const std::string& field) const {
@@ -198,6 +199,17 @@ void OccupancyMap::integrate(const ScanPoints& scan, IntegrationTimes* times) {
   Stopwatch watch;
   const ObservedOcTree& tree = *tree_;
   const float max_range = static_cast<float>(params_.max_range_m);
+  // Optional integration bounds, as an inclusive key box.
+  const bool bounded = params_.bounded;
+  octomap::OcTreeKey bmin(0, 0, 0), bmax(UINT16_MAX, UINT16_MAX, UINT16_MAX);
+  if (bounded) {
+    tree.coordToKeyChecked(octomap::point3d(params_.bounds.min_m.x(), params_.bounds.min_m.y(), params_.bounds.min_m.z()), bmin);
+    tree.coordToKeyChecked(octomap::point3d(params_.bounds.max_m.x(), params_.bounds.max_m.y(), params_.bounds.max_m.z()), bmax);
+  }
+  auto inBounds = [&](const octomap::OcTreeKey& k) {
+    return k[0] >= bmin[0] && k[0] <= bmax[0] && k[1] >= bmin[1] && k[1] <= bmax[1] && k[2] >= bmin[2] && k[2] <= bmax[2];
+  };
+
   // The scan's key bounds: a dense brick table per thread when they are small enough.
   octomap::OcTreeKey kmin(UINT16_MAX, UINT16_MAX, UINT16_MAX), kmax(0, 0, 0);
   auto extend = [&](const Eigen::Vector3f& p) {
@@ -211,6 +223,12 @@ void OccupancyMap::integrate(const ScanPoints& scan, IntegrationTimes* times) {
   for (const auto& o : scan.origins_m) {
     extend(o - Eigen::Vector3f::Constant(max_range));
     extend(o + Eigen::Vector3f::Constant(max_range));
+  }
+  if (bounded) {
+    for (int i = 0; i < 3; ++i) {
+      kmin[i] = std::max(kmin[i], bmin[i]);
+      kmax[i] = std::min(kmax[i], bmax[i]);
+    }
   }
   octomap::OcTreeKey table_min;
   Eigen::Vector3i table_dims(0, 0, 0);
@@ -235,8 +253,23 @@ void OccupancyMap::integrate(const ScanPoints& scan, IntegrationTimes* times) {
   //    result equals insertPointCloud's.
   tbb::parallel_for(tbb::blocked_range<size_t>(0, scan.points_m.size(), 2048), [&](const auto& r) {
     ThreadBricks& local = locals.local();
-    auto free_voxel = [&local](const octomap::OcTreeKey& k) { local.mark(k, false); };
+    bool was_inside = false;
+    auto free_voxel = [&](const octomap::OcTreeKey& k) {
+      if (!bounded) {
+        local.mark(k, false);
+        return true;
+      }
+      const bool inside = inBounds(k);
+      if (inside) {
+        local.mark(k, false);
+      } else if (was_inside) {
+        return false;  // left the (convex) bounds: the rest of the ray is outside too
+      }
+      was_inside = inside;
+      return true;
+    };
     for (size_t i = r.begin(); i < r.end(); ++i) {
+      was_inside = false;
       const Eigen::Vector3f& o = scan.originOf(i);
       const Eigen::Vector3f& q = scan.points_m[i];
       const octomap::point3d origin(o.x(), o.y(), o.z());
@@ -244,7 +277,7 @@ void OccupancyMap::integrate(const ScanPoints& scan, IntegrationTimes* times) {
       if ((p - origin).norm() <= max_range) {
         walkRay(tree, origin, p, free_voxel);
         octomap::OcTreeKey key;
-        if (tree.coordToKeyChecked(p, key)) local.mark(key, true);
+        if (tree.coordToKeyChecked(p, key) && (!bounded || inBounds(key))) local.mark(key, true);
       } else {
         const octomap::point3d new_end = origin + (p - origin).normalized() * max_range;
         walkRay(tree, origin, new_end, free_voxel);

@@ -34,6 +34,11 @@ struct MapParams {
   double clamp_max = kDefaultClampMax;
   double free_below = kDefaultFreeBelow;  ///< occupancy probability under which a voxel is free
   double max_range_m = kDefaultMaxRange_m;
+  /// If set, only voxels inside `bounds` are updated (rays are clipped to it). Planning never
+  /// looks outside the flight space and the ROI, so the pipeline bounds the map by them; the
+  /// unbounded default equals OctoMap's insertPointCloud.
+  bool bounded = false;
+  Box3 bounds;
 
   /// Throws InputError naming the field unless the values make a valid sensor model.
   void check() const;

@@ -84,6 +84,17 @@ class VoxelGrid {
   /// True if every voxel that the closed box [lo, hi] (world, m) touches is in the grid and free.
   bool boxFree(const Vec3& lo, const Vec3& hi) const;
 
+  /// The brick layout, for code that skips uniform volumes (a brick is kBrick^3 voxels).
+  const Eigen::Vector3i& brickDims() const { return bdims_; }
+  /// True (and its state) if all voxels of brick (bx, by, bz) share one state. Voxels of the
+  /// last bricks beyond dims() count with the brick's state.
+  bool brickUniform(int bx, int by, int bz, VoxelState* state) const {
+    const uint8_t u = uniform_[brickIndex(bx, by, bz)];
+    if (u == kMixed) return false;
+    *state = static_cast<VoxelState>(u);
+    return true;
+  }
+
  private:
   static constexpr uint8_t kMixed = 0xFF;
   using Brick = std::array<VoxelState, kBrick * kBrick * kBrick>;

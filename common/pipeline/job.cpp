@@ -94,7 +94,24 @@ double autoMaxRange(const std::vector<ViewPose>& views, const Box3& roi) {
       farthest = std::max(farthest, (corner - v.position_m).norm());
     }
   }
-  return std::clamp(1.1 * farthest, 20.0, 300.0);
+  return std::clamp(1.1 * farthest, 20.0, 200.0);
+}
+
+Box3 planningBounds(const Job& job) { return job.space.bounds.united(job.roi.bounds()); }
+
+double autoResolution(const Job& job) {
+  const Vec3 size = planningBounds(job).size();
+  double res = MapParams::kDefaultResolution_m;
+  while (size.prod() / (res * res * res) > kMaxPlanningVoxels) res *= 2;
+  return res;
+}
+
+MapParams mapParamsFor(const Job& job, const InitialScan& scan, MapParams base, bool auto_max_range) {
+  if (auto_max_range) base.max_range_m = autoMaxRange(scan.views, job.roi.bounds());
+  base.bounded = true;
+  base.bounds = planningBounds(job).expanded(1.0);
+  base.check();
+  return base;
 }
 
 OccupancyMap buildMap(const InitialScan& scan, const MapParams& params, double* integration_s) {

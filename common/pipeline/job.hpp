@@ -60,8 +60,20 @@ InitialScan runInitialScan(const Job& job, const ScanOptions& options);
 /// The view pose (position, yaw, pitch) closest to a camera pose: its optical axis, roll dropped.
 ViewPose viewPoseOf(const Eigen::Isometry3d& world_from_camera);
 
-/// The max range that reaches every ROI corner from every view (+10%), within [20, 300] m.
+/// The max range that reaches every ROI corner from every view (+10%), within [20, 200] m.
 double autoMaxRange(const std::vector<ViewPose>& views, const Box3& roi);
+
+/// The volume planning looks at: the flight space and the ROI.
+Box3 planningBounds(const Job& job);
+
+/// Plan3D's 0.2 m voxels, doubled until the planning volume holds at most kMaxPlanningVoxels:
+/// OctoMap at 0.2 m over a 300 x 300 x 60 m block needs ~18 GB, beyond a ground-station laptop.
+constexpr double kMaxPlanningVoxels = 150e6;
+double autoResolution(const Job& job);
+
+/// The map's parameters for a job: bounded by the planning volume (plus a margin), and with the
+/// automatic max range unless `max_range_m` is given.
+MapParams mapParamsFor(const Job& job, const InitialScan& scan, MapParams base, bool auto_max_range);
 
 /// Integrates all images into a new map. Writes the integration time (s) if asked.
 OccupancyMap buildMap(const InitialScan& scan, const MapParams& params, double* integration_s = nullptr);

@@ -76,6 +76,16 @@ MeshRaycaster::MeshRaycaster(const TriangleMesh& mesh) : mesh_(mesh) {
 }
 
 double MeshRaycaster::castRay(const Vec3& origin, const Vec3& d, double max_range_m) const {
+  return castRay(origin, d, max_range_m, nullptr);
+}
+
+double MeshRaycaster::castRay(const Vec3& origin, const Vec3& d, double max_range_m,
+                              Eigen::Vector3f* normal) const {
+  return castRay(origin, d, 0.0, max_range_m, normal);
+}
+
+double MeshRaycaster::castRay(const Vec3& origin, const Vec3& d, double min_range_m, double max_range_m,
+                              Eigen::Vector3f* normal) const {
   RTCIntersectContext context;
   rtcInitIntersectContext(&context);
   RTCRayHit rh;
@@ -85,15 +95,21 @@ double MeshRaycaster::castRay(const Vec3& origin, const Vec3& d, double max_rang
   rh.ray.dir_x = static_cast<float>(d.x());
   rh.ray.dir_y = static_cast<float>(d.y());
   rh.ray.dir_z = static_cast<float>(d.z());
-  rh.ray.tnear = 0.f;
+  rh.ray.tnear = static_cast<float>(min_range_m);
   rh.ray.tfar = static_cast<float>(std::min(max_range_m, 1e30));
   rh.ray.mask = 0xFFFFFFFF;
   rh.ray.time = 0.f;
   rh.ray.flags = 0;
   rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
   rtcIntersect1(scene_.get(), &context, &rh);
-  return rh.hit.geomID == RTC_INVALID_GEOMETRY_ID ? std::numeric_limits<double>::infinity()
-                                                  : static_cast<double>(rh.ray.tfar);
+  if (rh.hit.geomID == RTC_INVALID_GEOMETRY_ID) return std::numeric_limits<double>::infinity();
+  if (normal) {
+    Eigen::Vector3f n(rh.hit.Ng_x, rh.hit.Ng_y, rh.hit.Ng_z);
+    if (n.dot(d.cast<float>()) > 0) n = -n;
+    const float len = n.norm();
+    *normal = len > 0 ? Eigen::Vector3f(n / len) : n;
+  }
+  return static_cast<double>(rh.ray.tfar);
 }
 
 void MeshRaycaster::render(const CameraIntrinsics& camera, const Eigen::Isometry3d& world_from_camera,
@@ -108,6 +124,7 @@ void MeshRaycaster::render(const CameraIntrinsics& camera, const Eigen::Isometry
   tbb::parallel_for(tbb::blocked_range2d<int>(0, tiles_y, 0, tiles_x), [&](const auto& range) {
     RTCIntersectContext context;
     rtcInitIntersectContext(&context);
+    context.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
     alignas(64) RTCRayHit16 rh;
     alignas(64) int valid[16];
     for (int ty = range.rows().begin(); ty < range.rows().end(); ++ty) {

@@ -10,6 +10,30 @@
 
 namespace plan3d {
 
+/// Pixels in packets of 16, as 4 x 4 tiles: neighbouring rays traverse the BVH together, which
+/// is what Embree's packet queries are fast at. Pixels beyond the image are marked invalid (0).
+struct PixelPacket {
+  int u[16];
+  int v[16];
+  alignas(64) int valid[16];
+};
+template <typename F>
+void forEachPixelPacket(int width_px, int height_px, F&& f) {
+  PixelPacket p;
+  for (int v0 = 0; v0 < height_px; v0 += 4) {
+    for (int u0 = 0; u0 < width_px; u0 += 4) {
+      for (int k = 0; k < 16; ++k) {
+        const int u = u0 + (k & 3), v = v0 + (k >> 2);
+        const bool inside = u < width_px && v < height_px;
+        p.u[k] = inside ? u : u0;
+        p.v[k] = inside ? v : v0;
+        p.valid[k] = inside ? -1 : 0;
+      }
+      f(p);
+    }
+  }
+}
+
 /// The process-wide Embree device (created on first use, with one error callback).
 /// Thread safe.
 RTCDevice embreeDevice();
@@ -50,6 +74,12 @@ class MeshRaycaster {
                                      double max_range_m = 1e9) const;
   /// Distance along the unit direction to the first hit, or +inf. Thread safe.
   double castRay(const Vec3& origin, const Vec3& unit_direction, double max_range_m = 1e9) const;
+  /// As castRay, also giving the unit geometric normal of the hit triangle (towards the ray's
+  /// origin) when there is a hit. Thread safe.
+  double castRay(const Vec3& origin, const Vec3& unit_direction, double max_range_m, Eigen::Vector3f* normal) const;
+  /// First hit with distance in [min_range_m, max_range_m]. Thread safe.
+  double castRay(const Vec3& origin, const Vec3& unit_direction, double min_range_m, double max_range_m,
+                 Eigen::Vector3f* normal) const;
   RTCScene scene() const { return scene_.get(); }
   const TriangleMesh& mesh() const { return mesh_; }
 

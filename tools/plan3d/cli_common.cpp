@@ -85,7 +85,10 @@ void ScanArgs::add(CLI::App& cmd) {
   cmd.add_option("--width", width_px, "camera width (px)")->capture_default_str();
   cmd.add_option("--height", height_px, "camera height (px)")->capture_default_str();
   cmd.add_option("--focal", focal_px, "camera focal length (px)")->capture_default_str();
-  cmd.add_option("--resolution", resolution_m, "map voxel size (m)")->capture_default_str();
+  cmd.add_option("--resolution", resolution_m,
+                 "map voxel size (m); default 0.2 (the paper's), doubled for very large volumes");
+  cmd.add_flag("--unbounded-map", unbounded,
+               "integrate everything the scan sees (default: only the flight space and the ROI)");
   cmd.add_option("--max-range", max_range_m,
                  "depth beyond this only clears space up to it (m); default: reaches the whole ROI");
 }
@@ -106,9 +109,10 @@ ScanOptions ScanArgs::toOptions() const {
 
 MapParams ScanArgs::mapParams(const InitialScan& scan, const Job& job) const {
   MapParams p;
-  p.resolution_m = resolution_m;
-  p.max_range_m = max_range_m ? *max_range_m : autoMaxRange(scan.views, job.roi.bounds());
-  p.check();
+  p.resolution_m = resolution_m ? *resolution_m : autoResolution(job);
+  if (max_range_m) p.max_range_m = *max_range_m;
+  p = mapParamsFor(job, scan, p, !max_range_m.has_value());
+  if (unbounded) p.bounded = false;
   return p;
 }
 

@@ -39,8 +39,9 @@ struct ScanArgs {
   int width_px = CameraIntrinsics::kDefaultWidthPx;
   int height_px = CameraIntrinsics::kDefaultHeightPx;
   double focal_px = CameraIntrinsics::kDefaultFocalPx;
-  double resolution_m = MapParams::kDefaultResolution_m;
+  std::optional<double> resolution_m;
   std::optional<double> max_range_m;
+  bool unbounded = false;
 
   void add(CLI::App& cmd);
   ScanOptions toOptions() const;

@@ -1,0 +1,77 @@
+#pragma once
+/// Candidate viewpoints (Plan3D Sec. 4.4, Alg. 2): grown from seed viewpoints through known
+/// free space, dense near the ROI and sparse far from it, oriented towards the ROI.
+
+#include <cstdint>
+#include <random>
+#include <string>
+#include <vector>
+
+#include "core/camera.hpp"
+#include "core/drone.hpp"
+#include "core/geometry.hpp"
+#include "mapping/voxel_grid.hpp"
+
+namespace plan3d {
+
+struct CandidateParams {
+  static constexpr int kDefaultMaxCount = 10000;
+  int max_count = kDefaultMaxCount;  ///< growth stops here (Plan3D: 5,000-10,000 candidates)
+  int min_count = 1000;        ///< below this (or max_count) after growth, random free positions are added
+  double base_step_m = 1.5;    ///< step along the axes at the ROI
+  /// The step grows with the distance d from the ROI: step = base_step * (1 + step_growth * d).
+  double step_growth = 0.08;
+  /// A new position closer than this fraction of its step to an existing candidate is dropped.
+  double min_separation = 0.75;
+  int random_attempts = 200000;  ///< random positions tried when below min_count
+  /// A seed that is not a valid position walks towards the ROI centre (in voxel steps) up to
+  /// this far: the initial scan's own positions are rarely known free (a voxel needs 3 misses).
+  double seed_walk_m = 80.0;
+  /// Orientation noise: std = this times the angular range of the ROI box seen from the view.
+  double orientation_std_scale = 1.0;
+  uint64_t seed = 1;
+  DroneModel drone;
+
+  void check() const;
+};
+
+/// Where a candidate may be: the drone's box (with margin) in known free space of the grid,
+/// inside the flight space, above its minimum altitude, and clear of every no-fly zone.
+class PositionValidator {
+ public:
+  PositionValidator(const VoxelGrid& grid, const FlightSpace& space, const DroneModel& drone)
+      : grid_(grid), space_(space), half_(drone.collisionHalfExtent()) {}
+  /// Thread safe.
+  bool valid(const Vec3& p) const {
+    return space_.allows(p, half_) && grid_.boxFree(p - half_, p + half_);
+  }
+  const Vec3& halfExtent() const { return half_; }
+  const VoxelGrid& grid() const { return grid_; }
+  const FlightSpace& space() const { return space_; }
+
+ private:
+  const VoxelGrid& grid_;
+  const FlightSpace& space_;
+  Vec3 half_;
+};
+
+struct CandidateSet {
+  std::vector<ViewPose> views;
+  size_t from_growth = 0;
+  size_t from_random = 0;
+  size_t seeds_used = 0;
+  size_t seeds_dropped = 0;  ///< seeds with no valid position within seed_walk_m
+};
+
+/// The orientation of a view at `position`: towards the ROI centre plus zero-mean Gaussian
+/// yaw and pitch offsets whose std is (scale times) the angular range of the ROI box seen from
+/// there; roll 0, pitch clamped to [-90 deg, 0].
+ViewPose sampleOrientation(const Vec3& position, const Box3& roi, double std_scale, std::mt19937_64& rng);
+
+/// Alg. 2: a best-first front from the seeds (closest to the ROI first) steps along the six axis
+/// directions; positions that are invalid or too close to a candidate are dropped. Deterministic
+/// for params.seed. NOT thread safe (uses no shared state, but is serial by design).
+CandidateSet generateCandidates(const PositionValidator& validator, const Region& roi,
+                                const std::vector<ViewPose>& seeds, const CandidateParams& params);
+
+}  // namespace plan3d

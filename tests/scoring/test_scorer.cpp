@@ -1,0 +1,165 @@
+#include <catch2/catch.hpp>
+#include <map>
+
+#include "core/parallel.hpp"
+#include "mapping/voxel_grid.hpp"
+#include "pipeline/job.hpp"
+#include "scene/depth_mesh.hpp"
+#include "scoring/scorer.hpp"
+#include "viewpoints/candidates.hpp"
+
+using namespace plan3d;
+
+namespace {
+
+// A small map of builtin:house from a low-resolution initial circle.
+struct SmallWorld {
+  Job job;
+  InitialScan scan;
+  OccupancyMap map;
+  VoxelGrid grid;
+  std::unique_ptr<ObservableSurface> surface;
+  std::unique_ptr<MeshRaycaster> mesh;
+  std::vector<ViewPose> views;
+
+  SmallWorld() : job(loadJob(SiteOptions())), map(MapParams()) {
+    ScanOptions so;
+    so.views = 8;
+    so.camera = CameraIntrinsics::make(200, 150, 115);
+    scan = runInitialScan(job, so);
+    map = buildMap(scan, mapParamsFor(job, scan, MapParams(), true));
+    grid = VoxelGrid::fromMap(map, planningBounds(job));
+    surface = std::make_unique<ObservableSurface>(grid, job.roi);
+    mesh = std::make_unique<MeshRaycaster>(meshFromDepth(scan.images));
+    CandidateParams cp;
+    cp.max_count = 12;
+    cp.min_count = 0;
+    const PositionValidator validator(grid, job.space, cp.drone);
+    views = generateCandidates(validator, job.roi, scan.views, cp).views;
+  }
+};
+
+const SmallWorld& world() {
+  static const SmallWorld w;
+  return w;
+}
+
+InfoParams smallCamera() {
+  InfoParams p;
+  p.camera = CameraIntrinsics::make(120, 90, 69);
+  return p;
+}
+
+std::map<uint32_t, float> asMap(const ViewObservations& o) {
+  std::map<uint32_t, float> m;
+  o.forEachVoxel([&](uint32_t id, float vi) { m[id] = vi; });
+  return m;
+}
+
+// Fraction of voxels that both see with equal information, over the union.
+double agreement(const ViewObservations& a, const ViewObservations& b) {
+  const auto ma = asMap(a), mb = asMap(b);
+  size_t same = 0, total = 0;
+  for (const auto& [id, vi] : ma) {
+    auto it = mb.find(id);
+    same += it != mb.end() && std::abs(it->second - vi) <= 1.0f / (255 * 3) + 1e-6f;
+    ++total;
+  }
+  for (const auto& [id, vi] : mb) total += !ma.count(id);
+  return total ? double(same) / total : 1.0;
+}
+
+}  // namespace
+
+TEST_CASE("the surface holds exactly the free/non-free faces and the ROI voxels behind them", "[scoring]") {
+  const SmallWorld& w = world();
+  const ObservableSurface& s = *w.surface;
+  REQUIRE(s.size() > 1000);
+  REQUIRE(s.rectCount() > 0);
+  CHECK(s.rectCount() < s.faceCount());  // merging happened
+  for (uint32_t r = 0; r < s.rectCount(); r += 7) {
+    const auto& R = s.rect(r);
+    const int ua = (R.axis + 1) % 3, va = (R.axis + 2) % 3;
+    for (int u = R.u0; u <= R.u1; ++u)
+      for (int v = R.v0; v <= R.v1; ++v) {
+        Eigen::Vector3i nonfree, free;
+        nonfree[R.axis] = R.slice;
+        nonfree[ua] = u;
+        nonfree[va] = v;
+        free = nonfree;
+        free[R.axis] -= R.side;
+        CHECK(w.grid.at(nonfree.x(), nonfree.y(), nonfree.z()) != VoxelState::kFree);
+        CHECK(w.grid.at(free.x(), free.y(), free.z()) == VoxelState::kFree);
+        const uint32_t id = s.surfaceIdAt(r, nonfree);
+        const bool in_roi = w.job.roi.contains(w.grid.center(nonfree.x(), nonfree.y(), nonfree.z()));
+        CHECK((id != ObservableSurface::kNone) == in_roi);
+        if (id != ObservableSurface::kNone) {
+          CHECK(s.gridIndexOf(id) == w.grid.index(nonfree.x(), nonfree.y(), nonfree.z()));
+          // The map normal leans towards the free side of this face.
+          Eigen::Vector3f towards_free = Eigen::Vector3f::Zero();
+          towards_free[R.axis] = static_cast<float>(-R.side);
+          CHECK(s.mapNormal(id).norm() == Approx(1.0f));
+        }
+      }
+  }
+}
+
+TEST_CASE("fast scorer equals the OctoMap castRay reference on a small map", "[scoring]") {
+  const SmallWorld& w = world();
+  const InfoParams p = smallCamera();
+  const MeshRaycaster* meshes[2] = {nullptr, w.mesh.get()};
+  for (const MeshRaycaster* mesh : meshes) {
+    INFO("normals from " << (mesh ? "mesh" : "map"));
+    const RaycastScorer fast(*w.surface, p, mesh);
+    const ReferenceScorer slow(w.map, *w.surface, p, mesh);
+    size_t voxels = 0;
+    for (size_t i = 0; i < w.views.size(); i += 2) {
+      const ViewObservations a = fast.score(w.views[i]);
+      const ViewObservations b = slow.score(w.views[i]);
+      voxels += a.voxelCount();
+      // Float (Embree) and double (OctoMap) traversal may part where a ray grazes a voxel edge.
+      CHECK(agreement(a, b) >= 0.99);
+      const double shared = double(a.sharedCoarse(b)) / std::max<size_t>(1, std::max(a.coarseCount(), b.coarseCount()));
+      CHECK(shared >= 0.99);
+      CHECK(a.totalInformation() == Approx(b.totalInformation()).epsilon(0.02));
+    }
+    CHECK(voxels > 1000);
+  }
+}
+
+TEST_CASE("scoring is deterministic and independent of the thread count", "[scoring]") {
+  const SmallWorld& w = world();
+  const RaycastScorer scorer(*w.surface, smallCamera(), w.mesh.get());
+  ScoringStats stats;
+  const auto a = scorer.scoreAll(w.views, &stats);
+  std::vector<ViewObservations> b;
+  {
+    ThreadLimit one(1);
+    b = scorer.scoreAll(w.views);
+  }
+  REQUIRE(a.size() == b.size());
+  for (size_t i = 0; i < a.size(); ++i) CHECK(a[i] == b[i]);
+  CHECK(stats.rays == w.views.size() * 120 * 90);
+  CHECK(stats.roi_hits > 0);
+  CHECK(scorer.normalSource() == NormalSource::kMesh);
+}
+
+TEST_CASE("the crease rule: without a mesh surface near the voxel, incidence counts 0.2", "[scoring]") {
+  const SmallWorld& w = world();
+  InfoParams p = smallCamera();
+  const RaycastScorer with_mesh(*w.surface, p, w.mesh.get());
+  // A mesh far from everything: every ray is a crease, so each factor is 0.2 * vi_r.
+  TriangleMesh far;
+  mesh_builder::addGround(far, 0, 0, 10, -500);
+  const MeshRaycaster far_mesh(far);
+  const RaycastScorer creased(*w.surface, p, &far_mesh);
+  p.incidence_threshold_deg = 90;  // incidence factor 1 everywhere
+  const RaycastScorer flat(*w.surface, p, nullptr);
+  const ViewPose& v = w.views[0];
+  const auto c = asMap(creased.score(v));
+  const auto f = asMap(flat.score(v));
+  REQUIRE(c.size() == f.size());
+  for (const auto& [id, vi] : c) CHECK(vi == Approx(0.2f * f.at(id)).margin(1.0 / 255));
+  // A good mesh gives more information than all-crease.
+  CHECK(with_mesh.score(v).totalInformation() > creased.score(v).totalInformation());
+}

@@ -5,5 +5,5 @@ function(plan3d_add_bench name)
 endfunction()
 
 plan3d_add_bench(bench_integration plan3d::pipeline)
-plan3d_add_bench(bench_scoring plan3d::pipeline plan3d::scoring plan3d::viewpoints)
+plan3d_add_bench(bench_scoring plan3d::pipeline plan3d::scoring plan3d::viewpoints plan3d::motion)
 target_compile_definitions(bench_scoring PRIVATE PLAN3D_SHARED_DIR_DEFAULT="${PLAN3D_SHARED_DIR}")

@@ -18,6 +18,7 @@
 #include "pipeline/job.hpp"
 #include "scene/depth_mesh.hpp"
 #include "scoring/scorer.hpp"
+#include "motion/graph.hpp"
 #include "viewpoints/candidates.hpp"
 
 using namespace plan3d;
@@ -213,6 +214,14 @@ int main(int argc, char** argv) {
   std::printf("observations: %.1f MiB (%.0f bytes per candidate, %.2f bytes per observed voxel, %.0f voxels each)\n",
               obs_bytes / 1048576.0, double(obs_bytes) / obs.size(), double(obs_bytes) / std::max<size_t>(obs_voxels, 1),
               double(obs_voxels) / obs.size());
+  // Motion search (Alg. 3) over the same candidates.
+  const MotionChecker checker(validator, MotionParams::kDefaultCheckStep_m);
+  GraphStats gs;
+  const ViewpointGraph graph = buildGraph(cands.views, obs, checker, GraphParams(), &gs);
+  std::printf("motions: %zu candidates, %zu matchable pairs (%zu near pairs unmatchable), %zu straight, %zu RRT*, "
+              "%zu failed, in %.1f s; %zu components, largest %zu\n",
+              graph.nodeCount(), gs.pairs, gs.unmatchable, gs.straight, gs.rrt, gs.rrt_failed, gs.seconds,
+              graph.componentCount(), graph.largestComponentSize());
   std::printf("memory: map %.0f MiB, grid %.0f MiB, surface %.0f MiB; peak RSS %.2f GiB; total %.0f s\n",
               map.tree().memoryUsage() / 1048576.0, grid.memoryBytes() / 1048576.0, surface.memoryBytes() / 1048576.0,
               peakRssGiB(), total.seconds());

@@ -5,6 +5,8 @@
 #include <queue>
 #include <unordered_map>
 
+#include <tbb/parallel_for.h>
+
 #include "core/error.hpp"
 
 namespace plan3d {
@@ -50,6 +52,54 @@ class SpatialHash {
 
 }  // namespace
 
+PositionValidator::PositionValidator(const VoxelGrid& grid, const FlightSpace& space, const DroneModel& drone)
+    : grid_(grid), space_(space), half_(drone.collisionHalfExtent()) {
+  const Eigen::Vector3i dims = grid.dims();
+  const size_t n = grid.voxelCount();
+  // Erosion of the free voxels by the box's reach on each axis, one separable pass per axis:
+  // run[i] = free voxels in a row ending at i; safe if the centred window is all free.
+  Eigen::Vector3i reach;
+  for (int a = 0; a < 3; ++a) reach[a] = static_cast<int>(std::ceil(half_[a] / grid.resolution() - 1e-9));
+  std::vector<uint8_t> ok(n);
+  tbb::parallel_for(0, dims.z(), [&](int z) {
+    for (int y = 0; y < dims.y(); ++y)
+      for (int x = 0; x < dims.x(); ++x) ok[grid.index(x, y, z)] = grid.at(x, y, z) == VoxelState::kFree;
+  });
+  std::vector<uint8_t> tmp(n);
+  for (int a = 0; a < 3; ++a) {
+    const int len = dims[a], r = reach[a];
+    const size_t stride = a == 0 ? 1 : (a == 1 ? static_cast<size_t>(dims.x()) : static_cast<size_t>(dims.x()) * dims.y());
+    const int o1 = (a + 1) % 3, o2 = (a + 2) % 3;
+    tbb::parallel_for(0, dims[o2], [&](int j2) {
+      std::vector<int> run(len);
+      for (int j1 = 0; j1 < dims[o1]; ++j1) {
+        Eigen::Vector3i c;
+        c[a] = 0;
+        c[o1] = j1;
+        c[o2] = j2;
+        const size_t base = grid.index(c.x(), c.y(), c.z());
+        int count = 0;
+        for (int i = 0; i < len; ++i) {
+          count = ok[base + i * stride] ? count + 1 : 0;
+          run[i] = count;
+        }
+        for (int i = 0; i < len; ++i) {
+          const int last = i + r;
+          tmp[base + i * stride] = i - r >= 0 && last < len && run[last] >= 2 * r + 1;
+        }
+      }
+    });
+    ok.swap(tmp);
+  }
+  safe_.assign((n + 63) / 64, 0);
+  for (size_t i = 0; i < n; ++i) {
+    if (ok[i]) {
+      safe_[i >> 6] |= 1ull << (i & 63);
+      ++safe_count_;
+    }
+  }
+}
+
 void CandidateParams::check() const {
   if (max_count < 1 || max_count > 1000000)
     throw InputError("candidates.max_count", toText(max_count), "must be within [1, 1000000]");
@@ -82,9 +132,12 @@ ViewPose sampleOrientation(const Vec3& position, const Box3& roi, double std_sca
     pitch_lo = std::min(pitch_lo, pitch);
     pitch_hi = std::max(pitch_hi, pitch);
   }
+  // NOTE: the std is the ROI's angular radius (half its angular extent): two thirds of the views
+  // then point into the box. With the full extent as std, neighbouring candidates near the ROI
+  // look in unrelated directions and most of them fail the matchability test (Eq. 8).
   const double yaw_range = above_footprint ? 2 * kPi : yaw_hi - yaw_lo;
-  const double yaw_std = std::min(std_scale * yaw_range, kPi);
-  const double pitch_std = std::min(std_scale * (pitch_hi - pitch_lo), kPi / 2);
+  const double yaw_std = std::min(std_scale * 0.5 * yaw_range, kPi);
+  const double pitch_std = std::min(std_scale * 0.5 * (pitch_hi - pitch_lo), kPi / 2);
   std::normal_distribution<double> unit(0.0, 1.0);
   ViewPose v;
   v.position_m = position;

@@ -27,7 +27,8 @@ struct CandidateParams {
   /// A seed that is not a valid position walks towards the ROI centre (in voxel steps) up to
   /// this far: the initial scan's own positions are rarely known free (a voxel needs 3 misses).
   double seed_walk_m = 80.0;
-  /// Orientation noise: std = this times the angular range of the ROI box seen from the view.
+  /// Orientation noise: std = this times the angular radius (half the angular range) of the ROI
+  /// box seen from the view.
   double orientation_std_scale = 1.0;
   uint64_t seed = 1;
   DroneModel drone;
@@ -35,24 +36,39 @@ struct CandidateParams {
   void check() const;
 };
 
-/// Where a candidate may be: the drone's box (with margin) in known free space of the grid,
-/// inside the flight space, above its minimum altitude, and clear of every no-fly zone.
+/// Where the drone may be: its box (with margin) in known free space of the grid, inside the
+/// flight space, above its minimum altitude, and clear of every no-fly zone.
+///
+/// NOTE: the free-space part is precomputed as an eroded grid: a voxel is safe when every voxel
+/// within ceil(half extent / voxel size) of it on each axis is free, so that a box centred
+/// anywhere in a safe voxel touches only free voxels. A check is then one lookup, which is what
+/// makes motion checking in steps of 0.1 m and RRT* affordable. It is conservative by less than
+/// one voxel. Immutable after construction; thread safe.
 class PositionValidator {
  public:
-  PositionValidator(const VoxelGrid& grid, const FlightSpace& space, const DroneModel& drone)
-      : grid_(grid), space_(space), half_(drone.collisionHalfExtent()) {}
-  /// Thread safe.
+  PositionValidator(const VoxelGrid& grid, const FlightSpace& space, const DroneModel& drone);
   bool valid(const Vec3& p) const {
-    return space_.allows(p, half_) && grid_.boxFree(p - half_, p + half_);
+    if (!space_.allows(p, half_)) return false;
+    const Eigen::Vector3i v = grid_.voxelOf(p);
+    return safeVoxel(v.x(), v.y(), v.z());
+  }
+  /// True if a box centred anywhere in grid voxel (x, y, z) touches only free voxels.
+  bool safeVoxel(int x, int y, int z) const {
+    if (!grid_.contains(x, y, z)) return false;
+    const size_t i = grid_.index(x, y, z);
+    return (safe_[i >> 6] >> (i & 63)) & 1u;
   }
   const Vec3& halfExtent() const { return half_; }
   const VoxelGrid& grid() const { return grid_; }
   const FlightSpace& space() const { return space_; }
+  size_t safeVoxels() const { return safe_count_; }
 
  private:
   const VoxelGrid& grid_;
-  const FlightSpace& space_;
+  FlightSpace space_;
   Vec3 half_;
+  std::vector<uint64_t> safe_;  // bit per grid voxel
+  size_t safe_count_ = 0;
 };
 
 struct CandidateSet {
@@ -64,7 +80,7 @@ struct CandidateSet {
 };
 
 /// The orientation of a view at `position`: towards the ROI centre plus zero-mean Gaussian
-/// yaw and pitch offsets whose std is (scale times) the angular range of the ROI box seen from
+/// yaw and pitch offsets whose std is (scale times) the angular radius of the ROI box seen from
 /// there; roll 0, pitch clamped to [-90 deg, 0].
 ViewPose sampleOrientation(const Vec3& position, const Box3& roi, double std_scale, std::mt19937_64& rng);
 

@@ -35,3 +35,13 @@ plan3d_cli_error_test(unknown_builtin "unknown built-in scene" map --scene built
 plan3d_cli_error_test(bad_pattern "pattern = spiral" map --pattern spiral --out ${CLI_OUT}/spiral/map.ot)
 plan3d_cli_error_test(bad_colmap "no such folder"
   map --colmap /nonexistent/workspace --out ${CLI_OUT}/colmap/map.ot)
+
+plan3d_cli_test(graph_small "graph: builtin:house, [0-9]+ candidates" graph --views 6 --width 120 --height 90
+  --focal 69 --candidates 300 --out ${CLI_OUT}/graph.bin --json ${CLI_OUT}/graph.json --list)
+plan3d_cli_error_test(graph_bad_k "graph.k_neighbors = 0" graph --k 0 --out ${CLI_OUT}/bad_k/graph.bin)
+plan3d_cli_error_test(graph_bad_alpha "graph.alpha = 2" graph --alpha 2 --out ${CLI_OUT}/bad_alpha/graph.bin)
+plan3d_cli_error_test(graph_bad_candidates "candidates.max_count = -5" graph --candidates -5 --out ${CLI_OUT}/bad_c/graph.bin)
+plan3d_cli_error_test(graph_missing_map "map file = /nonexistent/map.ot: no such file"
+  graph --map /nonexistent/map.ot --out ${CLI_OUT}/missing_map/graph.bin)
+plan3d_cli_error_test(graph_bad_normals "scene = /nonexistent/mesh.ply: no such file"
+  graph --views 4 --width 60 --height 45 --focal 35 --normals /nonexistent/mesh.ply --out ${CLI_OUT}/bad_normals/graph.bin)

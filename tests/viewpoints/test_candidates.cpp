@@ -100,7 +100,7 @@ TEST_CASE("candidates are dense near the ROI and sparse far from it, and look to
   CHECK(far_cos / far_n > 0.15);
 }
 
-TEST_CASE("orientations: towards the ROI centre, Gaussian with the ROI's angular range as std", "[viewpoints]") {
+TEST_CASE("orientations: towards the ROI centre, Gaussian with the ROI's angular radius as std", "[viewpoints]") {
   const Box3 roi(Vec3(-10, -10, 0), Vec3(10, 10, 10));
   std::mt19937_64 rng(3);
   // From 100 m away the box spans atan(10 / 100) * 2 = 11.4 degrees of yaw.
@@ -118,9 +118,9 @@ TEST_CASE("orientations: towards the ROI centre, Gaussian with the ROI's angular
     CHECK(v.pitch_rad >= -kPi / 2);
   }
   const double mean = sum / n, sd = std::sqrt(sum_sq / n - mean * mean);
-  const double range = 2 * std::atan2(10.0, 90.0);  // nearest corners at x = 90 m span the most
+  const double radius = std::atan2(10.0, 90.0);  // nearest corners at x = 90 m span the most
   CHECK(std::abs(mean) < 0.01);
-  CHECK(sd == Approx(range).epsilon(0.1));
+  CHECK(sd == Approx(radius).epsilon(0.1));
   // With no noise, exactly towards the centre.
   const ViewPose exact = sampleOrientation(p, roi, 0.0, rng);
   CHECK(exact.forward().isApprox((roi.center() - p).normalized(), 1e-9));

@@ -4,6 +4,7 @@
 #include <sstream>
 
 #include "core/error.hpp"
+#include "core/files.hpp"
 
 namespace plan3d::cli {
 
@@ -114,6 +115,137 @@ MapParams ScanArgs::mapParams(const InitialScan& scan, const Job& job) const {
   p = mapParamsFor(job, scan, p, !max_range_m.has_value());
   if (unbounded) p.bounded = false;
   return p;
+}
+
+}  // namespace plan3d::cli
+
+namespace plan3d::cli {
+
+void GraphArgs::add(CLI::App& cmd) {
+  cmd.add_option("--candidates", max_candidates, "most candidate viewpoints to grow")->capture_default_str();
+  cmd.add_option("--min-candidates", min_candidates, "top up with random free positions below this")
+      ->capture_default_str();
+  cmd.add_option("--base-step", base_step_m, "candidate step at the ROI (m)")->capture_default_str();
+  cmd.add_option("--step-growth", step_growth, "step growth per metre from the ROI")->capture_default_str();
+  cmd.add_option("--orientation-noise", orientation_noise,
+                 "orientation std, in units of the ROI's angular radius seen from the view")
+      ->capture_default_str();
+  cmd.add_option("--seed", seed, "random seed (candidates, orientations, RRT*)")->capture_default_str();
+  cmd.add_option("--seeds", seeds_file, "JSON file with seed viewpoints [{position, yaw_deg, pitch_deg}]");
+  cmd.add_option("--normals", normals, "initial-scan | scene | map | MESH_FILE (incidence normals)")
+      ->capture_default_str();
+  cmd.add_option("--scoring-range", scoring_range_m, "scoring rays stop here (m)")->capture_default_str();
+  cmd.add_option("--discount", discount, "xi: views that saturate a voxel")->capture_default_str();
+  cmd.add_option("--k", k_neighbors, "neighbours per candidate")->capture_default_str();
+  cmd.add_option("--alpha", alpha, "matchability threshold (Eq. 8)")->capture_default_str();
+  cmd.add_option("--check-step", check_step_m, "motion check step l (m)")->capture_default_str();
+  cmd.add_option("--drone-width", drone_width_m, "drone width incl. propellers (m)")->capture_default_str();
+  cmd.add_option("--drone-height", drone_height_m, "drone height (m)")->capture_default_str();
+  cmd.add_option("--margin", margin_m, "safety margin around the drone (m)")->capture_default_str();
+}
+
+DroneModel GraphArgs::drone() const {
+  DroneModel d;
+  d.half_extent_m = Vec3(drone_width_m / 2, drone_width_m / 2, drone_height_m / 2);
+  d.margin_m = margin_m;
+  d.check("drone");
+  return d;
+}
+
+GraphOptions GraphArgs::toOptions(const CameraIntrinsics& camera) const {
+  GraphOptions o;
+  o.candidates.max_count = max_candidates;
+  o.candidates.min_count = min_candidates;
+  o.candidates.base_step_m = base_step_m;
+  o.candidates.step_growth = step_growth;
+  o.candidates.seed = seed;
+  o.candidates.orientation_std_scale = orientation_noise;
+  o.candidates.drone = drone();
+  o.scoring.camera = camera;
+  o.scoring.max_range_m = scoring_range_m;
+  o.scoring.discount = discount;
+  o.graph.k_neighbors = k_neighbors;
+  o.graph.alpha = alpha;
+  o.graph.motion.check_step_m = check_step_m;
+  o.graph.seed = seed;
+  o.normals = normals;
+  if (!seeds_file.empty()) {
+    const Json j = parseJson(readFile(seeds_file, "--seeds"), seeds_file);
+    if (!j.is_array()) throw InputError("--seeds", seeds_file, "must hold a JSON array of viewpoints");
+    for (size_t i = 0; i < j.size(); ++i) o.seeds.push_back(viewPoseFromJson(j[i], "seeds[" + toText(i) + "]"));
+    if (o.seeds.empty()) throw InputError("--seeds", seeds_file, "holds no viewpoints");
+  }
+  o.check();
+  return o;
+}
+
+Prepared prepare(const SiteArgs& site, const ScanArgs& scan_args, const GraphArgs& graph_args,
+                 const std::string& map_file, const std::string& graph_file, bool build_graph) {
+  Prepared p;
+  p.job = loadJob(site.toOptions());
+  const ScanOptions scan_options = scan_args.toOptions();
+  const GraphOptions graph_options = graph_args.toOptions(scan_options.camera);
+  p.scan = runInitialScan(p.job, scan_options);
+  if (!map_file.empty()) {
+    p.map = std::make_unique<OccupancyMap>(OccupancyMap::load(map_file, scan_args.mapParams(p.scan, p.job)));
+  } else {
+    p.map = std::make_unique<OccupancyMap>(buildMap(p.scan, scan_args.mapParams(p.scan, p.job), &p.integration_s));
+  }
+  p.space = std::make_unique<FreeSpace>(*p.map, p.job, graph_options.candidates.drone, graph_options.graph.motion.check_step_m);
+  if (!graph_file.empty()) {
+    p.graph = loadGraph(graph_file);
+    p.graph_loaded = true;
+  } else if (build_graph) {
+    p.graph = buildCandidateGraph(p.job, p.scan, *p.map, *p.space, graph_options, &p.stats,
+                                  [](const std::string& stage, size_t done, size_t total) {
+                                    if (stage == "scoring" && (done == total || done % 1024 == 0))
+                                      std::cerr << "\rscoring " << done << "/" << total << (done == total ? "\n" : "")
+                                                << std::flush;
+                                  });
+  }
+  return p;
+}
+
+Json graphSummary(const Prepared& p, bool list) {
+  const ViewpointGraph& g = p.graph;
+  const GraphBuildStats& s = p.stats;
+  Json j;
+  j["scene"] = p.job.scene.name;
+  j["candidates"] = g.nodeCount();
+  j["edges"] = g.edges.size();
+  j["rrt_edges"] = g.rrt_paths.size();
+  j["connected_components"] = g.componentCount();
+  j["largest_component"] = g.largestComponentSize();
+  j["scoring_s"] = s.scoring.seconds;
+  j["rays_per_s"] = s.scoring.raysPerSecond();
+  j["motions_s"] = s.motions_s;
+  j["memory_bytes"] = s.memory_bytes;
+  size_t obs_bytes = 0;
+  for (const auto& o : g.observations) obs_bytes += o.memoryBytes();
+  j["observation_bytes_per_candidate"] = g.nodeCount() ? obs_bytes / g.nodeCount() : 0;
+  j["normals"] = s.normals;
+  j["surface_voxels"] = g.voxel_centers_m.size();
+  j["roi_nonfree_voxels"] = g.roi_nonfree_voxels;
+  j["voxel_size_m"] = g.voxel_size_m;
+  j["integration_s"] = p.integration_s;
+  j["timings_s"] = {{"grid", s.grid_s}, {"surface", s.surface_s}, {"candidates", s.candidates_s},
+                    {"scoring", s.scoring.seconds}, {"motions", s.motions_s}};
+  j["candidate_sources"] = {{"grown", s.from_growth}, {"random", s.from_random}, {"seeds_used", s.seeds_used},
+                            {"seeds_dropped", s.seeds_dropped}};
+  j["motion_pairs"] = {{"pairs", s.motions.pairs}, {"unmatchable", s.motions.unmatchable},
+                       {"straight", s.motions.straight}, {"rrt", s.motions.rrt}, {"rrt_failed", s.motions.rrt_failed}};
+  if (list) {
+    Json c = Json::array();
+    for (size_t i = 0; i < g.nodeCount(); ++i) {
+      Json v = toJson(g.views[i]);
+      v["information"] = g.observations[i].totalInformation();
+      v["voxels"] = g.observations[i].voxelCount();
+      v["degree"] = g.degree(static_cast<uint32_t>(i));
+      c.push_back(v);
+    }
+    j["candidate_list"] = c;
+  }
+  return j;
 }
 
 }  // namespace plan3d::cli

@@ -7,6 +7,8 @@
 #include <vector>
 
 #include "io/json_io.hpp"
+#include "io/graph_file.hpp"
+#include "pipeline/graph_build.hpp"
 #include "pipeline/job.hpp"
 
 namespace plan3d::cli {
@@ -49,6 +51,49 @@ struct ScanArgs {
   MapParams mapParams(const InitialScan& scan, const Job& job) const;
 };
 
+/// Candidate, scoring and motion options (--candidates, --base-step, --normals, --k, --alpha ...).
+struct GraphArgs {
+  int max_candidates = CandidateParams::kDefaultMaxCount;
+  int min_candidates = 1000;
+  double base_step_m = 1.5;
+  double step_growth = 0.08;
+  double orientation_noise = 1.0;
+  uint64_t seed = 1;
+  std::string seeds_file;
+  std::string normals = "initial-scan";
+  double scoring_range_m = InfoParams::kDefaultMaxRange_m;
+  double discount = InfoParams::kDefaultDiscount;
+  int k_neighbors = GraphParams::kDefaultNeighbors;
+  double alpha = GraphParams::kDefaultAlpha;
+  double check_step_m = MotionParams::kDefaultCheckStep_m;
+  double drone_width_m = 2 * DroneModel::kDefaultHalfWidth_m;
+  double drone_height_m = 2 * DroneModel::kDefaultHalfHeight_m;
+  double margin_m = DroneModel::kDefaultMargin_m;
+
+  void add(CLI::App& cmd);
+  /// @param camera the flight camera (the scan's): one scoring ray per pixel
+  GraphOptions toOptions(const CameraIntrinsics& camera) const;
+  DroneModel drone() const;
+};
+
+/// Everything up to the candidate graph, from the command line: the job, the initial scan, the
+/// map (built, or loaded with --map), the free space and the graph (built, or loaded with --graph).
+struct Prepared {
+  Job job;
+  InitialScan scan;
+  std::unique_ptr<OccupancyMap> map;
+  double integration_s = 0;
+  std::unique_ptr<FreeSpace> space;
+  ViewpointGraph graph;
+  GraphBuildStats stats;
+  bool graph_loaded = false;
+};
+Prepared prepare(const SiteArgs& site, const ScanArgs& scan, const GraphArgs& graph, const std::string& map_file,
+                 const std::string& graph_file, bool build_graph);
+
+/// JSON summary of a graph build.
+Json graphSummary(const Prepared& p, bool list);
+
 /// "x0,y0,z0,x1,y1,z1" -> box; throws InputError naming `field`.
 Box3 parseBox(const std::string& text, const std::string& field);
 
@@ -56,5 +101,6 @@ Box3 parseBox(const std::string& text, const std::string& field);
 void say(const std::string& line);
 
 void addMapCommand(CLI::App& app, int* threads);
+void addGraphCommand(CLI::App& app);
 
 }  // namespace plan3d::cli

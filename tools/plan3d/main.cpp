@@ -15,6 +15,7 @@ int main(int argc, char** argv) {
   std::unique_ptr<plan3d::ThreadLimit> limit;
   app.parse_complete_callback([&] { limit = std::make_unique<plan3d::ThreadLimit>(threads); });
   plan3d::cli::addMapCommand(app, &threads);
+  plan3d::cli::addGraphCommand(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

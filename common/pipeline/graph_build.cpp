@@ -1,0 +1,82 @@
+#include "pipeline/graph_build.hpp"
+
+#include "core/error.hpp"
+#include "core/timer.hpp"
+#include "scene/depth_mesh.hpp"
+
+namespace plan3d {
+
+void GraphOptions::check() const {
+  candidates.check();
+  scoring.check();
+  graph.check();
+  if (normals.empty()) throw InputError("normals", "\"\"", "must be initial-scan, scene, map or a mesh file");
+}
+
+FreeSpace::FreeSpace(const OccupancyMap& map, const Job& job, const DroneModel& drone, double check_step_m)
+    : grid(VoxelGrid::fromMap(map, planningBounds(job))) {
+  validator = std::make_unique<PositionValidator>(grid, job.space, drone);
+  checker = std::make_unique<MotionChecker>(*validator, check_step_m);
+}
+
+ViewpointGraph buildCandidateGraph(const Job& job, const InitialScan& scan, const OccupancyMap& map,
+                                   const FreeSpace& space, const GraphOptions& options, GraphBuildStats* out,
+                                   const std::function<void(const std::string&, size_t, size_t)>& progress) {
+  options.check();
+  GraphBuildStats stats;
+  Stopwatch w;
+  const ObservableSurface surface(space.grid, job.roi);
+  stats.surface_s = w.seconds();
+  stats.surface_voxels = surface.size();
+  stats.surface_rects = surface.rectCount();
+  stats.surface_faces = surface.faceCount();
+
+  w.reset();
+  const CandidateSet candidates =
+      generateCandidates(*space.validator, job.roi, options.seeds.empty() ? scan.views : options.seeds, options.candidates);
+  stats.candidates_s = w.seconds();
+  stats.seeds_used = candidates.seeds_used;
+  stats.seeds_dropped = candidates.seeds_dropped;
+  stats.from_growth = candidates.from_growth;
+  stats.from_random = candidates.from_random;
+
+  std::unique_ptr<MeshRaycaster> mesh;
+  if (options.normals == "initial-scan") {
+    mesh = std::make_unique<MeshRaycaster>(meshFromDepth(scan.images));
+    stats.normals = "mesh from the initial scan's depth maps (" + toText(mesh->mesh().triangleCount()) + " triangles)";
+  } else if (options.normals == "scene") {
+    mesh = std::make_unique<MeshRaycaster>(job.scene.mesh);
+    stats.normals = "ground-truth scene mesh";
+  } else if (options.normals == "map") {
+    stats.normals = "occupancy map (no mesh)";
+  } else {
+    mesh = std::make_unique<MeshRaycaster>(loadMesh(options.normals, options.normals_mesh_options));
+    stats.normals = "mesh " + options.normals;
+  }
+  const RaycastScorer scorer(surface, options.scoring, mesh.get());
+  std::vector<ViewObservations> observations = scorer.scoreAll(candidates.views, &stats.scoring, [&](size_t d, size_t t) {
+    if (progress) progress("scoring", d, t);
+  });
+
+  w.reset();
+  ViewpointGraph graph = buildGraph(candidates.views, std::move(observations), *space.checker, options.graph, &stats.motions);
+  stats.motions_s = w.seconds();
+  if (progress) progress("motions", graph.edges.size(), graph.edges.size());
+
+  graph.voxel_size_m = space.grid.resolution();
+  graph.voxel_centers_m.resize(surface.size());
+  graph.voxel_observations.resize(surface.size());
+  const Eigen::Vector3i min_key = space.grid.minKey();
+  for (uint32_t id = 0; id < surface.size(); ++id) {
+    graph.voxel_centers_m[id] = surface.centerOf(id).cast<float>();
+    const Eigen::Vector3i c = space.grid.coordsOf(surface.gridIndexOf(id)) + min_key;
+    graph.voxel_observations[id] = map.observations(octomap::OcTreeKey(c.x(), c.y(), c.z()));
+  }
+  const VoxelCounts roi_counts = map.counts(job.roi);
+  graph.roi_nonfree_voxels = roi_counts.occupied + roi_counts.unknown;
+  stats.memory_bytes = graph.memoryBytes() + space.grid.memoryBytes() + surface.memoryBytes();
+  if (out) *out = stats;
+  return graph;
+}
+
+}  // namespace plan3d

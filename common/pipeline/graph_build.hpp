@@ -1,0 +1,54 @@
+#pragma once
+/// Building the candidate graph of a job: grid -> surface -> candidates -> scoring -> motions.
+
+#include <functional>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "mapping/voxel_grid.hpp"
+#include "motion/graph.hpp"
+#include "pipeline/job.hpp"
+#include "scoring/scorer.hpp"
+#include "viewpoints/candidates.hpp"
+
+namespace plan3d {
+
+struct GraphOptions {
+  CandidateParams candidates;
+  InfoParams scoring;
+  GraphParams graph;
+  /// Normals for the incidence factor: "initial-scan" (a coarse mesh from the initial scan's
+  /// depth maps: what an MVS mesh of it would show), "scene" (the ground-truth mesh: an upper
+  /// bound), "map" (from the occupancy map, no mesh) or a mesh file (e.g. COLMAP's Poisson mesh).
+  std::string normals = "initial-scan";
+  MeshLoadOptions normals_mesh_options;
+  std::vector<ViewPose> seeds;  ///< user seeds; empty: the initial scan's views
+  void check() const;
+};
+
+struct GraphBuildStats {
+  double grid_s = 0, surface_s = 0, candidates_s = 0, motions_s = 0;
+  size_t surface_voxels = 0, surface_rects = 0, surface_faces = 0;
+  size_t seeds_used = 0, seeds_dropped = 0, from_growth = 0, from_random = 0;
+  std::string normals;  ///< what the incidence factors came from, for the output
+  ScoringStats scoring;
+  GraphStats motions;
+  size_t memory_bytes = 0;  ///< graph + grid + surface
+};
+
+/// The safe-space and motion checkers of a job's map, kept together (the planner and the plan
+/// check use the same ones as the graph).
+struct FreeSpace {
+  VoxelGrid grid;
+  std::unique_ptr<PositionValidator> validator;
+  std::unique_ptr<MotionChecker> checker;
+  FreeSpace(const OccupancyMap& map, const Job& job, const DroneModel& drone, double check_step_m);
+};
+
+/// progress(stage, done, total): "scoring" and "motions" stages.
+ViewpointGraph buildCandidateGraph(const Job& job, const InitialScan& scan, const OccupancyMap& map,
+                                   const FreeSpace& space, const GraphOptions& options, GraphBuildStats* stats,
+                                   const std::function<void(const std::string&, size_t, size_t)>& progress = {});
+
+}  // namespace plan3d

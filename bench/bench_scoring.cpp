@@ -169,11 +169,12 @@ int main(int argc, char** argv) {
   const std::vector<ViewPose> sub(cands.views.begin(), cands.views.begin() + std::min<size_t>(single_views, cands.views.size()));
   ScoringStats map_stats;
   scorer_map.scoreAll(sub, &map_stats);
-  ScoringStats one_stats;
+  ScoringStats one_stats, two_stats;
   {
     ThreadLimit one(1);
     scorer.scoreAll(sub, &one_stats);
   }
+  scorer.scoreAll(sub, &two_stats);
   const float t_far = static_cast<float>(ip.max_range_m + grid.resolution());
   const double raw = rawRaysPerSecond(surface.scene(), sub, cam, t_far);
   double raw_one;
@@ -209,8 +210,9 @@ int main(int argc, char** argv) {
   std::printf("%-60s %9.2f %10s\n", "raw Embree: initial mesh only (full rays), 2 thr", raw_mesh / 1e6, "");
   std::printf("%-60s %9.3f %9.2f%%\n", "OctoMap castRay reference (mesh normals), 1 thr", ref_rate / 1e6,
               100 * ref_rate / raw_both_one);
-  std::printf("\nscored %zu candidates in %.1f s (%.1f ms each); thread scaling %.2fx on 2 threads\n",
-              obs.size(), stats.seconds, 1000 * stats.seconds / obs.size(), scorer_rate / one_stats.raysPerSecond());
+  std::printf("\nscored %zu candidates in %.1f s (%.1f ms each); thread scaling %.2fx on %d threads (same %zu views)\n",
+              obs.size(), stats.seconds, 1000 * stats.seconds / obs.size(),
+              two_stats.raysPerSecond() / one_stats.raysPerSecond(), activeThreads(), sub.size());
   std::printf("observations: %.1f MiB (%.0f bytes per candidate, %.2f bytes per observed voxel, %.0f voxels each)\n",
               obs_bytes / 1048576.0, double(obs_bytes) / obs.size(), double(obs_bytes) / std::max<size_t>(obs_voxels, 1),
               double(obs_voxels) / obs.size());

@@ -224,6 +224,59 @@ ViewpointGraph buildGraph(std::vector<ViewPose> views, std::vector<ViewObservati
   return graph;
 }
 
+std::vector<uint32_t> addNodes(ViewpointGraph& graph, const std::vector<ViewPose>& views,
+                               std::vector<ViewObservations> observations, const MotionChecker& checker,
+                               const GraphParams& params, bool require_matchable) {
+  params.check();
+  const auto first = static_cast<uint32_t>(graph.views.size());
+  graph.views.insert(graph.views.end(), views.begin(), views.end());
+  for (auto& o : observations) graph.observations.push_back(std::move(o));
+  const size_t n = graph.views.size();
+  const PositionCloud cloud{graph.views};
+  KdTree tree(3, cloud, nanoflann::KDTreeSingleIndexAdaptorParams(16));
+  const size_t k = std::min<size_t>(static_cast<size_t>(params.k_neighbors) * params.search_factor + 1, n);
+  std::vector<std::vector<GraphEdge>> found(views.size());
+  std::vector<std::vector<std::vector<Vec3>>> found_paths(views.size());
+  tbb::parallel_for(size_t(0), views.size(), [&](size_t t) {
+    const auto i = static_cast<uint32_t>(first + t);
+    std::vector<uint32_t> idx(k);
+    std::vector<double> d2(k);
+    const double q[3] = {graph.views[i].position_m.x(), graph.views[i].position_m.y(), graph.views[i].position_m.z()};
+    idx.resize(tree.knnSearch(q, k, idx.data(), d2.data()));
+    const std::vector<uint32_t> mine = graph.observations[i].coarseCells();
+    for (uint32_t j : idx) {
+      if (j == i || (j >= first && j < i)) continue;  // pairs among new nodes: from the later one
+      if (static_cast<int>(found[t].size()) >= params.k_neighbors) break;
+      if (require_matchable && !matchable(mine, graph.observations[j].coarseCells(), params.alpha)) continue;
+      const Vec3& a = graph.views[i].position_m;
+      const Vec3& b = graph.views[j].position_m;
+      if (checker.segmentValid(a, b)) {
+        found[t].push_back({i, j, static_cast<float>((a - b).norm()), GraphEdge::kStraight});
+        continue;
+      }
+      auto path = planRrtStar(checker, a, b, params.motion, mix(params.seed ^ (uint64_t(i) << 32 | j)));
+      if (path) {
+        found[t].push_back({i, j, static_cast<float>(polylineLength(*path)), 0});
+        found_paths[t].push_back(std::move(*path));
+      }
+    }
+  });
+  for (size_t t = 0; t < views.size(); ++t) {
+    size_t p = 0;
+    for (GraphEdge e : found[t]) {
+      if (e.path != GraphEdge::kStraight) {
+        e.path = static_cast<uint32_t>(graph.rrt_paths.size());
+        graph.rrt_paths.push_back(std::move(found_paths[t][p++]));
+      }
+      graph.edges.push_back(e);
+    }
+  }
+  graph.finalize();
+  std::vector<uint32_t> ids(views.size());
+  for (size_t t = 0; t < views.size(); ++t) ids[t] = static_cast<uint32_t>(first + t);
+  return ids;
+}
+
 TravelDistances::TravelDistances(const ViewpointGraph& graph, size_t max_cached_sources)
     : graph_(graph), max_cached_(std::max<size_t>(1, max_cached_sources)) {}
 

@@ -97,6 +97,13 @@ class ViewpointGraph {
 ViewpointGraph buildGraph(std::vector<ViewPose> views, std::vector<ViewObservations> observations,
                           const MotionChecker& checker, const GraphParams& params, GraphStats* stats = nullptr);
 
+/// Adds views (with what they observe) to a graph and joins each to its K nearest nodes (the
+/// matchable ones if require_matchable; a take-off position has nothing to match) by straight
+/// lines or RRT*. Returns the new nodes' ids; the graph is finalized again.
+std::vector<uint32_t> addNodes(ViewpointGraph& graph, const std::vector<ViewPose>& views,
+                               std::vector<ViewObservations> observations, const MotionChecker& checker,
+                               const GraphParams& params, bool require_matchable);
+
 /// Shortest travel distances along the graph's motions (Dijkstra), from a source to every node,
 /// computed on demand and cached (up to max_cached_sources, least recently used dropped).
 /// Thread safe.

@@ -19,19 +19,41 @@ FreeSpace::FreeSpace(const OccupancyMap& map, const Job& job, const DroneModel& 
   checker = std::make_unique<MotionChecker>(*validator, check_step_m);
 }
 
+ScoringContext::ScoringContext(const Job& job, const InitialScan& scan, const FreeSpace& space,
+                               const GraphOptions& options) {
+  options.check();
+  Stopwatch w;
+  surface = std::make_unique<ObservableSurface>(space.grid, job.roi);
+  seconds = w.seconds();
+  if (options.normals == "initial-scan") {
+    mesh = std::make_unique<MeshRaycaster>(meshFromDepth(scan.images));
+    normals = "mesh from the initial scan's depth maps (" + toText(mesh->mesh().triangleCount()) + " triangles)";
+  } else if (options.normals == "scene") {
+    mesh = std::make_unique<MeshRaycaster>(job.scene.mesh);
+    normals = "ground-truth scene mesh";
+  } else if (options.normals == "map") {
+    normals = "occupancy map (no mesh)";
+  } else {
+    mesh = std::make_unique<MeshRaycaster>(loadMesh(options.normals, options.normals_mesh_options));
+    normals = "mesh " + options.normals;
+  }
+  scorer = std::make_unique<RaycastScorer>(*surface, options.scoring, mesh.get());
+}
+
 ViewpointGraph buildCandidateGraph(const Job& job, const InitialScan& scan, const OccupancyMap& map,
-                                   const FreeSpace& space, const GraphOptions& options, GraphBuildStats* out,
+                                   const FreeSpace& space, const ScoringContext& scoring, const GraphOptions& options,
+                                   GraphBuildStats* out,
                                    const std::function<void(const std::string&, size_t, size_t)>& progress) {
   options.check();
   GraphBuildStats stats;
-  Stopwatch w;
-  const ObservableSurface surface(space.grid, job.roi);
-  stats.surface_s = w.seconds();
+  const ObservableSurface& surface = *scoring.surface;
+  stats.surface_s = scoring.seconds;
   stats.surface_voxels = surface.size();
   stats.surface_rects = surface.rectCount();
   stats.surface_faces = surface.faceCount();
+  stats.normals = scoring.normals;
 
-  w.reset();
+  Stopwatch w;
   const CandidateSet candidates =
       generateCandidates(*space.validator, job.roi, options.seeds.empty() ? scan.views : options.seeds, options.candidates);
   stats.candidates_s = w.seconds();
@@ -40,23 +62,10 @@ ViewpointGraph buildCandidateGraph(const Job& job, const InitialScan& scan, cons
   stats.from_growth = candidates.from_growth;
   stats.from_random = candidates.from_random;
 
-  std::unique_ptr<MeshRaycaster> mesh;
-  if (options.normals == "initial-scan") {
-    mesh = std::make_unique<MeshRaycaster>(meshFromDepth(scan.images));
-    stats.normals = "mesh from the initial scan's depth maps (" + toText(mesh->mesh().triangleCount()) + " triangles)";
-  } else if (options.normals == "scene") {
-    mesh = std::make_unique<MeshRaycaster>(job.scene.mesh);
-    stats.normals = "ground-truth scene mesh";
-  } else if (options.normals == "map") {
-    stats.normals = "occupancy map (no mesh)";
-  } else {
-    mesh = std::make_unique<MeshRaycaster>(loadMesh(options.normals, options.normals_mesh_options));
-    stats.normals = "mesh " + options.normals;
-  }
-  const RaycastScorer scorer(surface, options.scoring, mesh.get());
-  std::vector<ViewObservations> observations = scorer.scoreAll(candidates.views, &stats.scoring, [&](size_t d, size_t t) {
-    if (progress) progress("scoring", d, t);
-  });
+  std::vector<ViewObservations> observations =
+      scoring.scorer->scoreAll(candidates.views, &stats.scoring, [&](size_t d, size_t t) {
+        if (progress) progress("scoring", d, t);
+      });
 
   w.reset();
   ViewpointGraph graph = buildGraph(candidates.views, std::move(observations), *space.checker, options.graph, &stats.motions);

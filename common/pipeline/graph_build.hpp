@@ -46,9 +46,21 @@ struct FreeSpace {
   FreeSpace(const OccupancyMap& map, const Job& job, const DroneModel& drone, double check_step_m);
 };
 
+/// What scores views: the map's observable surface, the normals mesh, the scorer. Kept after
+/// the graph is built, to score more views (patterns, requests).
+struct ScoringContext {
+  std::unique_ptr<ObservableSurface> surface;
+  std::unique_ptr<MeshRaycaster> mesh;
+  std::unique_ptr<RaycastScorer> scorer;
+  std::string normals;  ///< what the incidence factors come from, for the output
+  double seconds = 0;   ///< building the surface
+  ScoringContext(const Job& job, const InitialScan& scan, const FreeSpace& space, const GraphOptions& options);
+};
+
 /// progress(stage, done, total): "scoring" and "motions" stages.
 ViewpointGraph buildCandidateGraph(const Job& job, const InitialScan& scan, const OccupancyMap& map,
-                                   const FreeSpace& space, const GraphOptions& options, GraphBuildStats* stats,
+                                   const FreeSpace& space, const ScoringContext& scoring, const GraphOptions& options,
+                                   GraphBuildStats* stats,
                                    const std::function<void(const std::string&, size_t, size_t)>& progress = {});
 
 }  // namespace plan3d

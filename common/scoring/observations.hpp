@@ -40,6 +40,18 @@ class ViewObservations {
       f(id, scale * static_cast<float>(*p++));
     }
   }
+  /// Calls f(surface_id, q) with the quantised factor q in [1, 255] (vi = q / 255 / discount),
+  /// for code that sums information exactly in integers.
+  template <typename F>
+  void forEachVoxelQ(F&& f) const {
+    const uint8_t* p = voxels_.data();
+    const uint8_t* end = p + voxels_.size();
+    uint32_t id = 0;
+    while (p < end) {
+      id += readVarint(&p);
+      f(id, static_cast<uint32_t>(*p++));
+    }
+  }
   /// Decoded coarse cells, sorted.
   std::vector<uint32_t> coarseCells() const;
   /// |coarse(this) ∩ coarse(other)|.

@@ -16,6 +16,7 @@ struct HouseGraph {
   InitialScan scan;
   std::unique_ptr<OccupancyMap> map;
   std::unique_ptr<FreeSpace> space;
+  std::unique_ptr<ScoringContext> scoring;
   GraphOptions options;
   ViewpointGraph graph;
   GraphBuildStats stats;
@@ -27,7 +28,8 @@ struct HouseGraph {
     options.candidates.max_count = 600;
     options.scoring.camera = CameraIntrinsics::make(120, 90, 69);
     space = std::make_unique<FreeSpace>(*map, job, options.candidates.drone, options.graph.motion.check_step_m);
-    graph = buildCandidateGraph(job, scan, *map, *space, options, &stats);
+    scoring = std::make_unique<ScoringContext>(job, scan, *space, options);
+    graph = buildCandidateGraph(job, scan, *map, *space, *scoring, options, &stats);
   }
 };
 
@@ -138,7 +140,7 @@ TEST_CASE("travel distances are shortest paths over the motions", "[motion]") {
 TEST_CASE("graph building is deterministic for a seed", "[motion]") {
   const HouseGraph& h = house();
   GraphBuildStats stats;
-  const ViewpointGraph again = buildCandidateGraph(h.job, h.scan, *h.map, *h.space, h.options, &stats);
+  const ViewpointGraph again = buildCandidateGraph(h.job, h.scan, *h.map, *h.space, *h.scoring, h.options, &stats);
   REQUIRE(again.edges.size() == h.graph.edges.size());
   for (size_t i = 0; i < again.edges.size(); ++i) {
     CHECK(again.edges[i].a == h.graph.edges[i].a);

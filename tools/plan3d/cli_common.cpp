@@ -192,11 +192,13 @@ Prepared prepare(const SiteArgs& site, const ScanArgs& scan_args, const GraphArg
     p.map = std::make_unique<OccupancyMap>(buildMap(p.scan, scan_args.mapParams(p.scan, p.job), &p.integration_s));
   }
   p.space = std::make_unique<FreeSpace>(*p.map, p.job, graph_options.candidates.drone, graph_options.graph.motion.check_step_m);
+  p.scoring = std::make_unique<ScoringContext>(p.job, p.scan, *p.space, graph_options);
+  p.graph_options = graph_options;
   if (!graph_file.empty()) {
     p.graph = loadGraph(graph_file);
     p.graph_loaded = true;
   } else if (build_graph) {
-    p.graph = buildCandidateGraph(p.job, p.scan, *p.map, *p.space, graph_options, &p.stats,
+    p.graph = buildCandidateGraph(p.job, p.scan, *p.map, *p.space, *p.scoring, graph_options, &p.stats,
                                   [](const std::string& stage, size_t done, size_t total) {
                                     if (stage == "scoring" && (done == total || done % 1024 == 0))
                                       std::cerr << "\rscoring " << done << "/" << total << (done == total ? "\n" : "")

@@ -84,6 +84,8 @@ struct Prepared {
   std::unique_ptr<OccupancyMap> map;
   double integration_s = 0;
   std::unique_ptr<FreeSpace> space;
+  std::unique_ptr<ScoringContext> scoring;
+  GraphOptions graph_options;
   ViewpointGraph graph;
   GraphBuildStats stats;
   bool graph_loaded = false;
@@ -102,5 +104,6 @@ void say(const std::string& line);
 
 void addMapCommand(CLI::App& app, int* threads);
 void addGraphCommand(CLI::App& app);
+void addPlanCommand(CLI::App& app);
 
 }  // namespace plan3d::cli

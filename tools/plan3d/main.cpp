@@ -16,6 +16,7 @@ int main(int argc, char** argv) {
   app.parse_complete_callback([&] { limit = std::make_unique<plan3d::ThreadLimit>(threads); });
   plan3d::cli::addMapCommand(app, &threads);
   plan3d::cli::addGraphCommand(app);
+  plan3d::cli::addPlanCommand(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -1,0 +1,101 @@
+#include "io/plan_json.hpp"
+
+#include "core/error.hpp"
+#include "core/files.hpp"
+
+namespace plan3d {
+
+Json planToJson(const Plan& plan, const std::vector<std::string>& check_errors) {
+  Json j;
+  j["schema"] = "plan3d.plan";
+  j["version"] = kPlanSchemaVersion;
+  j["method"] = plan.method;
+  j["status"] = toString(plan.status);
+  j["budget"] = {{"kind", plan.budget.kind == Budget::Kind::kDistance ? "distance" : "time"},
+                 {"value", plan.budget.value},
+                 {"unit", plan.budget.unit()}};
+  j["length_m"] = plan.length_m;
+  j["flight_time_s"] = plan.flight_time_s;
+  j["total_time_s"] = plan.total_time_s;
+  j["objective"] = plan.objective;
+  j["captures"] = plan.captures();
+  j["roi_voxels"] = {{"nonfree", plan.roi_voxels},
+                     {"surface", plan.surface_voxels},
+                     {"observed", plan.roi_voxels_observed},
+                     {"observed_share", plan.surface_voxels ? double(plan.roi_voxels_observed) / plan.surface_voxels : 0.0}};
+  j["planning_s"] = plan.planning_s;
+  j["evaluations"] = plan.evaluations;
+  Json views = Json::array();
+  for (const PlanViewpoint& v : plan.viewpoints) {
+    Json e = toJson(v.pose);
+    e["type"] = toString(v.type);
+    e["information"] = v.information;
+    e["node"] = v.node;
+    views.push_back(e);
+  }
+  j["viewpoints"] = views;
+  Json segs = Json::array();
+  for (size_t i = 0; i < plan.segments.size(); ++i) {
+    Json pts = Json::array();
+    double len = 0;
+    for (size_t k = 0; k < plan.segments[i].size(); ++k) {
+      pts.push_back(toJson(plan.segments[i][k]));
+      if (k > 0) len += (plan.segments[i][k] - plan.segments[i][k - 1]).norm();
+    }
+    segs.push_back({{"from", i}, {"to", i + 1}, {"length_m", len}, {"points", pts}});
+  }
+  j["segments"] = segs;
+  j["check"] = {{"ok", check_errors.empty()}, {"errors", check_errors}};
+  return j;
+}
+
+Plan planFromJson(const Json& j, const std::string& field) {
+  if (!j.is_object()) throw InputError(field, "not an object", "a plan file is a JSON object");
+  if (j.value("schema", "") != "plan3d.plan")
+    throw InputError(field + ".schema", j.value("schema", "missing"), "must be \"plan3d.plan\"");
+  if (!j.contains("version") || !j["version"].is_number_integer() || j["version"].get<int>() > kPlanSchemaVersion)
+    throw InputError(field + ".version", j.contains("version") ? j["version"].dump() : "missing",
+                     "must be an integer <= " + toText(kPlanSchemaVersion));
+  Plan plan;
+  plan.method = j.value("method", "");
+  if (j.contains("budget") && j["budget"].is_object()) {
+    plan.budget.kind = j["budget"].value("kind", "distance") == "time" ? Budget::Kind::kTime : Budget::Kind::kDistance;
+    plan.budget.value = j["budget"].value("value", 0.0);
+  }
+  plan.length_m = j.value("length_m", 0.0);
+  plan.objective = j.value("objective", 0.0);
+  if (!j.contains("viewpoints") || !j["viewpoints"].is_array())
+    throw InputError(field + ".viewpoints", "missing", "must be an array");
+  const Json& views = j["viewpoints"];
+  for (size_t i = 0; i < views.size(); ++i) {
+    const std::string f = field + ".viewpoints[" + toText(i) + "]";
+    PlanViewpoint v;
+    v.pose = viewPoseFromJson(views[i], f);
+    const std::string type = views[i].value("type", "capture");
+    if (type == "capture") {
+      v.type = PlanViewpoint::Type::kCapture;
+    } else if (type == "matching") {
+      v.type = PlanViewpoint::Type::kMatching;
+    } else if (type == "home") {
+      v.type = PlanViewpoint::Type::kHome;
+    } else {
+      throw InputError(f + ".type", type, "must be capture, matching or home");
+    }
+    v.information = views[i].value("information", 0.0);
+    plan.viewpoints.push_back(v);
+  }
+  if (j.contains("segments") && j["segments"].is_array()) {
+    for (size_t i = 0; i < j["segments"].size(); ++i) {
+      const Json& pts = j["segments"][i].value("points", Json::array());
+      std::vector<Vec3> seg;
+      for (size_t k = 0; k < pts.size(); ++k)
+        seg.push_back(vec3FromJson(pts[k], field + ".segments[" + toText(i) + "].points[" + toText(k) + "]"));
+      plan.segments.push_back(seg);
+    }
+  }
+  return plan;
+}
+
+Plan loadPlan(const std::string& path) { return planFromJson(parseJson(readFile(path, "plan"), path), path); }
+
+}  // namespace plan3d

@@ -1,0 +1,255 @@
+#include "planning/milp.hpp"
+// GCC 12 reports a bogus -Wfree-nonheap-object in std::vector destructors here (GCC bug 108088).
+#pragma GCC diagnostic ignored "-Wfree-nonheap-object"
+
+#include <CbcModel.hpp>
+#include <CoinModel.hpp>
+#include <OsiClpSolverInterface.hpp>
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <unordered_map>
+
+#include "core/error.hpp"
+#include "core/timer.hpp"
+
+namespace plan3d {
+namespace {
+
+struct MilpResult {
+  std::vector<uint32_t> tour;  // start first and last
+  bool optimal = false;
+};
+
+// The orienteering MILP over `nodes` (nodes[0] = the start, also the end). With `rewards`,
+// the objective is additive; without, the exact coverage objective.
+MilpResult solveOrienteering(const PlanningProblem& p, const std::vector<uint32_t>& nodes,
+                             const std::vector<double>* rewards, double time_limit_s) {
+  const size_t n = nodes.size();
+  const Objective& obj = p.objective;
+  CoinModel model;
+  auto addCol = [&](double lo, double hi, double cost, bool integer) {
+    const int c = model.numberColumns();
+    model.addColumn(0, nullptr, nullptr, lo, hi, cost, nullptr, integer);
+    return c;
+  };
+  auto addRow = [&](const std::vector<int>& cols, const std::vector<double>& vals, double lo, double hi) {
+    model.addRow(static_cast<int>(cols.size()), cols.data(), vals.data(), lo, hi);
+  };
+
+  // Objective terms, negated (CBC minimises). Scaled to information units.
+  std::vector<double> x_reward(n, 0.0);
+  std::vector<std::pair<uint32_t, std::vector<std::pair<size_t, uint32_t>>>> saturable;
+  if (rewards) {
+    x_reward = *rewards;
+  } else {
+    std::unordered_map<uint32_t, std::vector<std::pair<size_t, uint32_t>>> by_voxel;
+    for (size_t i = 0; i < n; ++i)
+      obj.graph().observations[nodes[i]].forEachVoxelQ([&](uint32_t id, uint32_t q) { by_voxel[id].emplace_back(i, q); });
+    for (auto& [id, seen] : by_voxel) {
+      uint64_t sum = 0;
+      for (const auto& [i, q] : seen) sum += q;
+      if (sum <= obj.capUnits(id)) {
+        for (const auto& [i, q] : seen) x_reward[i] += obj.unitsToInformation(q);  // never saturates: linear
+      } else {
+        saturable.emplace_back(id, std::move(seen));
+      }
+    }
+    std::sort(saturable.begin(), saturable.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
+  }
+  std::vector<int> x(n), u(n, -1);
+  for (size_t i = 0; i < n; ++i) x[i] = addCol(i == 0 ? 1.0 : 0.0, 1.0, -x_reward[i], true);
+  std::vector<std::vector<int>> z(n, std::vector<int>(n, -1));
+  std::vector<std::vector<double>> d(n, std::vector<double>(n, 0.0));
+  for (size_t i = 0; i < n; ++i) {
+    const auto from = p.travel.from(nodes[i]);
+    for (size_t j = 0; j < n; ++j) {
+      if (i == j) continue;
+      d[i][j] = (*from)[nodes[j]];
+      if (std::isfinite(d[i][j]) && d[i][j] <= p.budget_m) z[i][j] = addCol(0.0, 1.0, 0.0, true);
+    }
+  }
+  for (size_t i = 1; i < n; ++i) u[i] = addCol(1.0, static_cast<double>(n - 1), 0.0, false);
+  std::vector<int> y;
+  for (const auto& [id, seen] : saturable) {
+    y.push_back(addCol(0.0, obj.unitsToInformation(obj.capUnits(id)), -1.0, false));
+  }
+
+  // Flow: out(i) = x_i = in(i); the start's out = in <= 1.
+  for (size_t i = 0; i < n; ++i) {
+    std::vector<int> out_c, in_c;
+    for (size_t j = 0; j < n; ++j) {
+      if (z[i][j] >= 0) out_c.push_back(z[i][j]);
+      if (z[j][i] >= 0) in_c.push_back(z[j][i]);
+    }
+    if (i == 0) {
+      addRow(out_c, std::vector<double>(out_c.size(), 1.0), 0.0, 1.0);
+      std::vector<int> cols = out_c;
+      std::vector<double> vals(out_c.size(), 1.0);
+      for (int c : in_c) {
+        cols.push_back(c);
+        vals.push_back(-1.0);
+      }
+      addRow(cols, vals, 0.0, 0.0);
+      continue;
+    }
+    std::vector<int> cols = out_c;
+    std::vector<double> vals(out_c.size(), 1.0);
+    cols.push_back(x[i]);
+    vals.push_back(-1.0);
+    addRow(cols, vals, 0.0, 0.0);
+    cols = in_c;
+    vals.assign(in_c.size(), 1.0);
+    cols.push_back(x[i]);
+    vals.push_back(-1.0);
+    addRow(cols, vals, 0.0, 0.0);
+  }
+  // MTZ among the non-start nodes.
+  for (size_t i = 1; i < n; ++i)
+    for (size_t j = 1; j < n; ++j) {
+      if (i == j || z[i][j] < 0) continue;
+      addRow({u[i], u[j], z[i][j]}, {1.0, -1.0, static_cast<double>(n - 1)}, -COIN_DBL_MAX, static_cast<double>(n - 2));
+    }
+  // Budget.
+  {
+    std::vector<int> cols;
+    std::vector<double> vals;
+    for (size_t i = 0; i < n; ++i)
+      for (size_t j = 0; j < n; ++j)
+        if (z[i][j] >= 0) {
+          cols.push_back(z[i][j]);
+          vals.push_back(d[i][j]);
+        }
+    if (p.view_cost_m > 0)
+      for (size_t i = 1; i < n; ++i) {
+        cols.push_back(x[i]);
+        vals.push_back(p.view_cost_m);
+      }
+    addRow(cols, vals, -COIN_DBL_MAX, p.budget_m);
+  }
+  // Coverage: y_v <= sum_i q_iv x_i.
+  for (size_t k = 0; k < saturable.size(); ++k) {
+    std::vector<int> cols{y[k]};
+    std::vector<double> vals{1.0};
+    for (const auto& [i, q] : saturable[k].second) {
+      cols.push_back(x[i]);
+      vals.push_back(-obj.unitsToInformation(q));
+    }
+    addRow(cols, vals, -COIN_DBL_MAX, 0.0);
+  }
+
+  OsiClpSolverInterface solver;
+  solver.messageHandler()->setLogLevel(0);
+  solver.loadFromCoinModel(model);
+  CbcModel cbc(solver);
+  cbc.setLogLevel(0);
+  cbc.messageHandler()->setLogLevel(0);
+  cbc.setMaximumSeconds(std::max(0.1, time_limit_s));
+  cbc.setAllowableGap(1e-7);
+  cbc.setAllowableFractionGap(1e-9);
+  cbc.branchAndBound();
+  MilpResult result;
+  result.optimal = cbc.isProvenOptimal();
+  const double* sol = cbc.bestSolution();
+  result.tour = {nodes[0]};
+  if (sol == nullptr) {
+    result.tour.push_back(nodes[0]);
+    return result;
+  }
+  // Follow the arcs from the start.
+  size_t cur = 0;
+  for (size_t steps = 0; steps <= n; ++steps) {
+    size_t next = n;
+    for (size_t j = 0; j < n; ++j)
+      if (z[cur][j] >= 0 && sol[z[cur][j]] > 0.5) next = j;
+    if (next == n || next == 0) break;
+    result.tour.push_back(nodes[next]);
+    cur = next;
+  }
+  result.tour.push_back(nodes[0]);
+  return result;
+}
+
+double remainingSeconds(const PlannerControl& control, double limit_s) {
+  if (control.deadline == std::chrono::steady_clock::time_point::max()) return limit_s;
+  const double left = std::chrono::duration<double>(control.deadline - std::chrono::steady_clock::now()).count();
+  return std::min(limit_s, std::max(0.1, left));
+}
+
+}  // namespace
+
+void MilpParams::check() const {
+  requireInRange(time_limit_s, 0.1, 86400.0, "milp.time_limit");
+  if (reduced_candidates < 2 || reduced_candidates > 2000)
+    throw InputError("milp.reduced_candidates", toText(reduced_candidates), "must be within [2, 2000]");
+}
+
+ViewpointPath exactOrienteering(const PlanningProblem& problem, const MilpParams& params, const PlannerControl& control) {
+  params.check();
+  Stopwatch watch;
+  ViewpointPath path;
+  path.method = "exact MILP";
+  if (!checkProblem(problem, &path)) return path;
+  if (problem.start != problem.end) throw std::logic_error("exactOrienteering: closed tours only");
+  std::vector<uint32_t> nodes{problem.start};
+  const auto from_start = problem.travel.from(problem.start);
+  for (uint32_t v = 0; v < problem.objective.viewCount(); ++v) {
+    if (v != problem.start && problem.isAllowed(v) && 2 * (*from_start)[v] + problem.view_cost_m <= problem.budget_m)
+      nodes.push_back(v);
+  }
+  const MilpResult r = solveOrienteering(problem, nodes, nullptr, remainingSeconds(control, params.time_limit_s));
+  path.views = r.tour;
+  path.status = r.optimal ? PlanStatus::kComplete : PlanStatus::kTimeout;
+  finishPath(problem, &path);
+  path.seconds = watch.seconds();
+  return path;
+}
+
+ViewpointPath robertsMilp(const PlanningProblem& problem, const MilpParams& params, const PlannerControl& control) {
+  params.check();
+  Stopwatch watch;
+  ViewpointPath path;
+  path.method = "Roberts-style MILP";
+  problem.objective.resetEvaluations();
+  if (!checkProblem(problem, &path)) return path;
+  if (problem.start != problem.end) throw std::logic_error("robertsMilp: closed tours only");
+  // Reduced set: greedy by marginal gain (lazy), ignoring travel, among reachable candidates.
+  const Objective& obj = problem.objective;
+  const auto from_start = problem.travel.from(problem.start);
+  Coverage coverage = obj.emptyCoverage();
+  obj.add(problem.start, coverage);
+  std::vector<std::pair<uint64_t, uint32_t>> heap;  // (bound, view)
+  for (uint32_t v = 0; v < obj.viewCount(); ++v) {
+    if (v == problem.start || !problem.isAllowed(v)) continue;
+    if (!(2 * (*from_start)[v] + problem.view_cost_m <= problem.budget_m)) continue;
+    heap.emplace_back(obj.gainUnits(v, coverage), v);
+  }
+  auto cmp = [](const auto& a, const auto& b) { return a.first < b.first || (a.first == b.first && a.second > b.second); };
+  std::make_heap(heap.begin(), heap.end(), cmp);
+  std::vector<uint32_t> nodes{problem.start};
+  std::vector<double> rewards{0.0};
+  while (!heap.empty() && static_cast<int>(nodes.size()) <= params.reduced_candidates) {
+    std::pop_heap(heap.begin(), heap.end(), cmp);
+    auto top = heap.back();
+    heap.pop_back();
+    const uint64_t g = obj.gainUnits(top.second, coverage);
+    if (!heap.empty() && cmp(std::make_pair(g, top.second), heap.front())) {
+      heap.emplace_back(g, top.second);  // stale: back in with its fresh gain
+      std::push_heap(heap.begin(), heap.end(), cmp);
+      continue;
+    }
+    if (g == 0) break;
+    nodes.push_back(top.second);
+    rewards.push_back(obj.unitsToInformation(g));  // the additive approximation
+    obj.add(top.second, coverage);
+  }
+  const MilpResult r = solveOrienteering(problem, nodes, &rewards, remainingSeconds(control, params.time_limit_s));
+  path.views = r.tour;
+  path.status = r.optimal ? PlanStatus::kComplete : PlanStatus::kTimeout;
+  finishPath(problem, &path);
+  path.evaluations = obj.evaluations();
+  path.seconds = watch.seconds();
+  return path;
+}
+
+}  // namespace plan3d

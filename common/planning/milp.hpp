@@ -1,0 +1,36 @@
+#pragma once
+/// Orienteering as a mixed-integer linear program, solved with COIN-OR CBC.
+///
+/// Over a set N of candidates (the start included) and their shortest-path distances d_ij:
+///   x_i (visit i), z_ij (fly i -> j), u_i (Miller-Tucker-Zemlin order), y_v (coverage of voxel v)
+///   flow:   sum_j z_ij = x_i = sum_j z_ji            (the start: out = in <= 1)
+///   MTZ:    u_i - u_j + (n - 1) z_ij <= n - 2         (no tour that misses the start)
+///   budget: sum d_ij z_ij + view_cost * sum_{i != start} x_i <= B
+///   exact objective (Eq. 2, 4):  max sum_v y_v,  y_v <= cap_v,  y_v <= sum_i q_iv x_i
+///     (a voxel that can never saturate contributes linearly and needs no y_v)
+///   additive objective:          max sum_i r_i x_i
+
+#include "planning/problem.hpp"
+
+namespace plan3d {
+
+struct MilpParams {
+  double time_limit_s = 60.0;
+  /// Roberts-style baseline: the candidates kept (best marginal gains in greedy order).
+  int reduced_candidates = 60;
+  void check() const;
+};
+
+/// The true optimum of the submodular objective (for small instances: the problem's allowed set,
+/// e.g. 15-25 candidates). Status kComplete when CBC proved optimality, kTimeout otherwise.
+/// Closed tours only (start == end).
+ViewpointPath exactOrienteering(const PlanningProblem& problem, const MilpParams& params = {},
+                                const PlannerControl& control = {});
+
+/// Roberts et al. 2017 style baseline: a reduced candidate set, rewards made additive (each
+/// view's marginal gain in greedy order), an orienteering MILP under a time limit (the paper gave
+/// Gurobi 10 minutes; we give CBC params.time_limit_s).
+ViewpointPath robertsMilp(const PlanningProblem& problem, const MilpParams& params = {},
+                          const PlannerControl& control = {});
+
+}  // namespace plan3d

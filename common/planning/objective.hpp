@@ -1,0 +1,66 @@
+#pragma once
+/// The planning objective (Plan3D Sec. 4.1-4.2, Eq. 2-6):
+///   VI(voxel, VP) = min(cap, sum of vi over the path's views)     (Eq. 4, cap = 1)
+///   I(VP) = sum over the ROI voxels of VI(voxel, VP)                (Eq. 2)
+///   gain(v | VP) = I(VP + v) - I(VP)                                (Eq. 5-6)
+/// Monotone and submodular.
+///
+/// NOTE: totals are kept in integer units of 1 / (255 * discount) (the quantisation of the stored
+/// observations), so gains are exact: lazy and plain evaluation agree bit for bit, and a gain
+/// never grows as the path grows (the premise of lazy evaluation) even by a rounding error.
+
+#include <atomic>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "motion/graph.hpp"
+
+namespace plan3d {
+
+struct ObjectiveParams {
+  /// "paper": every voxel saturates at 1. "uncertainty": a voxel the initial scan observed n
+  /// times saturates at 1 / (1 + n / uncertainty_scale): what was seen often matters less.
+  std::string cap = "paper";
+  double uncertainty_scale = 5.0;
+  void check() const;
+};
+
+/// Per-voxel totals of a set of views, in integer units.
+using Coverage = std::vector<uint32_t>;
+
+/// Thread safe (const); counts its gain evaluations.
+class Objective {
+ public:
+  Objective(const ViewpointGraph& graph, const ObjectiveParams& params = {});
+  size_t voxelCount() const { return caps_.size(); }
+  size_t viewCount() const { return graph_.nodeCount(); }
+  Coverage emptyCoverage() const { return Coverage(caps_.size(), 0); }
+
+  /// Exact gain of adding view v, in integer units (value() scale: unitsToInformation).
+  uint64_t gainUnits(uint32_t v, const Coverage& coverage) const;
+  double gain(uint32_t v, const Coverage& coverage) const { return unitsToInformation(gainUnits(v, coverage)); }
+  void add(uint32_t v, Coverage& coverage) const;
+  double value(const Coverage& coverage) const;
+  /// I(VP) of a set of views (duplicates count once).
+  double evaluate(const std::vector<uint32_t>& views) const;
+  /// Number of ROI voxels with any information in `coverage`.
+  size_t observedVoxels(const Coverage& coverage) const;
+  /// The largest possible objective: every observable voxel saturated.
+  double maximum() const;
+  double unitsToInformation(uint64_t units) const { return static_cast<double>(units) / unit_; }
+  /// A voxel's saturation level, in units.
+  uint32_t capUnits(uint32_t voxel) const { return caps_[voxel]; }
+
+  size_t evaluations() const { return evaluations_.load(); }
+  void resetEvaluations() const { evaluations_ = 0; }
+  const ViewpointGraph& graph() const { return graph_; }
+
+ private:
+  const ViewpointGraph& graph_;
+  std::vector<uint32_t> caps_;  // per voxel, in units
+  double unit_;                 // units per unit of information: 255 * discount
+  mutable std::atomic<size_t> evaluations_{0};
+};
+
+}  // namespace plan3d

@@ -1,0 +1,464 @@
+#include "planning/optimizers.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <memory>
+
+#include "core/timer.hpp"
+
+namespace plan3d {
+namespace {
+
+using Distances = std::shared_ptr<const std::vector<float>>;
+
+// The lazy list of Plan3D Sec. 7: (bound, view), best first, ties to the lower id.
+struct Entry {
+  uint64_t gain;
+  uint32_t v;
+};
+bool before(const Entry& a, const Entry& b) { return a.gain > b.gain || (a.gain == b.gain && a.v < b.v); }
+
+class RecursiveGreedy {
+ public:
+  RecursiveGreedy(const PlanningProblem& p, const RecursiveGreedyParams& params, const PlannerControl& control)
+      : p_(p), params_(params), control_(control), coverage_(p.objective.emptyCoverage()),
+        selected_(p.objective.viewCount(), 0) {}
+
+  ViewpointPath run() {
+    Stopwatch watch;
+    ViewpointPath path;
+    path.method = params_.lazy ? "recursive" : "recursive (plain evaluation)";
+    p_.objective.resetEvaluations();
+    if (!checkProblem(p_, &path)) return path;
+    commit(p_.start);
+    commit(p_.end);
+    std::vector<Entry> list;
+    if (params_.lazy) {
+      for (uint32_t v = 0; v < p_.objective.viewCount(); ++v) {
+        if (!selected_[v] && p_.isAllowed(v)) list.push_back({p_.objective.gainUnits(v, coverage_), v});
+      }
+      std::sort(list.begin(), list.end(), before);
+    }
+    std::vector<uint32_t> interior;
+    recurse(p_.start, p_.end, p_.budget_m, list, &interior);
+    path.views = {p_.start};
+    path.views.insert(path.views.end(), interior.begin(), interior.end());
+    path.views.push_back(p_.end);
+    path.status = stopped_ ? control_.stopStatus() : PlanStatus::kComplete;
+    finishPath(p_, &path);
+    path.evaluations = p_.objective.evaluations();
+    path.seconds = watch.seconds();
+    return path;
+  }
+
+ private:
+  void commit(uint32_t v) {
+    if (selected_[v]) return;
+    selected_[v] = 1;
+    p_.objective.add(v, coverage_);
+  }
+
+  // The reachable unselected view of maximum exact gain (ties: lowest id), or -1.
+  template <typename Reachable>
+  int64_t selectPlain(const Reachable& reachable) const {
+    int64_t best = -1;
+    uint64_t best_gain = 0;
+    for (uint32_t v = 0; v < p_.objective.viewCount(); ++v) {
+      if (!reachable(v)) continue;
+      const uint64_t g = p_.objective.gainUnits(v, coverage_);
+      if (best < 0 || g > best_gain) {
+        best = v;
+        best_gain = g;
+      }
+    }
+    return best >= 0 && best_gain > 0 ? best : -1;
+  }
+
+  template <typename Reachable>
+  int64_t selectLazy(std::vector<Entry>& list, const Reachable& reachable) const {
+    auto next_reachable = [&](size_t from) {
+      while (from < list.size() && !reachable(list[from].v)) ++from;
+      return from;
+    };
+    while (true) {
+      const size_t i = next_reachable(0);
+      if (i == list.size()) return -1;
+      list[i].gain = p_.objective.gainUnits(list[i].v, coverage_);
+      const size_t j = next_reachable(i + 1);
+      if (j == list.size() || !before(list[j], list[i])) return list[i].gain > 0 ? static_cast<int64_t>(list[i].v) : -1;
+      // One bubble pass: the re-evaluated head sinks to its place.
+      for (size_t k = i; k + 1 < list.size() && before(list[k + 1], list[k]); ++k) std::swap(list[k], list[k + 1]);
+    }
+  }
+
+  // Fills `out` with the views strictly between s and e; returns the cost of s..e.
+  double recurse(uint32_t s, uint32_t e, double budget, std::vector<Entry> list, std::vector<uint32_t>* out) {
+    const Distances ds = p_.travel.from(s), de = p_.travel.from(e);
+    const double direct = (*ds)[e];
+    if (stopped_ || control_.stop()) {
+      stopped_ = true;
+      return direct;
+    }
+    const double view_cost = p_.view_cost_m;
+    auto reachable = [&](uint32_t v) {
+      return !selected_[v] && p_.isAllowed(v) && (*ds)[v] + (*de)[v] + view_cost <= budget;
+    };
+    const int64_t found = params_.lazy ? selectLazy(list, reachable) : selectPlain(reachable);
+    if (found < 0) return direct;
+    const auto m = static_cast<uint32_t>(found);
+    commit(m);
+    if (control_.progress) control_.progress({++committed_, p_.objective.value(coverage_), 0.0});
+    // The first part gets half the budget, but never less than reaching m, nor so much that
+    // the second part could not reach e.
+    const double rest = budget - view_cost;
+    const double b1 = std::clamp(rest / 2, static_cast<double>((*ds)[m]), rest - (*de)[m]);
+    std::vector<uint32_t> first, second;
+    const double c1 = recurse(s, m, b1, list, &first);
+    const double c2 = recurse(m, e, rest - c1, list, &second);
+    out->insert(out->end(), first.begin(), first.end());
+    out->push_back(m);
+    out->insert(out->end(), second.begin(), second.end());
+    return c1 + view_cost + c2;
+  }
+
+  const PlanningProblem& p_;
+  RecursiveGreedyParams params_;
+  const PlannerControl& control_;
+  Coverage coverage_;
+  std::vector<uint8_t> selected_;
+  bool stopped_ = false;
+  size_t committed_ = 0;
+};
+
+// Grows a tour by insertion (greedy or cost-benefit), within the budget.
+class TourGrower {
+ public:
+  TourGrower(const PlanningProblem& p, std::vector<uint32_t> tour)
+      : p_(p), tour_(std::move(tour)), coverage_(p.objective.emptyCoverage()), selected_(p.objective.viewCount(), 0) {
+    for (uint32_t v : tour_) {
+      if (!selected_[v]) {
+        selected_[v] = 1;
+        p_.objective.add(v, coverage_);
+      }
+      dist_.push_back(p_.travel.from(v));
+    }
+    cost_ = pathCost(p_, tour_);
+    bound_.assign(p_.objective.viewCount(), std::numeric_limits<uint64_t>::max());
+  }
+
+  // Returns true if stopped by the control.
+  bool grow(const GreedyParams& params, const PlannerControl& control) {
+    constexpr double kMinCost_m = 0.1;  // a zero-cost insertion must not divide by zero
+    struct Candidate {
+      double bound;
+      uint32_t v;
+      size_t pos;
+      double add;
+    };
+    while (true) {
+      if (control.stop()) return true;
+      const double remaining = p_.budget_m - cost_;
+      std::vector<Candidate> cands;
+      for (uint32_t v = 0; v < p_.objective.viewCount(); ++v) {
+        if (selected_[v] || !p_.isAllowed(v)) continue;
+        double best_add = std::numeric_limits<double>::infinity();
+        size_t best_pos = 0;
+        for (size_t k = 0; k + 1 < tour_.size(); ++k) {
+          const double add = (*dist_[k])[v] + (*dist_[k + 1])[v] - (*dist_[k])[tour_[k + 1]];
+          if (add < best_add) {
+            best_add = add;
+            best_pos = k;
+          }
+        }
+        best_add += p_.view_cost_m;
+        if (!(best_add <= remaining)) continue;
+        cands.push_back({0.0, v, best_pos, best_add});
+      }
+      auto scoreOf = [&](uint64_t g, double add) {
+        return params.cost_benefit ? static_cast<double>(g) / std::max(add, kMinCost_m) : static_cast<double>(g);
+      };
+      int64_t best = -1;
+      double best_score = 0;
+      uint64_t best_gain = 0;
+      auto consider = [&](const Candidate& c) {
+        const uint64_t g = p_.objective.gainUnits(c.v, coverage_);
+        bound_[c.v] = g;
+        const double s = scoreOf(g, c.add);
+        if (best < 0 || s > best_score || (s == best_score && c.v < cands[best].v)) {
+          best = &c - cands.data();
+          best_score = s;
+          best_gain = g;
+        }
+      };
+      if (params.lazy) {
+        for (Candidate& c : cands)
+          c.bound = bound_[c.v] == std::numeric_limits<uint64_t>::max() ? std::numeric_limits<double>::infinity()
+                                                                         : scoreOf(bound_[c.v], c.add);
+        std::sort(cands.begin(), cands.end(), [](const Candidate& a, const Candidate& b) {
+          return a.bound > b.bound || (a.bound == b.bound && a.v < b.v);
+        });
+        for (const Candidate& c : cands) {
+          if (best >= 0 && (c.bound < best_score || (c.bound == best_score && c.v > cands[best].v))) break;
+          consider(c);
+        }
+      } else {
+        for (const Candidate& c : cands) consider(c);
+      }
+      if (best < 0 || best_gain == 0) return false;
+      const Candidate c = cands[best];
+      tour_.insert(tour_.begin() + static_cast<long>(c.pos) + 1, c.v);
+      dist_.insert(dist_.begin() + static_cast<long>(c.pos) + 1, p_.travel.from(c.v));
+      selected_[c.v] = 1;
+      p_.objective.add(c.v, coverage_);
+      cost_ += c.add;
+      if (control.progress) control.progress({tour_.size() - 2, p_.objective.value(coverage_), cost_});
+    }
+  }
+  const std::vector<uint32_t>& tour() const { return tour_; }
+
+ private:
+  const PlanningProblem& p_;
+  std::vector<uint32_t> tour_;
+  std::vector<Distances> dist_;
+  Coverage coverage_;
+  std::vector<uint8_t> selected_;
+  std::vector<uint64_t> bound_;  // gain bounds: gains only shrink as the tour grows
+  double cost_ = 0;
+};
+
+}  // namespace
+
+ViewpointPath recursiveGreedy(const PlanningProblem& problem, const RecursiveGreedyParams& params,
+                              const PlannerControl& control) {
+  return RecursiveGreedy(problem, params, control).run();
+}
+
+ViewpointPath greedyTour(const PlanningProblem& problem, const GreedyParams& params, const PlannerControl& control) {
+  Stopwatch watch;
+  ViewpointPath path;
+  path.method = params.cost_benefit ? "cost-benefit tour" : "greedy tour";
+  problem.objective.resetEvaluations();
+  if (!checkProblem(problem, &path)) return path;
+  TourGrower grower(problem, {problem.start, problem.end});
+  const bool stopped = grower.grow(params, control);
+  path.views = grower.tour();
+  path.status = stopped ? control.stopStatus() : PlanStatus::kComplete;
+  finishPath(problem, &path);
+  path.evaluations = problem.objective.evaluations();
+  path.seconds = watch.seconds();
+  return path;
+}
+
+ViewpointPath nextBestView(const PlanningProblem& problem, const GreedyParams& params, const PlannerControl& control) {
+  constexpr double kMinCost_m = 0.1;  // a zero-cost hop must not divide by zero
+  Stopwatch watch;
+  ViewpointPath path;
+  path.method = params.cost_benefit ? "cost-benefit" : "greedy";
+  const Objective& obj = problem.objective;
+  obj.resetEvaluations();
+  if (!checkProblem(problem, &path)) return path;
+  Coverage coverage = obj.emptyCoverage();
+  std::vector<uint8_t> selected(obj.viewCount(), 0);
+  for (uint32_t v : {problem.start, problem.end}) {
+    if (!selected[v]) obj.add(v, coverage);
+    selected[v] = 1;
+  }
+  std::vector<uint64_t> bound(obj.viewCount(), std::numeric_limits<uint64_t>::max());
+  const auto to_end = problem.travel.from(problem.end);
+  uint32_t current = problem.start;
+  double cost = 0;
+  bool stopped = false;
+  struct Candidate {
+    double bound;
+    uint32_t v;
+    double add;
+  };
+  while (true) {
+    if (control.stop()) {
+      stopped = true;
+      break;
+    }
+    const auto from = problem.travel.from(current);
+    std::vector<Candidate> cands;
+    for (uint32_t v = 0; v < obj.viewCount(); ++v) {
+      if (selected[v] || !problem.isAllowed(v)) continue;
+      const double add = (*from)[v] + problem.view_cost_m;
+      if (!(cost + add + (*to_end)[v] <= problem.budget_m)) continue;
+      cands.push_back({0.0, v, add});
+    }
+    auto scoreOf = [&](uint64_t g, double add) {
+      return params.cost_benefit ? static_cast<double>(g) / std::max(add, kMinCost_m) : static_cast<double>(g);
+    };
+    int64_t best = -1;
+    double best_score = 0;
+    uint64_t best_gain = 0;
+    auto consider = [&](size_t k) {
+      const uint64_t g = obj.gainUnits(cands[k].v, coverage);
+      bound[cands[k].v] = g;
+      const double sc = scoreOf(g, cands[k].add);
+      if (best < 0 || sc > best_score || (sc == best_score && cands[k].v < cands[best].v)) {
+        best = static_cast<int64_t>(k);
+        best_score = sc;
+        best_gain = g;
+      }
+    };
+    if (params.lazy) {
+      for (Candidate& c : cands)
+        c.bound = bound[c.v] == std::numeric_limits<uint64_t>::max() ? std::numeric_limits<double>::infinity()
+                                                                     : scoreOf(bound[c.v], c.add);
+      std::sort(cands.begin(), cands.end(), [](const Candidate& a, const Candidate& b) {
+        return a.bound > b.bound || (a.bound == b.bound && a.v < b.v);
+      });
+      for (size_t k = 0; k < cands.size(); ++k) {
+        if (best >= 0 && (cands[k].bound < best_score || (cands[k].bound == best_score && cands[k].v > cands[best].v))) break;
+        consider(k);
+      }
+    } else {
+      for (size_t k = 0; k < cands.size(); ++k) consider(k);
+    }
+    if (best < 0 || best_gain == 0) break;
+    const Candidate c = cands[best];
+    path.views.push_back(c.v);
+    selected[c.v] = 1;
+    obj.add(c.v, coverage);
+    cost += c.add;
+    current = c.v;
+    if (control.progress) control.progress({path.views.size() - 1, obj.value(coverage), cost});
+  }
+  path.views.push_back(problem.end);
+  path.status = stopped ? control.stopStatus() : PlanStatus::kComplete;
+  finishPath(problem, &path);
+  path.evaluations = obj.evaluations();
+  path.seconds = watch.seconds();
+  return path;
+}
+
+ViewpointPath bestOfGreedyAndCostBenefit(const PlanningProblem& problem, const PlannerControl& control) {
+  ViewpointPath g = nextBestView(problem, {false, true}, control);
+  ViewpointPath c = nextBestView(problem, {true, true}, control);
+  ViewpointPath& best = c.objective > g.objective ? c : g;
+  best.evaluations = g.evaluations + c.evaluations;
+  best.seconds = g.seconds + c.seconds;
+  best.method = "best of greedy and cost-benefit (" + best.method + ")";
+  return best;
+}
+
+void twoOpt(const PlanningProblem& problem, ViewpointPath* path) {
+  std::vector<uint32_t>& v = path->views;
+  if (v.size() < 4) return;
+  auto d = [&](uint32_t a, uint32_t b) { return problem.travel.between(a, b); };
+  bool improved = true;
+  for (int pass = 0; improved && pass < 100; ++pass) {
+    improved = false;
+    for (size_t i = 1; i + 2 < v.size(); ++i) {
+      for (size_t j = i + 1; j + 1 < v.size(); ++j) {
+        const double delta = d(v[i - 1], v[j]) + d(v[i], v[j + 1]) - d(v[i - 1], v[i]) - d(v[j], v[j + 1]);
+        if (delta < -1e-6) {
+          std::reverse(v.begin() + static_cast<long>(i), v.begin() + static_cast<long>(j) + 1);
+          improved = true;
+        }
+      }
+    }
+  }
+  path->cost_m = pathCost(problem, v);
+}
+
+void fillBudget(const PlanningProblem& problem, ViewpointPath* path, const PlannerControl& control) {
+  if (path->views.size() < 2) return;
+  TourGrower grower(problem, path->views);
+  if (grower.grow({false, true}, control)) path->status = control.stopStatus();
+  path->views = grower.tour();
+  finishPath(problem, path);
+}
+
+void removeReinsert(const PlanningProblem& problem, ViewpointPath* path, size_t max_moves,
+                    const PlannerControl& control) {
+  const Objective& obj = problem.objective;
+  size_t tried = 0;
+  // A move budget, not a clock, so that the result is deterministic; the control's deadline
+  // still stops it early.
+  auto out_of_time = [&] { return tried >= max_moves || control.stop(); };
+  constexpr size_t kSegmentLengths[] = {1, 2, 4, 8};
+  constexpr size_t kTriesPerRound = 200;  // moves tried before giving up on a round
+  finishPath(problem, path);
+  while (!out_of_time() && path->views.size() > 2) {
+    // Moves: remove the segment views[i .. i+len) (interior only). Rank them by what the
+    // objective loses per metre of travel they free: cheap removals first.
+    const std::vector<uint32_t>& v = path->views;
+    Coverage all = obj.emptyCoverage();
+    for (size_t i = 0; i + 1 < v.size(); ++i) obj.add(v[i], all);
+    struct Move {
+      double score;
+      size_t i, len;
+    };
+    std::vector<Move> moves;
+    for (size_t len : kSegmentLengths) {
+      for (size_t i = 1; i + len < v.size(); ++i) {
+        Coverage without = all;
+        uint64_t loss = 0;
+        for (size_t k = i; k < i + len; ++k) {
+          obj.graph().observations[v[k]].forEachVoxelQ([&](uint32_t id, uint32_t q) {
+            const uint32_t cap = obj.capUnits(id), t = without[id], after = t - std::min(t, q);
+            loss += std::min(cap, t) - std::min(cap, after);
+            without[id] = after;
+          });
+        }
+        double saved = problem.travel.between(v[i - 1], v[i]) + problem.travel.between(v[i + len - 1], v[i + len]) -
+                       problem.travel.between(v[i - 1], v[i + len]);
+        for (size_t k = i; k + 1 < i + len; ++k) saved += problem.travel.between(v[k], v[k + 1]);
+        saved += problem.view_cost_m * static_cast<double>(len);
+        moves.push_back({static_cast<double>(loss) / std::max(saved, 0.1), i, len});
+      }
+    }
+    std::sort(moves.begin(), moves.end(), [](const Move& a, const Move& b) {
+      return a.score < b.score || (a.score == b.score && (a.i < b.i || (a.i == b.i && a.len < b.len)));
+    });
+    bool improved = false;
+    for (size_t m = 0; m < std::min(moves.size(), kTriesPerRound) && !out_of_time(); ++m) {
+      ++tried;
+      ViewpointPath trial = *path;
+      trial.views.erase(trial.views.begin() + static_cast<long>(moves[m].i),
+                        trial.views.begin() + static_cast<long>(moves[m].i + moves[m].len));
+      twoOpt(problem, &trial);
+      fillBudget(problem, &trial, control);
+      twoOpt(problem, &trial);
+      finishPath(problem, &trial);
+      if (trial.objective > path->objective + 1e-9 && trial.cost_m <= problem.budget_m + 1e-9) {
+        trial.status = path->status;
+        *path = trial;
+        improved = true;
+        break;
+      }
+    }
+    if (!improved) break;
+  }
+}
+
+uint32_t bestStartView(const Objective& objective) {
+  const ViewpointGraph& g = objective.graph();
+  size_t largest = 0;
+  uint32_t component = 0;
+  for (uint32_t c = 0; c < g.componentCount(); ++c) {
+    if (g.componentSize(c) > largest) {
+      largest = g.componentSize(c);
+      component = c;
+    }
+  }
+  const Coverage empty = objective.emptyCoverage();
+  uint32_t best = 0;
+  uint64_t best_gain = 0;
+  bool found = false;
+  for (uint32_t v = 0; v < g.nodeCount(); ++v) {
+    if (g.componentOf(v) != component) continue;
+    const uint64_t gain = objective.gainUnits(v, empty);
+    if (!found || gain > best_gain) {
+      best = v;
+      best_gain = gain;
+      found = true;
+    }
+  }
+  return best;
+}
+
+}  // namespace plan3d

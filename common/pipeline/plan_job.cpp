@@ -219,7 +219,7 @@ PlanJobResult planJob(const Job& job, const ViewpointGraph& base_graph, const Fr
     if (o.method == "recursive") {
       fillBudget(problem, &path, ctl);
       twoOpt(problem, &path);
-      removeReinsert(problem, &path, static_cast<size_t>(o.local_search_moves), ctl);
+      removeReinsert(problem, &path, static_cast<size_t>(o.local_search_moves), o.local_search_work, ctl);
     }
   }
   if (path.method.empty()) path.method = o.method;

@@ -8,6 +8,9 @@
 #include "core/timer.hpp"
 
 namespace plan3d {
+
+void fillBudget(const PlanningProblem& problem, ViewpointPath* path, const PlannerControl& control, uint64_t* work);
+
 namespace {
 
 using Distances = std::shared_ptr<const std::vector<float>>;
@@ -35,8 +38,12 @@ class RecursiveGreedy {
     commit(p_.end);
     std::vector<Entry> list;
     if (params_.lazy) {
+      // Only what the whole budget reaches: by the triangle inequality no recursion step reaches
+      // more, so the rest never needs a gain.
+      const Distances ds = p_.travel.from(p_.start), de = p_.travel.from(p_.end);
       for (uint32_t v = 0; v < p_.objective.viewCount(); ++v) {
-        if (!selected_[v] && p_.isAllowed(v)) list.push_back({p_.objective.gainUnits(v, coverage_), v});
+        if (!selected_[v] && p_.isAllowed(v) && (*ds)[v] + (*de)[v] + p_.view_cost_m <= p_.budget_m)
+          list.push_back({p_.objective.gainUnits(v, coverage_), v});
       }
       std::sort(list.begin(), list.end(), before);
     }
@@ -159,6 +166,7 @@ class TourGrower {
     while (true) {
       if (control.stop()) return true;
       const double remaining = p_.budget_m - cost_;
+      work_ += static_cast<uint64_t>(p_.objective.viewCount()) * tour_.size();
       std::vector<Candidate> cands;
       for (uint32_t v = 0; v < p_.objective.viewCount(); ++v) {
         if (selected_[v] || !p_.isAllowed(v)) continue;
@@ -216,8 +224,11 @@ class TourGrower {
     }
   }
   const std::vector<uint32_t>& tour() const { return tour_; }
+  /// Insertion costs computed so far (a machine-independent measure of effort).
+  uint64_t work() const { return work_; }
 
  private:
+  uint64_t work_ = 0;
   const PlanningProblem& p_;
   std::vector<uint32_t> tour_;
   std::vector<Distances> dist_;
@@ -365,20 +376,36 @@ void twoOpt(const PlanningProblem& problem, ViewpointPath* path) {
 }
 
 void fillBudget(const PlanningProblem& problem, ViewpointPath* path, const PlannerControl& control) {
-  if (path->views.size() < 2) return;
-  TourGrower grower(problem, path->views);
-  if (grower.grow({false, true}, control)) path->status = control.stopStatus();
-  path->views = grower.tour();
-  finishPath(problem, path);
+  fillBudget(problem, path, control, nullptr);
 }
 
-void removeReinsert(const PlanningProblem& problem, ViewpointPath* path, size_t max_moves,
+void fillBudget(const PlanningProblem& problem, ViewpointPath* path, const PlannerControl& control, uint64_t* work) {
+  if (path->views.size() < 2) return;
+  // By gain and by gain per metre: the better of the two (which one wins depends on how tight
+  // the budget is).
+  ViewpointPath best;
+  bool first = true;
+  for (bool cost_benefit : {false, true}) {
+    TourGrower grower(problem, path->views);
+    ViewpointPath trial = *path;
+    if (grower.grow({cost_benefit, true}, control)) trial.status = control.stopStatus();
+    if (work) *work += grower.work();
+    trial.views = grower.tour();
+    finishPath(problem, &trial);
+    if (first || trial.objective > best.objective) best = trial;
+    first = false;
+  }
+  *path = best;
+}
+
+void removeReinsert(const PlanningProblem& problem, ViewpointPath* path, size_t max_moves, uint64_t max_work,
                     const PlannerControl& control) {
   const Objective& obj = problem.objective;
   size_t tried = 0;
-  // A move budget, not a clock, so that the result is deterministic; the control's deadline
-  // still stops it early.
-  auto out_of_time = [&] { return tried >= max_moves || control.stop(); };
+  uint64_t work = 0;
+  // Budgets of moves and of work (insertion costs), not a clock, so that the result is
+  // deterministic; the control's deadline still stops it early.
+  auto out_of_time = [&] { return tried >= max_moves || work >= max_work || control.stop(); };
   constexpr size_t kSegmentLengths[] = {1, 2, 4, 8};
   constexpr size_t kTriesPerRound = 200;  // moves tried before giving up on a round
   finishPath(problem, path);
@@ -421,7 +448,7 @@ void removeReinsert(const PlanningProblem& problem, ViewpointPath* path, size_t 
       trial.views.erase(trial.views.begin() + static_cast<long>(moves[m].i),
                         trial.views.begin() + static_cast<long>(moves[m].i + moves[m].len));
       twoOpt(problem, &trial);
-      fillBudget(problem, &trial, control);
+      fillBudget(problem, &trial, control, &work);
       twoOpt(problem, &trial);
       finishPath(problem, &trial);
       if (trial.objective > path->objective + 1e-9 && trial.cost_m <= problem.budget_m + 1e-9) {

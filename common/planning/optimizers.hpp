@@ -47,9 +47,10 @@ void fillBudget(const PlanningProblem& problem, ViewpointPath* path, const Plann
 /// Local search on a path: remove a run of 1, 2, 4 or 8 consecutive views (those that lose the
 /// least objective per metre of travel they free first), 2-opt, refill the budget by insertion,
 /// 2-opt; keep the result if its objective is higher; repeat until no move helps, `max_moves`
-/// moves were tried, or the control stops it. Never lowers the objective; deterministic.
+/// moves were tried, `max_work` insertion costs were computed (the effort bound on large graphs),
+/// or the control stops it. Never lowers the objective; deterministic.
 void removeReinsert(const PlanningProblem& problem, ViewpointPath* path, size_t max_moves,
-                    const PlannerControl& control = {});
+                    uint64_t max_work = 3000000000ull, const PlannerControl& control = {});
 
 /// The node with the largest information of its own (a start when none is given), among the
 /// nodes of the largest connected component.

@@ -45,3 +45,22 @@ plan3d_cli_error_test(graph_missing_map "map file = /nonexistent/map.ot: no such
   graph --map /nonexistent/map.ot --out ${CLI_OUT}/missing_map/graph.bin)
 plan3d_cli_error_test(graph_bad_normals "scene = /nonexistent/mesh.ply: no such file"
   graph --views 4 --width 60 --height 45 --focal 35 --normals /nonexistent/mesh.ply --out ${CLI_OUT}/bad_normals/graph.bin)
+
+set(SMALL_JOB --views 6 --width 120 --height 90 --focal 69 --candidates 300)
+plan3d_cli_test(plan_small "recheck ok" plan ${SMALL_JOB} --budget-m 120 --local-search 20
+  --out ${CLI_OUT}/plan.json --json ${CLI_OUT}/plan_summary.json)
+plan3d_cli_test(plan_time_budget "budget 200 s" plan ${SMALL_JOB} --budget-s 200 --method cost-benefit
+  --out ${CLI_OUT}/plan_time.json)
+plan3d_cli_test(plan_pattern "plan: circle" plan ${SMALL_JOB} --budget-m 300 --method circle
+  --out ${CLI_OUT}/plan_circle.json)
+plan3d_cli_error_test(plan_negative_budget "budget_m = -3: must be greater than 0"
+  plan --budget-m -3 --out ${CLI_OUT}/neg/plan.json)
+plan3d_cli_error_test(plan_nan_budget "budget_m = nan: must be a finite number"
+  plan --budget-m nan --out ${CLI_OUT}/nan/plan.json)
+plan3d_cli_error_test(plan_unknown_method "method = teleport: unknown"
+  plan --method teleport --out ${CLI_OUT}/teleport/plan.json)
+plan3d_cli_error_test(plan_two_budgets "give either --budget-m or --budget-s"
+  plan --budget-m 100 --budget-s 100 --out ${CLI_OUT}/two/plan.json)
+plan3d_cli_error_test(plan_bad_home "--home = 1,2: expected x,y,z" plan --home 1,2 --out ${CLI_OUT}/home/plan.json)
+plan3d_cli_error_test(plan_missing_graph "graph file = /nonexistent/g.bin: no such file"
+  plan ${SMALL_JOB} --graph /nonexistent/g.bin --out ${CLI_OUT}/nograph/plan.json)

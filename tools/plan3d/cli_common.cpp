@@ -181,31 +181,26 @@ GraphOptions GraphArgs::toOptions(const CameraIntrinsics& camera) const {
 
 Prepared prepare(const SiteArgs& site, const ScanArgs& scan_args, const GraphArgs& graph_args,
                  const std::string& map_file, const std::string& graph_file, bool build_graph) {
-  Prepared p;
-  p.job = loadJob(site.toOptions());
-  const ScanOptions scan_options = scan_args.toOptions();
-  const GraphOptions graph_options = graph_args.toOptions(scan_options.camera);
-  p.scan = runInitialScan(p.job, scan_options);
-  if (!map_file.empty()) {
-    p.map = std::make_unique<OccupancyMap>(OccupancyMap::load(map_file, scan_args.mapParams(p.scan, p.job)));
-  } else {
-    p.map = std::make_unique<OccupancyMap>(buildMap(p.scan, scan_args.mapParams(p.scan, p.job), &p.integration_s));
+  PrepareOptions o;
+  o.site = site.toOptions();
+  o.scan = scan_args.toOptions();
+  o.graph = graph_args.toOptions(o.scan.camera);
+  if (scan_args.resolution_m) {
+    o.auto_resolution = false;
+    o.map.resolution_m = *scan_args.resolution_m;
   }
-  p.space = std::make_unique<FreeSpace>(*p.map, p.job, graph_options.candidates.drone, graph_options.graph.motion.check_step_m);
-  p.scoring = std::make_unique<ScoringContext>(p.job, p.scan, *p.space, graph_options);
-  p.graph_options = graph_options;
-  if (!graph_file.empty()) {
-    p.graph = loadGraph(graph_file);
-    p.graph_loaded = true;
-  } else if (build_graph) {
-    p.graph = buildCandidateGraph(p.job, p.scan, *p.map, *p.space, *p.scoring, graph_options, &p.stats,
-                                  [](const std::string& stage, size_t done, size_t total) {
-                                    if (stage == "scoring" && (done == total || done % 1024 == 0))
-                                      std::cerr << "\rscoring " << done << "/" << total << (done == total ? "\n" : "")
-                                                << std::flush;
-                                  });
+  if (scan_args.max_range_m) {
+    o.auto_max_range = false;
+    o.map.max_range_m = *scan_args.max_range_m;
   }
-  return p;
+  o.bounded_map = !scan_args.unbounded;
+  o.map_file = map_file;
+  o.graph_file = graph_file;
+  o.build_graph = build_graph;
+  return prepareJob(o, [](const std::string& stage, size_t done, size_t total) {
+    if (stage == "scoring" && (done == total || done % 1024 == 0))
+      std::cerr << "\rscoring " << done << "/" << total << (done == total ? "\n" : "") << std::flush;
+  });
 }
 
 Json graphSummary(const Prepared& p, bool list) {

@@ -10,6 +10,7 @@
 #include "io/graph_file.hpp"
 #include "pipeline/graph_build.hpp"
 #include "pipeline/job.hpp"
+#include "pipeline/prepare.hpp"
 
 namespace plan3d::cli {
 
@@ -76,20 +77,8 @@ struct GraphArgs {
   DroneModel drone() const;
 };
 
-/// Everything up to the candidate graph, from the command line: the job, the initial scan, the
-/// map (built, or loaded with --map), the free space and the graph (built, or loaded with --graph).
-struct Prepared {
-  Job job;
-  InitialScan scan;
-  std::unique_ptr<OccupancyMap> map;
-  double integration_s = 0;
-  std::unique_ptr<FreeSpace> space;
-  std::unique_ptr<ScoringContext> scoring;
-  GraphOptions graph_options;
-  ViewpointGraph graph;
-  GraphBuildStats stats;
-  bool graph_loaded = false;
-};
+/// Everything up to the candidate graph, from the command line (--map, --graph reuse files).
+using Prepared = PreparedJob;
 Prepared prepare(const SiteArgs& site, const ScanArgs& scan, const GraphArgs& graph, const std::string& map_file,
                  const std::string& graph_file, bool build_graph);
 

@@ -1,0 +1,140 @@
+// Planner benchmark (issue 4): lazy vs plain evaluation of the optimisers on one graph, side by
+// side, and the objective of every method over a range of budgets (the paper's Fig. 5), written
+// as CSV, Markdown and a PNG chart.
+//
+//   build/bin/bench_planner [--scene S] [--graph FILE] [--candidates N] [--budgets 300,600,...]
+//                           [--out DIR] [--speed-budget B] [--methods m1,m2,...]
+#include <cstdio>
+#include <fstream>
+#include <map>
+#include <sstream>
+#include <string>
+
+#include "core/parallel.hpp"
+#include "core/timer.hpp"
+#include "core/files.hpp"
+#include "io/plot.hpp"
+#include "pipeline/plan_job.hpp"
+#include "pipeline/prepare.hpp"
+
+using namespace plan3d;
+
+namespace {
+
+std::vector<std::string> split(const std::string& s) {
+  std::vector<std::string> out;
+  std::stringstream in(s);
+  std::string item;
+  while (std::getline(in, item, ',')) out.push_back(item);
+  return out;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  PrepareOptions prep;
+  std::string out_dir = "out/bench_planner";
+  std::vector<double> budgets = {300, 600, 900, 1500, 3000};
+  std::vector<std::string> methods = {"recursive", "greedy", "cost-benefit", "greedy-tour", "milp", "hemisphere", "circle", "meander"};
+  double speed_budget = 900;
+  for (int i = 1; i + 1 < argc; i += 2) {
+    const std::string a = argv[i], v = argv[i + 1];
+    if (a == "--scene") prep.site.scene = v;
+    if (a == "--graph") prep.graph_file = v;
+    if (a == "--candidates") prep.graph.candidates.max_count = std::stoi(v);
+    if (a == "--out") out_dir = v;
+    if (a == "--speed-budget") speed_budget = std::stod(v);
+    if (a == "--methods") methods = split(v);
+    if (a == "--budgets") {
+      budgets.clear();
+      for (const auto& b : split(v)) budgets.push_back(std::stod(b));
+    }
+  }
+  Stopwatch total;
+  const PreparedJob p = prepareJob(prep);
+  const ViewpointGraph& g = p.graph;
+  std::setvbuf(stdout, nullptr, _IOLBF, 0);  // progress lines as they come, also into a file
+  std::printf("scene %s: %zu candidates, %zu edges, %zu ROI surface voxels (graph %s)\n", p.job.scene.name.c_str(),
+              g.nodeCount(), g.edges.size(), g.voxel_centers_m.size(), p.graph_loaded ? "loaded" : "built");
+
+  // 1. Lazy vs plain, the optimiser alone (no improvement), same problem.
+  {
+    const Objective objective(g);
+    const TravelDistances travel(g);
+    PlanningProblem problem{objective, travel, 0, 0, speed_budget, 0.0, {}};
+    problem.start = problem.end = bestStartView(objective);
+    std::printf("\nlazy vs plain evaluation at %.0f m (optimiser only, %d threads):\n", speed_budget, activeThreads());
+    std::printf("%-26s %10s %10s %12s %12s %8s %s\n", "method", "lazy s", "plain s", "lazy evals", "plain evals",
+                "speed-up", "same path");
+    auto row = [&](const char* name, auto&& run) {
+      travel.from(problem.start);  // warm the distance cache for both
+      const ViewpointPath lazy = run(true);
+      const ViewpointPath plain = run(false);
+      std::printf("%-26s %10.3f %10.3f %12zu %12zu %7.1fx %s\n", name, lazy.seconds, plain.seconds, lazy.evaluations,
+                  plain.evaluations, plain.seconds / std::max(lazy.seconds, 1e-9),
+                  lazy.views == plain.views ? "yes" : "NO");
+    };
+    row("recursive greedy", [&](bool lazy) { return recursiveGreedy(problem, {lazy}); });
+    row("greedy (next best view)", [&](bool lazy) { return nextBestView(problem, {false, lazy}); });
+    row("cost-benefit", [&](bool lazy) { return nextBestView(problem, {true, lazy}); });
+    row("greedy tour", [&](bool lazy) { return greedyTour(problem, {false, lazy}); });
+  }
+
+  // 2. Objective vs budget, every method through the whole planning step (as plan3d plan).
+  std::map<std::string, Series> series;
+  std::ofstream csv;
+  std::string md = "| method |";
+  for (double b : budgets) md += " " + std::to_string(static_cast<int>(b)) + " m |";
+  md += "\n|---|";
+  for (size_t i = 0; i < budgets.size(); ++i) md += "---|";
+  md += "\n";
+  std::map<std::string, std::vector<double>> table;
+  std::string csv_text = "method,budget_m,objective,captures,length_m,total_time_s,planning_s,recheck\n";
+  std::printf("\nobjective vs budget (%zu ROI surface voxels):\n", g.voxel_centers_m.size());
+  for (const std::string& m : methods) {
+    Series s;
+    s.name = m;
+    for (double b : budgets) {
+      PlanJobOptions o;
+      o.method = m;
+      o.budget = {Budget::Kind::kDistance, b};
+      o.milp.time_limit_s = 60;
+      const PlanJobResult r = planJob(p.job, g, *p.space, *p.scoring, p.graph_options, o);
+      s.x.push_back(b);
+      s.y.push_back(r.plan.objective);
+      table[m].push_back(r.plan.objective);
+      char line[256];
+      std::snprintf(line, sizeof(line), "%s,%.0f,%.2f,%zu,%.1f,%.1f,%.2f,%s\n", m.c_str(), b, r.plan.objective,
+                    r.plan.captures(), r.plan.length_m, r.plan.total_time_s, r.plan.planning_s,
+                    r.check_errors.empty() ? "ok" : "FAILED");
+      csv_text += line;
+      std::printf("  %-14s %6.0f m: objective %9.1f, %4zu captures, %6.1f m, planning %6.2f s%s\n", m.c_str(), b,
+                  r.plan.objective, r.plan.captures(), r.plan.length_m, r.plan.planning_s,
+                  r.check_errors.empty() ? "" : " RECHECK FAILED");
+      std::fflush(stdout);
+    }
+    series[m] = s;
+  }
+  for (const std::string& m : methods) {
+    md += "| " + m + " |";
+    for (size_t i = 0; i < budgets.size(); ++i) {
+      double best = 0;
+      for (const auto& [name, values] : table) best = std::max(best, values[i]);
+      char cell[64];
+      std::snprintf(cell, sizeof(cell), table[m][i] >= best - 1e-9 ? " **%.1f** |" : " %.1f |", table[m][i]);
+      md += cell;
+    }
+    md += "\n";
+  }
+  std::vector<Series> ordered;
+  for (const std::string& m : methods) ordered.push_back(series[m]);
+  std::string name = p.job.scene.name;
+  for (char& c : name)
+    if (c == '/' || c == ':' || c == '.') c = '_';
+  const std::string base = out_dir + "/" + name;
+  writeFileAtomic(base + ".csv", [&](std::ostream& o) { o << csv_text; });
+  writeFileAtomic(base + ".md", [&](std::ostream& o) { o << md; });
+  lineChart(base + ".png", "objective vs budget: " + p.job.scene.name, "budget (m)", "objective", ordered);
+  std::printf("\n%s\nwrote %s.{csv,md,png} (%.0f s total)\n", md.c_str(), base.c_str(), total.seconds());
+  return 0;
+}

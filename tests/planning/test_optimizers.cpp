@@ -1,0 +1,182 @@
+#include <catch2/catch.hpp>
+#include <atomic>
+#include <random>
+
+#include "planning/fixture.hpp"
+#include "planning/milp.hpp"
+#include "planning/optimizers.hpp"
+
+using namespace plan3d;
+
+namespace {
+
+struct Problem {
+  Objective objective;
+  TravelDistances travel;
+  PlanningProblem problem;
+  explicit Problem(double budget_m, double view_cost_m = 0)
+      : objective(test::house().graph), travel(test::house().graph),
+        problem{objective, travel, 0, 0, budget_m, view_cost_m, {}} {
+    problem.start = problem.end = bestStartView(objective);
+  }
+};
+
+void checkWithinBudget(const PlanningProblem& p, const ViewpointPath& path) {
+  CHECK(path.views.front() == p.start);
+  CHECK(path.views.back() == p.end);
+  CHECK(pathCost(p, path.views) <= p.budget_m + 1e-6);
+  CHECK(path.objective == Approx(p.objective.evaluate(path.views)));
+}
+
+}  // namespace
+
+TEST_CASE("lazy and plain evaluation return identical paths, with fewer evaluations", "[planning]") {
+  for (double budget : {40.0, 120.0}) {
+    Problem pr(budget);
+    const ViewpointPath lazy = recursiveGreedy(pr.problem, {true});
+    const ViewpointPath plain = recursiveGreedy(pr.problem, {false});
+    INFO("budget " << budget);
+    CHECK(lazy.views == plain.views);
+    CHECK(lazy.objective == plain.objective);
+    CHECK(lazy.evaluations < plain.evaluations);
+    checkWithinBudget(pr.problem, lazy);
+    for (bool cb : {false, true}) {
+      CHECK(nextBestView(pr.problem, {cb, true}).views == nextBestView(pr.problem, {cb, false}).views);
+      CHECK(greedyTour(pr.problem, {cb, true}).views == greedyTour(pr.problem, {cb, false}).views);
+    }
+  }
+}
+
+TEST_CASE("every optimiser stays within the budget, with and without per-view costs", "[planning]") {
+  for (double view_cost : {0.0, 5.0}) {
+    Problem pr(80, view_cost);
+    for (const ViewpointPath& p :
+         {recursiveGreedy(pr.problem), nextBestView(pr.problem, {false}), nextBestView(pr.problem, {true}),
+          greedyTour(pr.problem), bestOfGreedyAndCostBenefit(pr.problem)}) {
+      INFO(p.method << " view cost " << view_cost);
+      checkWithinBudget(pr.problem, p);
+      CHECK(p.status == PlanStatus::kComplete);
+      CHECK(p.views.size() > 3);
+    }
+  }
+}
+
+TEST_CASE("2-opt, filling and local search keep the budget and never lower the objective", "[planning]") {
+  Problem pr(100);
+  ViewpointPath p = recursiveGreedy(pr.problem);
+  const double before = p.objective;
+  const double cost_before = pathCost(pr.problem, p.views);
+  twoOpt(pr.problem, &p);
+  CHECK(pathCost(pr.problem, p.views) <= cost_before + 1e-9);
+  CHECK(pr.objective.evaluate(p.views) == Approx(before));
+  fillBudget(pr.problem, &p);
+  CHECK(p.objective >= before);
+  const double filled = p.objective;
+  removeReinsert(pr.problem, &p, 100);
+  CHECK(p.objective >= filled);
+  checkWithinBudget(pr.problem, p);
+}
+
+// NOTE: at budgets that barely leave the start (tens of metres here) cost-benefit can win: the
+// recursion's first middle is the best view anywhere in reach, and flying there and back eats the
+// budget (docs/PLANNER.md shows where). From the scale of a flight around the scene on, ours wins.
+TEST_CASE("recursive greedy beats next best view and cost-benefit from flight-scale budgets on", "[planning]") {
+  for (double budget : {150.0, 250.0, 400.0}) {
+    Problem pr(budget);
+    ViewpointPath ours = recursiveGreedy(pr.problem);
+    twoOpt(pr.problem, &ours);
+    fillBudget(pr.problem, &ours);
+    twoOpt(pr.problem, &ours);
+    removeReinsert(pr.problem, &ours, 300);
+    const ViewpointPath nbv = nextBestView(pr.problem, {false});
+    const ViewpointPath cb = nextBestView(pr.problem, {true});
+    INFO("budget " << budget << ": ours " << ours.objective << ", greedy " << nbv.objective << ", cost-benefit "
+                   << cb.objective);
+    CHECK(ours.objective >= nbv.objective);
+    CHECK(ours.objective >= cb.objective);
+  }
+}
+
+TEST_CASE("recursive greedy reaches at least 90% of the exact optimum on small random instances", "[planning]") {
+  const ViewpointGraph& g = test::house().graph;
+  std::mt19937 rng(2024);
+  double sum = 0, worst = 1;
+  int solved = 0;
+  for (int instance = 0; instance < 20; ++instance) {
+    Problem pr(0);
+    // 15-25 candidates near the start, a budget for a handful of them.
+    const uint32_t start = pr.problem.start;
+    const auto d = pr.travel.from(start);
+    std::vector<uint32_t> near;
+    for (uint32_t v = 0; v < g.nodeCount(); ++v)
+      if (v != start && std::isfinite((*d)[v]) && (*d)[v] < 25) near.push_back(v);
+    std::shuffle(near.begin(), near.end(), rng);
+    const size_t n = 15 + rng() % 11;
+    REQUIRE(near.size() >= n);
+    pr.problem.allowed.assign(g.nodeCount(), 0);
+    for (size_t i = 0; i < n; ++i) pr.problem.allowed[near[i]] = 1;
+    pr.problem.budget_m = 20 + static_cast<double>(rng() % 30);
+    MilpParams mp;
+    mp.time_limit_s = 120;
+    const ViewpointPath exact = exactOrienteering(pr.problem, mp);
+    REQUIRE(exact.status == PlanStatus::kComplete);  // proven optimal
+    checkWithinBudget(pr.problem, exact);
+    ViewpointPath ours = recursiveGreedy(pr.problem);
+    twoOpt(pr.problem, &ours);
+    fillBudget(pr.problem, &ours);
+    removeReinsert(pr.problem, &ours, 200);
+    checkWithinBudget(pr.problem, ours);
+    CHECK(ours.objective <= exact.objective + 1e-6);  // nothing beats the optimum
+    const double ratio = exact.objective > 0 ? ours.objective / exact.objective : 1.0;
+    sum += ratio;
+    worst = std::min(worst, ratio);
+    ++solved;
+  }
+  const double mean = sum / solved;
+  WARN("recursive greedy / optimum over " << solved << " instances: mean " << mean << ", min " << worst);
+  CHECK(mean >= 0.9);
+}
+
+TEST_CASE("the Roberts-style MILP returns a tour within the budget", "[planning]") {
+  Problem pr(60);
+  MilpParams mp;
+  mp.reduced_candidates = 25;
+  mp.time_limit_s = 20;
+  const ViewpointPath p = robertsMilp(pr.problem, mp);
+  checkWithinBudget(pr.problem, p);
+  CHECK(p.views.size() >= 3);
+}
+
+TEST_CASE("anytime: a passed deadline or a cancel flag returns a valid path with its status", "[planning]") {
+  Problem pr(200);
+  PlannerControl past;
+  past.deadline = std::chrono::steady_clock::now() - std::chrono::seconds(1);
+  const ViewpointPath timeout = recursiveGreedy(pr.problem, {}, past);
+  CHECK(timeout.status == PlanStatus::kTimeout);
+  checkWithinBudget(pr.problem, timeout);
+  std::atomic<bool> cancel{false};
+  PlannerControl c;
+  c.cancel = &cancel;
+  size_t reports = 0;
+  c.progress = [&](const PlannerProgress& progress) {
+    ++reports;
+    if (progress.views >= 5) cancel = true;
+  };
+  const ViewpointPath cancelled = recursiveGreedy(pr.problem, {}, c);
+  CHECK(cancelled.status == PlanStatus::kCancelled);
+  CHECK(reports >= 5);
+  checkWithinBudget(pr.problem, cancelled);
+  CHECK(cancelled.views.size() < recursiveGreedy(pr.problem).views.size());
+}
+
+TEST_CASE("a budget too small to move gives the start alone with its status", "[planning]") {
+  Problem pr(200);
+  pr.problem.end = pr.problem.start == 0 ? 1 : 0;
+  pr.problem.budget_m = 0.5 * pr.travel.between(pr.problem.start, pr.problem.end);
+  if (!std::isfinite(pr.problem.budget_m)) pr.problem.budget_m = 0;
+  const ViewpointPath p = recursiveGreedy(pr.problem);
+  CHECK((p.status == PlanStatus::kBudgetTooSmall || p.status == PlanStatus::kInvalidStart));
+  CHECK(p.views.size() == 1);
+  pr.problem.start = 999999;
+  CHECK(recursiveGreedy(pr.problem).status == PlanStatus::kInvalidStart);
+}

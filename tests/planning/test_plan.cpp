@@ -1,0 +1,123 @@
+#include <catch2/catch.hpp>
+#include <cmath>
+
+#include "core/error.hpp"
+#include "io/plan_json.hpp"
+#include "pipeline/plan_job.hpp"
+#include "planning/fixture.hpp"
+
+using namespace plan3d;
+
+namespace {
+PlanJobResult plan(const std::string& method, Budget budget, int local_search = 200) {
+  const test::HouseGraph& h = test::house();
+  PlanJobOptions o;
+  o.method = method;
+  o.budget = budget;
+  o.local_search_moves = local_search;
+  o.milp.time_limit_s = 10;
+  o.milp.reduced_candidates = 25;
+  return planJob(h.job, h.graph, *h.space, *h.scoring, h.options, o);
+}
+}  // namespace
+
+TEST_CASE("the trajectory model: cruise between viewpoints, slow near them, 3 s each", "[planning]") {
+  TrajectoryParams p;
+  // 30 m straight, viewpoints at both ends: 3 m slow at each end (12 s) + 24 m cruise (8 s).
+  const TrajectoryEstimate t = estimateTrajectory({Vec3(0, 0, 0), Vec3(30, 0, 0)}, {0.0, 30.0}, p);
+  CHECK(t.length_m == Approx(30));
+  CHECK(t.flight_time_s == Approx(20).margin(0.3));
+  CHECK(t.total_time_s == Approx(26).margin(0.3));
+  // No viewpoints in between: cruise all the way.
+  CHECK(estimateTrajectory({Vec3(0, 0, 0), Vec3(30, 0, 0)}, {}, p).flight_time_s == Approx(10).margin(0.3));
+  // A path that doubles back is flown, not skipped.
+  const TrajectoryEstimate back = estimateTrajectory({Vec3(0, 0, 0), Vec3(30, 0, 0), Vec3(0, 0, 0)}, {}, p);
+  CHECK(back.flight_time_s > 18);
+  CHECK(p.viewCostSeconds() == Approx(13.0));
+}
+
+TEST_CASE("every method gives a plan within budget that passes its recheck", "[planning]") {
+  for (const std::string& m : planMethods()) {
+    if (m == "exact") continue;  // small graphs only
+    for (Budget b : {Budget{Budget::Kind::kDistance, 120.0}, Budget{Budget::Kind::kTime, 300.0}}) {
+      INFO(m << " budget " << b.value << " " << b.unit());
+      const PlanJobResult r = plan(m, b, 50);
+      CHECK(r.check_errors.empty());
+      for (const auto& e : r.check_errors) WARN(e);
+      const Plan& p = r.plan;
+      CHECK(p.viewpoints.size() >= 2);
+      CHECK((b.kind == Budget::Kind::kDistance ? p.length_m : p.total_time_s) <= b.value + 1e-6);
+      CHECK(p.segments.size() + 1 == p.viewpoints.size());
+      CHECK(p.objective > 0);
+    }
+  }
+}
+
+TEST_CASE("plans are deterministic, rechecked at a finer step, and consecutive views match", "[planning]") {
+  const test::HouseGraph& h = test::house();
+  const PlanJobResult a = plan("recursive", {Budget::Kind::kDistance, 150.0});
+  const PlanJobResult b = plan("recursive", {Budget::Kind::kDistance, 150.0});
+  REQUIRE(a.plan.viewpoints.size() == b.plan.viewpoints.size());
+  for (size_t i = 0; i < a.plan.viewpoints.size(); ++i) CHECK(a.plan.viewpoints[i].node == b.plan.viewpoints[i].node);
+  const MotionChecker finer(*h.space->validator, 0.01);
+  for (const auto& s : a.plan.segments) CHECK(finer.pathValid(s));
+  for (size_t i = 0; i + 1 < a.plan.viewpoints.size(); ++i)
+    CHECK(matchable(h.graph.observations[a.plan.viewpoints[i].node], h.graph.observations[a.plan.viewpoints[i + 1].node],
+                    0.4));
+  // The recheck catches a broken plan.
+  Plan broken = a.plan;
+  broken.segments[0].push_back(Vec3(1000, 1000, 1000));
+  CHECK_FALSE(checkPlan(broken, h.graph, *h.space->checker, PlanOptions()).empty());
+}
+
+TEST_CASE("a home position starts and ends the plan", "[planning]") {
+  const test::HouseGraph& h = test::house();
+  PlanJobOptions o;
+  o.budget = {Budget::Kind::kDistance, 120.0};
+  o.home_m = h.graph.views[3].position_m + Vec3(0.05, 0.05, 0.0);
+  o.local_search_moves = 20;
+  const PlanJobResult r = planJob(h.job, h.graph, *h.space, *h.scoring, h.options, o);
+  CHECK(r.check_errors.empty());
+  REQUIRE(r.plan.viewpoints.size() > 2);
+  CHECK(r.plan.viewpoints.front().type == PlanViewpoint::Type::kHome);
+  CHECK(r.plan.viewpoints.back().type == PlanViewpoint::Type::kHome);
+  CHECK((r.plan.viewpoints.front().pose.position_m - *o.home_m).norm() < 1e-9);
+  o.home_m = Vec3(0, 0, 1.0);  // inside the house
+  CHECK_THROWS_WITH(planJob(h.job, h.graph, *h.space, *h.scoring, h.options, o), Catch::Contains("home"));
+}
+
+TEST_CASE("bad budgets and methods are clear errors; a tiny budget is an empty plan", "[planning]") {
+  CHECK_THROWS_WITH(plan("recursive", {Budget::Kind::kDistance, -5}), Catch::Contains("budget_m = -5"));
+  CHECK_THROWS_WITH(plan("recursive", {Budget::Kind::kDistance, std::nan("")}), Catch::Contains("budget_m"));
+  CHECK_THROWS_WITH(plan("recursive", {Budget::Kind::kTime, 0}), Catch::Contains("budget_s = 0"));
+  CHECK_THROWS_WITH(plan("teleport", {Budget::Kind::kDistance, 100}), Catch::Contains("method = teleport"));
+  const PlanJobResult tiny = plan("recursive", {Budget::Kind::kDistance, 1e-3});
+  CHECK(tiny.plan.viewpoints.size() == 1);
+  CHECK(tiny.plan.length_m == 0);
+  CHECK(tiny.check_errors.empty());
+  // A time budget below the first viewpoint's 3 s: nothing fits at all.
+  const PlanJobResult none = plan("recursive", {Budget::Kind::kTime, 1.0});
+  CHECK(none.plan.status == PlanStatus::kBudgetTooSmall);
+}
+
+TEST_CASE("plan.json round trip keeps viewpoints, types and segments", "[planning]") {
+  const PlanJobResult r = plan("recursive", {Budget::Kind::kDistance, 100.0}, 20);
+  const Json j = planToJson(r.plan, r.check_errors);
+  CHECK(j["schema"] == "plan3d.plan");
+  CHECK(j["version"] == 1);
+  for (const char* key : {"method", "status", "budget", "length_m", "flight_time_s", "objective", "viewpoints", "segments"})
+    CHECK(j.contains(key));
+  const Plan back = planFromJson(j);
+  REQUIRE(back.viewpoints.size() == r.plan.viewpoints.size());
+  for (size_t i = 0; i < back.viewpoints.size(); ++i) {
+    CHECK((back.viewpoints[i].pose.position_m - r.plan.viewpoints[i].pose.position_m).norm() < 1e-9);
+    CHECK(back.viewpoints[i].type == r.plan.viewpoints[i].type);
+  }
+  CHECK(back.segments.size() == r.plan.segments.size());
+  Json bad = j;
+  bad["viewpoints"][0]["pitch_deg"] = 30;
+  CHECK_THROWS_WITH(planFromJson(bad), Catch::Contains("plan.viewpoints[0].pitch"));
+  bad = j;
+  bad["schema"] = "other";
+  CHECK_THROWS_WITH(planFromJson(bad), Catch::Contains("plan.schema"));
+}

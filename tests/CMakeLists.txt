@@ -24,6 +24,7 @@ plan3d_add_test(test_motion SOURCES motion/test_graph.cpp DEPS plan3d::pipeline)
 plan3d_add_test(test_planning SOURCES planning/test_objective.cpp planning/test_optimizers.cpp
   planning/test_plan.cpp DEPS plan3d::pipeline)
 target_include_directories(test_planning PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+plan3d_add_test(test_eval SOURCES eval/test_eval.cpp DEPS plan3d::eval)
 plan3d_add_test(test_io SOURCES io/test_colmap.cpp io/test_site.cpp DEPS plan3d::pipeline)
 
 # Real third-party scenes (../shared/scenes): one test per file, only when they are there.

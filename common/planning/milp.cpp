@@ -12,6 +12,7 @@
 
 #include "core/error.hpp"
 #include "core/timer.hpp"
+#include "planning/optimizers.hpp"
 
 namespace plan3d {
 namespace {
@@ -24,7 +25,8 @@ struct MilpResult {
 // The orienteering MILP over `nodes` (nodes[0] = the start, also the end). With `rewards`,
 // the objective is additive; without, the exact coverage objective.
 MilpResult solveOrienteering(const PlanningProblem& p, const std::vector<uint32_t>& nodes,
-                             const std::vector<double>* rewards, double time_limit_s) {
+                             const std::vector<double>* rewards, double time_limit_s,
+                             const std::vector<uint32_t>& warm_tour) {
   const size_t n = nodes.size();
   const Objective& obj = p.objective;
   CoinModel model;
@@ -147,6 +149,41 @@ MilpResult solveOrienteering(const PlanningProblem& p, const std::vector<uint32_
   cbc.setMaximumSeconds(std::max(0.1, time_limit_s));
   cbc.setAllowableGap(1e-7);
   cbc.setAllowableFractionGap(1e-9);
+  // A warm start (a feasible tour) gives CBC an incumbent from the first second on, as MILP
+  // solvers' own heuristics would; without one, large instances may end the time limit empty.
+  if (warm_tour.size() >= 2) {
+    std::vector<double> sol(static_cast<size_t>(model.numberColumns()), 0.0);
+    std::vector<size_t> index_of(n, n);
+    std::unordered_map<uint32_t, size_t> pos;
+    for (size_t i = 0; i < n; ++i) pos[nodes[i]] = i;
+    bool ok = true;
+    for (size_t k = 0; k + 1 < warm_tour.size() && ok; ++k) {
+      const auto a = pos.find(warm_tour[k]), b = pos.find(warm_tour[k + 1]);
+      if (a == pos.end() || b == pos.end() || a->second == b->second) continue;
+      if (z[a->second][b->second] < 0) ok = false;
+      else sol[z[a->second][b->second]] = 1.0;
+    }
+    if (ok) {
+      size_t order = 1;
+      for (size_t k = 1; k + 1 < warm_tour.size(); ++k) {
+        const size_t i = pos.at(warm_tour[k]);
+        sol[x[i]] = 1.0;
+        sol[u[i]] = static_cast<double>(order++);
+      }
+      sol[x[0]] = 1.0;
+      for (size_t i = 1; i < n; ++i)
+        if (sol[x[i]] == 0.0) sol[u[i]] = static_cast<double>(n - 1);
+      for (size_t k = 0; k < saturable.size(); ++k) {
+        double cover = 0;
+        for (const auto& [i, q] : saturable[k].second) cover += sol[x[i]] * obj.unitsToInformation(q);
+        sol[y[k]] = std::min(cover, obj.unitsToInformation(obj.capUnits(saturable[k].first)));
+      }
+      double value = 0;
+      for (size_t i = 0; i < n; ++i) value -= x_reward[i] * sol[x[i]];
+      for (size_t k = 0; k < y.size(); ++k) value -= sol[y[k]];
+      cbc.setBestSolution(sol.data(), static_cast<int>(sol.size()), value, true);
+    }
+  }
   cbc.branchAndBound();
   MilpResult result;
   result.optimal = cbc.isProvenOptimal();
@@ -197,7 +234,7 @@ ViewpointPath exactOrienteering(const PlanningProblem& problem, const MilpParams
     if (v != problem.start && problem.isAllowed(v) && 2 * (*from_start)[v] + problem.view_cost_m <= problem.budget_m)
       nodes.push_back(v);
   }
-  const MilpResult r = solveOrienteering(problem, nodes, nullptr, remainingSeconds(control, params.time_limit_s));
+  const MilpResult r = solveOrienteering(problem, nodes, nullptr, remainingSeconds(control, params.time_limit_s), {});
   path.views = r.tour;
   path.status = r.optimal ? PlanStatus::kComplete : PlanStatus::kTimeout;
   finishPath(problem, &path);
@@ -243,7 +280,13 @@ ViewpointPath robertsMilp(const PlanningProblem& problem, const MilpParams& para
     rewards.push_back(obj.unitsToInformation(g));  // the additive approximation
     obj.add(top.second, coverage);
   }
-  const MilpResult r = solveOrienteering(problem, nodes, &rewards, remainingSeconds(control, params.time_limit_s));
+  // Warm start: cost-benefit next best view over the reduced set.
+  PlanningProblem reduced = problem;
+  reduced.allowed.assign(obj.viewCount(), 0);
+  for (uint32_t v : nodes) reduced.allowed[v] = 1;
+  const ViewpointPath warm = nextBestView(reduced, {true, true}, control);
+  const MilpResult r =
+      solveOrienteering(problem, nodes, &rewards, remainingSeconds(control, params.time_limit_s), warm.views);
   path.views = r.tour;
   path.status = r.optimal ? PlanStatus::kComplete : PlanStatus::kTimeout;
   finishPath(problem, &path);

@@ -9,6 +9,7 @@
 #include "io/json_io.hpp"
 #include "io/graph_file.hpp"
 #include "pipeline/graph_build.hpp"
+#include "pipeline/evaluate.hpp"
 #include "pipeline/job.hpp"
 #include "pipeline/prepare.hpp"
 
@@ -85,6 +86,20 @@ Prepared prepare(const SiteArgs& site, const ScanArgs& scan, const GraphArgs& gr
 /// JSON summary of a graph build.
 Json graphSummary(const Prepared& p, bool list);
 
+/// Evaluation options (--max-distance, --max-incidence, --min-views, --delta, --voxel, --gt-spacing).
+struct EvalArgs {
+  double max_distance_m = FusionParams().max_distance_m;
+  double max_incidence_deg = FusionParams().max_incidence_deg;
+  int min_views = FusionParams().min_views;
+  double delta_m = EvalParams().delta_m;
+  double voxel_m = EvalParams().voxel_m;
+  double gt_spacing_m = EvalParams().gt_spacing_m;
+  double depth_noise = FusionParams().noise_per_m2;
+  void add(CLI::App& cmd);
+  EvalParams toParams(const CameraIntrinsics& camera) const;
+};
+Json evalToJson(const EvalResult& r, const GroundTruth& gt, const EvalParams& params);
+
 /// "x0,y0,z0,x1,y1,z1" -> box; throws InputError naming `field`.
 Box3 parseBox(const std::string& text, const std::string& field);
 
@@ -94,5 +109,7 @@ void say(const std::string& line);
 void addMapCommand(CLI::App& app, int* threads);
 void addGraphCommand(CLI::App& app);
 void addPlanCommand(CLI::App& app);
+void addEvalCommand(CLI::App& app);
+void addBenchCommand(CLI::App& app);
 
 }  // namespace plan3d::cli

@@ -17,6 +17,8 @@ int main(int argc, char** argv) {
   plan3d::cli::addMapCommand(app, &threads);
   plan3d::cli::addGraphCommand(app);
   plan3d::cli::addPlanCommand(app);
+  plan3d::cli::addEvalCommand(app);
+  plan3d::cli::addBenchCommand(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

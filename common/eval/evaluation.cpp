@@ -1,0 +1,317 @@
+#include "eval/evaluation.hpp"
+
+#include <tbb/enumerable_thread_specific.h>
+#include <tbb/parallel_for.h>
+#include <tbb/parallel_sort.h>
+
+#include <algorithm>
+#include <atomic>
+#include <cmath>
+#include <random>
+#include <unordered_map>
+
+#include "core/error.hpp"
+
+namespace plan3d {
+namespace {
+
+// Cell keys: 21 bits per axis around the origin (cells of a few cm: +-50 km at 5 cm).
+constexpr int64_t kOffset = 1 << 20;
+int64_t keyOf(const Eigen::Vector3i& c) {
+  return ((c.x() + kOffset) << 42) | ((c.y() + kOffset) << 21) | (c.z() + kOffset);
+}
+Eigen::Vector3i cellOf(const Eigen::Vector3f& p, double inv_cell) {
+  return Eigen::Vector3i(static_cast<int>(std::floor(p.x() * inv_cell)), static_cast<int>(std::floor(p.y() * inv_cell)),
+                         static_cast<int>(std::floor(p.z() * inv_cell)));
+}
+
+// Points bucketed by cell, for "is there a point within r" queries (cell size >= r).
+class PointHash {
+ public:
+  PointHash(const PointCloud& points, double cell) : inv_(1.0 / cell), points_(points) {
+    order_.resize(points.size());
+    std::vector<int64_t> keys(points.size());
+    tbb::parallel_for(size_t(0), points.size(), [&](size_t i) { keys[i] = keyOf(cellOf(points[i], inv_)); });
+    for (size_t i = 0; i < order_.size(); ++i) order_[i] = static_cast<uint32_t>(i);
+    tbb::parallel_sort(order_.begin(), order_.end(),
+                       [&](uint32_t a, uint32_t b) { return keys[a] < keys[b] || (keys[a] == keys[b] && a < b); });
+    ranges_.reserve(points.size() / 2 + 1);
+    for (size_t i = 0; i < order_.size();) {
+      size_t j = i;
+      while (j < order_.size() && keys[order_[j]] == keys[order_[i]]) ++j;
+      ranges_.emplace(keys[order_[i]], std::make_pair(static_cast<uint32_t>(i), static_cast<uint32_t>(j)));
+      i = j;
+    }
+  }
+  bool anyWithin(const Eigen::Vector3f& p, float r) const {
+    const Eigen::Vector3i c = cellOf(p, inv_);
+    const float r2 = r * r;
+    for (int dz = -1; dz <= 1; ++dz)
+      for (int dy = -1; dy <= 1; ++dy)
+        for (int dx = -1; dx <= 1; ++dx) {
+          auto it = ranges_.find(keyOf(c + Eigen::Vector3i(dx, dy, dz)));
+          if (it == ranges_.end()) continue;
+          for (uint32_t k = it->second.first; k < it->second.second; ++k)
+            if ((points_[order_[k]] - p).squaredNorm() <= r2) return true;
+        }
+    return false;
+  }
+  float nearestWithinCells(const Eigen::Vector3f& p, uint32_t self) const {
+    const Eigen::Vector3i c = cellOf(p, inv_);
+    float best = INFINITY;
+    for (int dz = -1; dz <= 1; ++dz)
+      for (int dy = -1; dy <= 1; ++dy)
+        for (int dx = -1; dx <= 1; ++dx) {
+          auto it = ranges_.find(keyOf(c + Eigen::Vector3i(dx, dy, dz)));
+          if (it == ranges_.end()) continue;
+          for (uint32_t k = it->second.first; k < it->second.second; ++k)
+            if (order_[k] != self) best = std::min(best, (points_[order_[k]] - p).squaredNorm());
+        }
+    return std::sqrt(best);
+  }
+
+ private:
+  double inv_;
+  const PointCloud& points_;
+  std::vector<uint32_t> order_;
+  std::unordered_map<int64_t, std::pair<uint32_t, uint32_t>> ranges_;
+};
+
+}  // namespace
+
+void FusionParams::check() const {
+  requirePositive(max_distance_m, "fusion.max_distance");
+  requireInRange(max_incidence_deg, 0.0, 90.0, "fusion.max_incidence");
+  requirePositive(agree_radius_m, "fusion.agree_radius");
+  requireInRange(noise_per_m2, 0.0, 1.0, "fusion.noise");
+  if (min_views < 1 || min_views > 64) throw InputError("fusion.min_views", toText(min_views), "must be within [1, 64]");
+  if (pixel_stride < 1 || pixel_stride > 64)
+    throw InputError("fusion.pixel_stride", toText(pixel_stride), "must be within [1, 64]");
+}
+
+void EvalParams::check() const {
+  requireInRange(voxel_m, 1e-3, 10.0, "eval.voxel");
+  requireInRange(delta_m, 1e-3, 10.0, "eval.delta");
+  requireInRange(gt_spacing_m, 1e-4, 1.0, "eval.gt_spacing");
+  fusion.check();
+  camera.check("eval.camera");
+}
+
+PointCloud fuseViews(const MeshRaycaster& scene, const std::vector<ViewPose>& views, const EvalParams& params,
+                     size_t* raw_points) {
+  params.check();
+  const FusionParams& f = params.fusion;
+  const double inv_cell = 1.0 / f.agree_radius_m;
+  const double cos_max = std::cos(degToRad(f.max_incidence_deg));
+  const CameraIntrinsics& cam = params.camera;
+  struct Cell {
+    Eigen::Vector3d sum = Eigen::Vector3d::Zero();
+    uint32_t count = 0;
+    uint32_t views[4] = {UINT32_MAX, UINT32_MAX, UINT32_MAX, UINT32_MAX};  // distinct images, first ones
+    uint8_t distinct = 0;
+  };
+  // Per image: its cells (key -> sum, count), built in parallel over images.
+  struct Sum {
+    Eigen::Vector3d sum = Eigen::Vector3d::Zero();  // Eigen leaves vectors uninitialised otherwise
+    uint32_t count = 0;
+  };
+  std::vector<std::vector<std::pair<int64_t, Sum>>> per_image(views.size());
+  std::atomic<size_t> raw{0};
+  tbb::parallel_for(size_t(0), views.size(), [&](size_t i) {
+    const Eigen::Isometry3d t = views[i].worldFromCamera();
+    const DepthNormalImage img = scene.renderDepthNormal(cam, t, f.max_distance_m * 2);
+    std::unordered_map<int64_t, Sum> cells;
+    std::mt19937_64 rng(f.seed * 1000003 + i);
+    std::normal_distribution<double> unit(0.0, 1.0);
+    size_t n = 0;
+    for (int v = 0; v < cam.height_px; v += f.pixel_stride) {
+      for (int u = 0; u < cam.width_px; u += f.pixel_stride) {
+        const float z = img.depth.at(u, v);
+        if (!(z > 0)) continue;
+        const Vec3 ray = t.linear() * cam.rayCamera(u, v);
+        const double dist = z * ray.norm();
+        if (dist > f.max_distance_m) continue;
+        const Eigen::Vector3f& normal = img.normal[static_cast<size_t>(v) * cam.width_px + u];
+        const double cos_incidence = std::abs(normal.cast<double>().dot(ray / ray.norm()));
+        if (cos_incidence < cos_max) continue;  // too grazing
+        double depth = z;
+        if (f.noise_per_m2 > 0) depth += f.noise_per_m2 * z * z / std::max(cos_incidence, 0.2) * unit(rng);
+        const Vec3 p = t.translation() + ray * depth;
+        Sum& c = cells[keyOf(cellOf(p.cast<float>(), inv_cell))];
+        c.sum += p;
+        ++c.count;
+        ++n;
+      }
+    }
+    raw += n;
+    per_image[i].assign(cells.begin(), cells.end());
+    std::sort(per_image[i].begin(), per_image[i].end(),
+              [](const auto& a, const auto& b) { return a.first < b.first; });  // deterministic merge order
+  });
+  if (raw_points) *raw_points = raw;
+  std::unordered_map<int64_t, Cell> all;
+  for (size_t i = 0; i < per_image.size(); ++i) {
+    for (const auto& [key, sc] : per_image[i]) {
+      Cell& c = all[key];
+      c.sum += sc.sum;
+      c.count += sc.count;
+      if (c.distinct < 4) c.views[c.distinct++] = static_cast<uint32_t>(i);
+    }
+    per_image[i].clear();
+    per_image[i].shrink_to_fit();
+  }
+  // Keep a cell when its neighbourhood holds points of min_views different images.
+  std::vector<std::pair<int64_t, const Cell*>> cells;
+  cells.reserve(all.size());
+  for (const auto& kv : all) cells.emplace_back(kv.first, &kv.second);
+  std::sort(cells.begin(), cells.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
+  std::vector<uint8_t> keep(cells.size(), 0);
+  tbb::parallel_for(size_t(0), cells.size(), [&](size_t k) {
+    const int64_t key = cells[k].first;
+    const Eigen::Vector3i c(static_cast<int>((key >> 42) - kOffset), static_cast<int>(((key >> 21) & 0x1FFFFF) - kOffset),
+                            static_cast<int>((key & 0x1FFFFF) - kOffset));
+    uint32_t seen[64];
+    int distinct = 0;
+    for (int dz = -1; dz <= 1 && distinct < f.min_views; ++dz)
+      for (int dy = -1; dy <= 1 && distinct < f.min_views; ++dy)
+        for (int dx = -1; dx <= 1 && distinct < f.min_views; ++dx) {
+          auto it = all.find(keyOf(c + Eigen::Vector3i(dx, dy, dz)));
+          if (it == all.end()) continue;
+          for (uint8_t q = 0; q < it->second.distinct && distinct < f.min_views; ++q) {
+            const uint32_t v = it->second.views[q];
+            if (std::find(seen, seen + distinct, v) == seen + distinct) seen[distinct++] = v;
+          }
+        }
+    keep[k] = distinct >= f.min_views;
+  });
+  PointCloud fused;
+  for (size_t k = 0; k < cells.size(); ++k) {
+    if (keep[k]) fused.push_back((cells[k].second->sum / cells[k].second->count).cast<float>());
+  }
+  return fused;
+}
+
+PointCloud sampleSurface(const TriangleMesh& mesh, const Region& region, double spacing) {
+  requirePositive(spacing, "gt_spacing");
+  const Box3 bounds = region.bounds();
+  tbb::enumerable_thread_specific<PointCloud> local;
+  tbb::parallel_for(size_t(0), mesh.triangles.size(), [&](size_t ti) {
+    const auto& t = mesh.triangles[ti];
+    const Eigen::Vector3f a = mesh.vertices_m[t[0]], b = mesh.vertices_m[t[1]], c = mesh.vertices_m[t[2]];
+    const Eigen::Vector3f lo = a.cwiseMin(b).cwiseMin(c), hi = a.cwiseMax(b).cwiseMax(c);
+    if (!bounds.intersects(Box3(lo.cast<double>(), hi.cast<double>()))) return;
+    const double longest = std::max({(b - a).norm(), (c - b).norm(), (a - c).norm()});
+    const int n = std::max(1, static_cast<int>(std::ceil(longest / spacing)));
+    PointCloud& out = local.local();
+    // Barycentric grid: neighbouring samples are at most `spacing` apart along every edge.
+    for (int i = 0; i <= n; ++i)
+      for (int j = 0; i + j <= n; ++j) {
+        const float u = static_cast<float>(i) / n, v = static_cast<float>(j) / n;
+        const Eigen::Vector3f p = a + u * (b - a) + v * (c - a);
+        if (region.contains(p.cast<double>())) out.push_back(p);
+      }
+  });
+  PointCloud all;
+  for (auto& l : local) all.insert(all.end(), l.begin(), l.end());
+  // Thread-local order varies: sort for a deterministic cloud.
+  tbb::parallel_sort(all.begin(), all.end(), [](const Eigen::Vector3f& p, const Eigen::Vector3f& q) {
+    return p.x() < q.x() || (p.x() == q.x() && (p.y() < q.y() || (p.y() == q.y() && p.z() < q.z())));
+  });
+  return all;
+}
+
+PointCloud voxelResample(const PointCloud& points, double voxel) {
+  requirePositive(voxel, "voxel");
+  const double inv = 1.0 / voxel;
+  std::vector<std::pair<int64_t, uint32_t>> keyed(points.size());
+  tbb::parallel_for(size_t(0), points.size(),
+                    [&](size_t i) { keyed[i] = {keyOf(cellOf(points[i], inv)), static_cast<uint32_t>(i)}; });
+  tbb::parallel_sort(keyed.begin(), keyed.end());
+  PointCloud out;
+  for (size_t i = 0; i < keyed.size();) {
+    size_t j = i;
+    Eigen::Vector3d sum = Eigen::Vector3d::Zero();
+    while (j < keyed.size() && keyed[j].first == keyed[i].first) sum += points[keyed[j++].second].cast<double>();
+    out.push_back((sum / static_cast<double>(j - i)).cast<float>());
+    i = j;
+  }
+  return out;
+}
+
+PointCloud crop(const PointCloud& points, const Region& region) {
+  PointCloud out;
+  for (const auto& p : points)
+    if (region.contains(p.cast<double>())) out.push_back(p);
+  return out;
+}
+
+PointCloud exposedOnly(const PointCloud& points, const MeshRaycaster& scene, const Box3& box) {
+  std::vector<Vec3> dirs;
+  for (int dz = -1; dz <= 1; ++dz)
+    for (int dy = -1; dy <= 1; ++dy)
+      for (int dx = -1; dx <= 1; ++dx)
+        if (dx || dy || dz) dirs.push_back(Vec3(dx, dy, dz).normalized());
+  std::vector<uint8_t> keep(points.size(), 0);
+  tbb::parallel_for(size_t(0), points.size(), [&](size_t i) {
+    const Vec3 p = points[i].cast<double>();
+    for (const Vec3& d : dirs) {
+      // Where the ray leaves the box (slab method).
+      double t_exit = INFINITY;
+      for (int a = 0; a < 3; ++a) {
+        if (std::abs(d[a]) < 1e-12) continue;
+        t_exit = std::min(t_exit, ((d[a] > 0 ? box.max_m[a] : box.min_m[a]) - p[a]) / d[a]);
+      }
+      constexpr double kStart_m = 0.02;  // off the surface the point lies on
+      if (t_exit <= kStart_m || !std::isinf(scene.castRay(p + kStart_m * d, d, t_exit - kStart_m))) continue;
+      keep[i] = 1;
+      return;
+    }
+  });
+  PointCloud out;
+  for (size_t i = 0; i < points.size(); ++i)
+    if (keep[i]) out.push_back(points[i]);
+  return out;
+}
+
+Scores scoreClouds(const PointCloud& recon, const PointCloud& gt, double delta) {
+  Scores s;
+  s.reconstructed_points = recon.size();
+  s.ground_truth_points = gt.size();
+  if (recon.empty() || gt.empty()) return s;
+  const PointHash gt_hash(gt, delta), recon_hash(recon, delta);
+  const float d = static_cast<float>(delta);
+  std::atomic<size_t> precise{0}, recalled{0};
+  tbb::parallel_for(tbb::blocked_range<size_t>(0, recon.size()), [&](const auto& r) {
+    size_t n = 0;
+    for (size_t i = r.begin(); i < r.end(); ++i) n += gt_hash.anyWithin(recon[i], d);
+    precise += n;
+  });
+  tbb::parallel_for(tbb::blocked_range<size_t>(0, gt.size()), [&](const auto& r) {
+    size_t n = 0;
+    for (size_t i = r.begin(); i < r.end(); ++i) n += recon_hash.anyWithin(gt[i], d);
+    recalled += n;
+  });
+  s.precision = 100.0 * static_cast<double>(precise) / recon.size();
+  s.recall = 100.0 * static_cast<double>(recalled) / gt.size();
+  s.fscore = s.precision + s.recall > 0 ? 2 * s.precision * s.recall / (s.precision + s.recall) : 0.0;
+  return s;
+}
+
+double meanNearestNeighbour(const PointCloud& points, size_t max_queries) {
+  if (points.size() < 2) return 0;
+  // Cells of 5 cm: neighbours of a dense sampling are within reach of the 27 cells around.
+  const PointHash hash(points, 0.05);
+  const size_t step = std::max<size_t>(1, points.size() / max_queries);
+  double sum = 0;
+  size_t n = 0;
+  for (size_t i = 0; i < points.size(); i += step) {
+    const float d = hash.nearestWithinCells(points[i], static_cast<uint32_t>(i));
+    if (std::isfinite(d)) {
+      sum += d;
+      ++n;
+    }
+  }
+  return n ? sum / n : INFINITY;
+}
+
+}  // namespace plan3d

@@ -1,0 +1,77 @@
+#pragma once
+/// Evaluation as in Plan3D Sec. 5.1 / 5.4: render depth at the plan's capture views from the
+/// ground-truth mesh, fuse it into a point cloud (3 agreeing measurements, limited distance and
+/// incidence), and score it against the mesh (Tanks and Temples, Knapitsch et al. 2017):
+/// precision, recall and F-score at a distance threshold, both clouds resampled on a grid.
+
+#include <Eigen/Core>
+#include <string>
+#include <vector>
+
+#include "core/camera.hpp"
+#include "core/geometry.hpp"
+#include "scene/raycaster.hpp"
+
+namespace plan3d {
+
+using PointCloud = std::vector<Eigen::Vector3f>;
+
+struct FusionParams {
+  double max_distance_m = 40.0;     ///< depth beyond this is too noisy for MVS: dropped
+  double max_incidence_deg = 80.0;  ///< grazing measurements dropped
+  /// Measurements agree when they fall in the same cell of this size (or a neighbouring one).
+  double agree_radius_m = 0.05;
+  int min_views = 3;                ///< a point needs this many images that agree on it
+  int pixel_stride = 1;             ///< use every n-th pixel (1: all)
+  /// Depth noise of multi-view stereo: sigma = noise_per_m2 * depth^2 / max(cos(incidence), 0.2).
+  /// NOTE: 2e-4 gives 2.6 cm at 11.5 m, where the information model's resolution factor starts to
+  /// decay (6 px per 0.2 m voxel), and 18 cm at 30 m. 0: the rendered depth as is. Seeded.
+  double noise_per_m2 = 2e-4;
+  uint64_t seed = 1;
+  void check() const;
+};
+
+struct EvalParams {
+  double voxel_m = 0.05;      ///< resampling grid: half the 0.2 m map voxel (Plan3D Sec. 5.4)
+  double delta_m = 0.1;       ///< distance threshold of precision and recall
+  double gt_spacing_m = 0.01; ///< ground-truth sample spacing (well under the grid)
+  FusionParams fusion;
+  CameraIntrinsics camera;
+  void check() const;
+};
+
+/// Depth images at the views, back-projected (within the distance and incidence limits) and
+/// fused: a point survives where at least min_views different images put a point in its cell or
+/// a neighbouring one; the fused point is the mean of the cell. TBB-parallel. Thread safe.
+PointCloud fuseViews(const MeshRaycaster& scene, const std::vector<ViewPose>& views, const EvalParams& params,
+                     size_t* raw_points = nullptr);
+
+/// Points on the mesh surface inside the region: every triangle sampled on a regular grid of
+/// barycentric steps no wider than spacing_m. Deterministic.
+PointCloud sampleSurface(const TriangleMesh& mesh, const Region& region, double spacing_m);
+
+/// The mean of the points in each cell of the grid, one point per occupied cell.
+PointCloud voxelResample(const PointCloud& points, double voxel_m);
+
+/// Points inside the region.
+PointCloud crop(const PointCloud& points, const Region& region);
+
+/// The points from which some direction (of 26) leaves `box` without meeting the mesh: surface
+/// a camera outside can see. Faces inside closed solids or between touching buildings are not.
+PointCloud exposedOnly(const PointCloud& points, const MeshRaycaster& scene, const Box3& box);
+
+struct Scores {
+  double precision = 0;  ///< percent of reconstructed points within delta of the ground truth
+  double recall = 0;     ///< percent of ground-truth points within delta of the reconstruction
+  double fscore = 0;     ///< 2 P R / (P + R)
+  size_t reconstructed_points = 0;
+  size_t ground_truth_points = 0;
+};
+
+/// Precision, recall and F-score of two (already resampled) clouds. TBB-parallel.
+Scores scoreClouds(const PointCloud& reconstruction, const PointCloud& ground_truth, double delta_m);
+
+/// Mean distance from each point to its nearest other point (to check a sampling density).
+double meanNearestNeighbour(const PointCloud& points, size_t max_queries = 20000);
+
+}  // namespace plan3d

@@ -36,9 +36,11 @@ endif()
 include(cmake/Plan3dOptions.cmake)
 include(cmake/Plan3dDependencies.cmake)
 
+if(PLAN3D_BUILD_DDS)
+  add_subdirectory(idl)  # before common/: common/dds links the generated types
+endif()
 add_subdirectory(common)
 if(PLAN3D_BUILD_DDS)
-  add_subdirectory(idl)
   add_subdirectory(services)
 endif()
 add_subdirectory(tools)

@@ -194,7 +194,7 @@ OccupancyMap::OccupancyMap(const MapParams& params) : params_(params) {
   configureObserved(*tree_, params_);
 }
 
-void OccupancyMap::integrate(const ScanPoints& scan, IntegrationTimes* times) {
+void OccupancyMap::integrate(const ScanPoints& scan, IntegrationTimes* times, std::vector<VoxelChange>* changes) {
   scan.check("scan");
   Stopwatch watch;
   const ObservedOcTree& tree = *tree_;
@@ -318,8 +318,42 @@ void OccupancyMap::integrate(const ScanPoints& scan, IntegrationTimes* times) {
     times->bricks += unique.size();
   }
   watch.reset();
+  // The updated voxels' states before the update, if changes are wanted.
+  std::vector<std::vector<VoxelChange>> per_brick;
+  if (changes) {
+    per_brick.resize(unique.size());
+    tbb::parallel_for(size_t(0), unique.size(), [&](size_t i) {
+      const VoxelBrick& b = *unique[i];
+      for (unsigned w = 0; w < VoxelBrick::kWords; ++w) {
+        uint64_t bits = b.hit[w] | b.miss[w];
+        while (bits) {
+          const unsigned bit = w * 64 + static_cast<unsigned>(__builtin_ctzll(bits));
+          bits &= bits - 1;
+          // Local Morton code back to coordinates.
+          unsigned x = 0, y = 0, z = 0;
+          for (unsigned k = 0; k < 4; ++k) {
+            x |= ((bit >> (3 * k)) & 1u) << k;
+            y |= ((bit >> (3 * k + 1)) & 1u) << k;
+            z |= ((bit >> (3 * k + 2)) & 1u) << k;
+          }
+          const octomap::OcTreeKey key(static_cast<uint16_t>((b.brick_key[0] << 4) | x),
+                                       static_cast<uint16_t>((b.brick_key[1] << 4) | y),
+                                       static_cast<uint16_t>((b.brick_key[2] << 4) | z));
+          per_brick[i].push_back({key, state(key), VoxelState::kUnknown});
+        }
+      }
+    });
+  }
   // 3. One descent of the tree for all updates.
   tree_->applyBricks(unique);
+  if (changes) {
+    tbb::parallel_for(size_t(0), per_brick.size(), [&](size_t i) {
+      for (VoxelChange& c : per_brick[i]) c.after = state(c.key);
+    });
+    for (auto& v : per_brick)
+      for (const VoxelChange& c : v)
+        if (c.before != c.after) changes->push_back(c);
+  }
   if (times) times->update_s += watch.seconds();
   ++scans_;
 }

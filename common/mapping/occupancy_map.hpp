@@ -94,9 +94,15 @@ class OccupancyMap {
     double update_s = 0;  ///< the tree update
     size_t bricks = 0;
   };
-  void integrate(const ScanPoints& scan, IntegrationTimes* times = nullptr);
-  void integrate(const PosedDepth& image, IntegrationTimes* times = nullptr) {
-    integrate(pointsFromDepth(image), times);
+  /// A voxel whose state an integration changed.
+  struct VoxelChange {
+    octomap::OcTreeKey key;
+    VoxelState before, after;
+  };
+  void integrate(const ScanPoints& scan, IntegrationTimes* times = nullptr, std::vector<VoxelChange>* changes = nullptr);
+  void integrate(const PosedDepth& image, IntegrationTimes* times = nullptr,
+                 std::vector<VoxelChange>* changes = nullptr) {
+    integrate(pointsFromDepth(image), times, changes);
   }
   size_t scans() const { return scans_; }
 

@@ -63,9 +63,10 @@ ViewpointGraph buildCandidateGraph(const Job& job, const InitialScan& scan, cons
   stats.from_random = candidates.from_random;
 
   std::vector<ViewObservations> observations =
-      scoring.scorer->scoreAll(candidates.views, &stats.scoring, [&](size_t d, size_t t) {
-        if (progress) progress("scoring", d, t);
-      });
+      scoring.remote ? scoring.remote(candidates.views, &stats.scoring)
+                     : scoring.scorer->scoreAll(candidates.views, &stats.scoring, [&](size_t d, size_t t) {
+                         if (progress) progress("scoring", d, t);
+                       });
 
   w.reset();
   ViewpointGraph graph = buildGraph(candidates.views, std::move(observations), *space.checker, options.graph, &stats.motions);

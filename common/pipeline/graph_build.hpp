@@ -49,9 +49,13 @@ struct FreeSpace {
 /// What scores views: the map's observable surface, the normals mesh, the scorer. Kept after
 /// the graph is built, to score more views (patterns, requests).
 struct ScoringContext {
+  using ScoreFunction = std::function<std::vector<ViewObservations>(const std::vector<ViewPose>&, ScoringStats*)>;
   std::unique_ptr<ObservableSurface> surface;
   std::unique_ptr<MeshRaycaster> mesh;
   std::unique_ptr<RaycastScorer> scorer;
+  /// If set, scores the candidates instead of `scorer` (the DDS services share the work among
+  /// scoring workers this way); it must give what scorer->scoreAll would.
+  ScoreFunction remote;
   std::string normals;  ///< what the incidence factors come from, for the output
   double seconds = 0;   ///< building the surface
   ScoringContext(const Job& job, const InitialScan& scan, const FreeSpace& space, const GraphOptions& options);

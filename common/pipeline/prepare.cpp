@@ -22,6 +22,7 @@ PreparedJob prepareJob(const PrepareOptions& o, const std::function<void(const s
   p.space = std::make_unique<FreeSpace>(*p.map, p.job, o.graph.candidates.drone, o.graph.graph.motion.check_step_m);
   p.scoring = std::make_unique<ScoringContext>(p.job, p.scan, *p.space, o.graph);
   p.graph_options = o.graph;
+  if (o.make_scorer) p.scoring->remote = o.make_scorer(p);
   if (!o.graph_file.empty()) {
     p.graph = loadGraph(o.graph_file);
     p.graph_loaded = true;

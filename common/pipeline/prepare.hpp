@@ -22,6 +22,8 @@ struct PrepareOptions {
   std::string map_file;    ///< load instead of integrating
   std::string graph_file;  ///< load instead of building
   bool build_graph = true;
+  /// Optional: a scoring function for this job (e.g. remote workers), given the job so far.
+  std::function<ScoringContext::ScoreFunction(const struct PreparedJob&)> make_scorer;
 };
 
 struct PreparedJob {

@@ -185,6 +185,17 @@ CandidateSet generateCandidates(const PositionValidator& validator, const Region
     add(walked == 0 ? seed : sampleOrientation(p, roi, params.orientation_std_scale, rng));
   }
 
+  // No usable seed (a live map without an initial scan): seed the front with random positions.
+  if (out.views.empty()) {
+    const Box3& b = validator.space().bounds;
+    std::uniform_real_distribution<double> sx(b.min_m.x(), b.max_m.x()), sy(b.min_m.y(), b.max_m.y()),
+        sz(b.min_m.z(), b.max_m.z());
+    for (int attempt = 0; attempt < params.random_attempts && out.views.size() < 20; ++attempt) {
+      const Vec3 q(sx(rng), sy(rng), sz(rng));
+      if (validator.valid(q) && !tooClose(q)) add(sampleOrientation(q, roi, params.orientation_std_scale, rng));
+    }
+  }
+
   const Vec3 axes[6] = {Vec3(1, 0, 0), Vec3(-1, 0, 0), Vec3(0, 1, 0), Vec3(0, -1, 0), Vec3(0, 0, 1), Vec3(0, 0, -1)};
   while (!front.empty() && static_cast<int>(out.views.size()) < params.max_count) {
     const Vec3 v = out.views[front.top().second].position_m;

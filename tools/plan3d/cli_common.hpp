@@ -111,5 +111,6 @@ void addGraphCommand(CLI::App& app);
 void addPlanCommand(CLI::App& app);
 void addEvalCommand(CLI::App& app);
 void addBenchCommand(CLI::App& app);
+void addDdsCommands(CLI::App& app);
 
 }  // namespace plan3d::cli

@@ -19,6 +19,9 @@ int main(int argc, char** argv) {
   plan3d::cli::addPlanCommand(app);
   plan3d::cli::addEvalCommand(app);
   plan3d::cli::addBenchCommand(app);
+#ifdef PLAN3D_WITH_DDS
+  plan3d::cli::addDdsCommands(app);
+#endif
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -1,0 +1,25 @@
+#!/usr/bin/env bash
+# Reproduces docs/PLANNER.md (objective vs budget) and docs/RESULTS.md (planned + evaluated) for
+# the built-in scenes and those in ../shared/scenes. Needs a Release build (./tools/test or
+# ./tools/demo builds one). Takes hours on 2 cores; each part can run alone:
+#   bench/run_results.sh planner   # objective vs budget, every scene
+#   bench/run_results.sh eval      # plan3d bench (P / R / F), every scene
+set -euo pipefail
+cd "$(dirname "${BASH_SOURCE[0]}")/.."
+shared=${PLAN3D_SHARED_DIR:-../shared}
+scenes=(builtin:house builtin:courtyard builtin:street)
+for f in "$shared"/scenes/*.obj; do [ -f "$f" ] && scenes+=("$f"); done
+name() { local n=${1##*/}; n=${n%.obj}; echo "${n/builtin:/}"; }
+what=${1:-all}
+if [ "$what" = planner ] || [ "$what" = all ]; then
+  for s in "${scenes[@]}"; do
+    build/bin/bench_planner --scene "$s" --budgets 300,600,900,1500,3000 \
+      --methods recursive,greedy,cost-benefit,greedy-tour --out docs/results/planner | tee "docs/results/planner/$(name "$s").txt"
+  done
+fi
+if [ "$what" = eval ] || [ "$what" = all ]; then
+  for s in "${scenes[@]}"; do
+    build/bin/plan3d bench --scene "$s" --budget-m 900 --out "docs/results/bench/$(name "$s")" |
+      tee "docs/results/bench/$(name "$s").txt"
+  done
+fi

@@ -1,0 +1,72 @@
+#pragma once
+/// Conversions between plan3d's core types and the IDL messages (the services' adapter layer).
+/// Writing functions fill an Owned<T> sample (its strings and sequences are freed with it);
+/// reading functions throw InputError naming the message field for malformed samples.
+
+#include <string>
+#include <vector>
+
+#include "core/camera.hpp"
+#include "core/geometry.hpp"
+#include "dds/dds.hpp"
+#include "dds/types.hpp"
+#include "mapping/occupancy_map.hpp"
+#include "motion/graph.hpp"
+#include "planning/plan.hpp"
+#include "scene/mesh.hpp"
+
+namespace plan3d::dds {
+
+using Time = builtin_interfaces_msg_dds__Time_;
+Time now();
+
+void toMsg(const Vec3& v, geometry_msgs_msg_dds__Point_* out);
+Vec3 fromMsg(const geometry_msgs_msg_dds__Point_& p);
+void toMsg(const ViewPose& v, plan3d_msgs_msg_dds__ViewPose_* out);
+ViewPose fromMsg(const plan3d_msgs_msg_dds__ViewPose_& v, const std::string& field);
+void toMsg(const Region& r, plan3d_msgs_msg_dds__Region_* out);
+Region fromMsg(const plan3d_msgs_msg_dds__Region_& r, const std::string& field);
+void setHeader(std_msgs_msg_dds__Header_* h, const std::string& frame);
+
+/// The view pose as a ROS body pose (x forward, z up): yaw about z, then the pitch (ROS pitch is
+/// positive nose-down, so it is minus plan3d's).
+void toMsg(const ViewPose& v, geometry_msgs_msg_dds__Pose_* out);
+
+void toMsg(const Plan& plan, const std::vector<std::string>& check_errors, plan3d_msgs_msg_dds__Plan_* out);
+Plan fromMsg(const plan3d_msgs_msg_dds__Plan_& p);
+void toPath(const Plan& plan, nav_msgs_msg_dds__Path_* out);
+/// RViz: the path (line strip), capture views (red spheres), matching views (orange).
+void toMarkers(const Plan& plan, visualization_msgs_msg_dds__MarkerArray_* out);
+/// RViz: candidates as points coloured by their information.
+void toMarkers(const ViewpointGraph& graph, visualization_msgs_msg_dds__MarkerArray_* out);
+void toMsg(const ViewpointGraph& graph, double scoring_s, double motions_s, plan3d_msgs_msg_dds__CandidateGraph_* out);
+
+/// The map as octomap_msgs/Octomap in OctoMap's binary format (free / occupied), as RViz and
+/// octomap_server exchange it.
+void toMsg(const OccupancyMap& map, octomap_msgs_msg_dds__Octomap_* out);
+/// A binary octomap message back into a map (observation counts 1).
+OccupancyMap fromMsg(const octomap_msgs_msg_dds__Octomap_& msg, const MapParams& params);
+
+/// The parts of a posed depth image, each checked: depth (32FC1 metres or 16UC1 millimetres),
+/// camera (K; pixel centres at integers as in ROS), pose (world from camera, unit quaternion).
+DepthImage depthFromMsg(const sensor_msgs_msg_dds__Image_& image);
+CameraIntrinsics intrinsicsFromMsg(const sensor_msgs_msg_dds__CameraInfo_& info);
+Eigen::Isometry3d poseFromMsg(const geometry_msgs_msg_dds__Pose_& pose, const std::string& field);
+/// A depth image with its camera and pose.
+PosedDepth fromMsgs(const sensor_msgs_msg_dds__Image_& image, const sensor_msgs_msg_dds__CameraInfo_& info,
+                    const geometry_msgs_msg_dds__PoseStamped_& world_from_camera);
+void toMsgs(const PosedDepth& d, sensor_msgs_msg_dds__Image_* image, sensor_msgs_msg_dds__CameraInfo_* info,
+            geometry_msgs_msg_dds__PoseStamped_* pose);
+/// A point cloud (float32 x, y, z fields, world frame) with its sensor origin.
+ScanPoints fromMsg(const sensor_msgs_msg_dds__PointCloud2_& cloud, const Vec3& origin);
+void toMsg(const std::vector<Eigen::Vector3f>& points, sensor_msgs_msg_dds__PointCloud2_* out);
+
+void toMsg(const ViewObservations& o, plan3d_msgs_msg_dds__ScoredView_* out);
+ViewObservations fromMsg(const plan3d_msgs_msg_dds__ScoredView_& v);
+void toMsg(const TriangleMesh& mesh, plan3d_msgs_msg_dds__ScoringJob_* out);
+TriangleMesh meshFromMsg(const plan3d_msgs_msg_dds__ScoringJob_& job);
+
+std::string toString(const dds_sequence_octet& s);
+void toMsg(const std::string& bytes, dds_sequence_octet* out);
+
+}  // namespace plan3d::dds

@@ -1,0 +1,63 @@
+#pragma once
+/// The mapping service: integrates depth images (sensor_msgs Image + CameraInfo + a PoseStamped
+/// of the same stamp) and point clouds (PointCloud2 + the sensor origin as a PoseStamped of the
+/// same stamp) into the occupancy map; publishes the map (octomap_msgs/Octomap, latched) and the
+/// voxels whose state changed (incremental updates), at most once per publish period.
+
+#include <atomic>
+#include <map>
+#include <string>
+
+#include "dds/types.hpp"
+#include "mapping/occupancy_map.hpp"
+#include "services/status.hpp"
+
+namespace plan3d::services {
+
+struct MappingOptions {
+  MapParams map;                ///< sensor model and bounds
+  std::string map_file;         ///< start from a saved map
+  std::string colmap_workspace; ///< or integrate a COLMAP workspace first
+  double publish_period_s = 1.0;
+};
+
+class MappingService {
+ public:
+  MappingService(const dds::Participant& p, StatusPublisher& status, const MappingOptions& options);
+  void run(const std::atomic<bool>& stop);
+  const OccupancyMap& map() const { return map_; }
+
+ private:
+  using Stamp = std::pair<int32_t, uint32_t>;
+  void integrate(const ScanPoints& scan);
+  void publish();
+  void tryDepth(const Stamp& s);
+
+  StatusPublisher& status_;
+  MappingOptions options_;
+  OccupancyMap map_;
+  dds::Topic<sensor_msgs_msg_dds__Image_> image_topic_;
+  dds::Topic<sensor_msgs_msg_dds__CameraInfo_> info_topic_;
+  dds::Topic<geometry_msgs_msg_dds__PoseStamped_> pose_topic_;
+  dds::Topic<sensor_msgs_msg_dds__PointCloud2_> points_topic_;
+  dds::Topic<geometry_msgs_msg_dds__PoseStamped_> origin_topic_;
+  dds::Topic<octomap_msgs_msg_dds__Octomap_> octomap_topic_;
+  dds::Topic<plan3d_msgs_msg_dds__OccupancyUpdate_> update_topic_;
+  dds::Reader<sensor_msgs_msg_dds__Image_> images_;
+  dds::Reader<sensor_msgs_msg_dds__CameraInfo_> infos_;
+  dds::Reader<geometry_msgs_msg_dds__PoseStamped_> poses_;
+  dds::Reader<sensor_msgs_msg_dds__PointCloud2_> points_;
+  dds::Reader<geometry_msgs_msg_dds__PoseStamped_> origins_;
+  dds::Writer<octomap_msgs_msg_dds__Octomap_> octomaps_;
+  dds::Writer<plan3d_msgs_msg_dds__OccupancyUpdate_> updates_;
+  // Pending parts of a depth triple / point cloud pair, by stamp (bounded).
+  std::map<Stamp, DepthImage> depth_;
+  std::map<Stamp, CameraIntrinsics> info_;
+  std::map<Stamp, Eigen::Isometry3d> pose_;
+  std::map<Stamp, ScanPoints> clouds_;
+  std::map<Stamp, Vec3> origin_;
+  std::map<uint64_t, VoxelState> changed_;  // since the last publish, by packed key
+  bool dirty_ = true;
+};
+
+}  // namespace plan3d::services

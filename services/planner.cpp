@@ -1,0 +1,162 @@
+#include "services/planner.hpp"
+
+#include "core/error.hpp"
+#include "core/timer.hpp"
+#include "dds/convert.hpp"
+
+namespace plan3d::services {
+
+using namespace std::chrono_literals;
+
+PlannerService::PlannerService(const dds::Participant& p, StatusPublisher& status, bool distributed)
+    : participant_(p),
+      status_(status),
+      server_(p, dds::topics::kPlanService),
+      progress_topic_(p, dds::topics::kProgress),
+      cancel_topic_(p, dds::topics::kCancel),
+      plan_topic_(p, dds::topics::kPlan),
+      path_topic_(p, dds::topics::kPath),
+      markers_topic_(p, dds::topics::kPlanMarkers),
+      progress_(p, progress_topic_, dds::Qos(dds::Profile::kDefault)),
+      cancels_(p, cancel_topic_, dds::Qos(dds::Profile::kDefault)),
+      plans_(p, plan_topic_, dds::Qos(dds::Profile::kLatched)),
+      paths_(p, path_topic_, dds::Qos(dds::Profile::kLatched)),
+      markers_(p, markers_topic_, dds::Qos(dds::Profile::kLatched)) {
+  if (distributed) {
+    monitor_ = std::make_unique<StatusMonitor>(p);
+    coordinator_ = std::make_unique<ScoringCoordinator>(p, *monitor_);
+  }
+  thread_ = std::thread([this] { planningThread(); });
+}
+
+PlannerService::~PlannerService() {
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    stopping_ = true;
+    for (auto& j : queue_) j->cancel = true;
+    if (running_) running_->cancel = true;
+  }
+  cv_.notify_all();
+  if (thread_.joinable()) thread_.join();
+}
+
+void PlannerService::reply(uint64_t guid, int64_t seq, dds_instance_handle_t requester, bool ok,
+                           const std::string& error, const Plan* plan, const std::vector<std::string>* check_errors,
+                           double compute_s) {
+  dds::Owned<Response> r;
+  r->guid_ = guid;
+  r->seq_ = seq;
+  r->ok_ = ok;
+  r->error_ = dds::dupString(error);
+  r->compute_s_ = compute_s;
+  if (plan) {
+    dds::toMsg(*plan, *check_errors, &r->plan_);
+  } else {
+    dds::toMsg(Plan(), {}, &r->plan_);
+  }
+  if (!server_.reply(*r, requester)) log("planner", "reply to request " + toText(seq) + " lost: client reader gone");
+}
+
+void PlannerService::progress(const Job& job, const std::string& stage, double fraction, size_t views,
+                              double objective) {
+  dds::Owned<plan3d_msgs_msg_dds__Progress_> m;
+  dds::setHeader(&m->header_, "world");
+  m->client_ = job.guid;
+  m->seq_ = job.seq;
+  m->stage_ = dds::dupString(stage);
+  m->fraction_ = fraction;
+  m->views_ = static_cast<uint32_t>(views);
+  m->objective_ = objective;
+  progress_.write(*m);
+}
+
+void PlannerService::run(const std::atomic<bool>& stop) {
+  log("planner", "serving plan3d/plan (" + std::string(coordinator_ ? "distributed" : "local") + " scoring)");
+  while (!stop) {
+    server_.takeRequests([&](const Request& req, dds_instance_handle_t requester) {
+      status_.handled();
+      // Nothing escapes a request handler: a bad request is an error reply.
+      try {
+        auto job = std::make_shared<Job>();
+        job->guid = req.guid_;
+        job->seq = req.seq_;
+        job->requester = requester;
+        job->options = fromRequest(req);
+        std::lock_guard<std::mutex> lock(mutex_);
+        queue_.push_back(job);
+        cv_.notify_all();
+      } catch (const std::exception& e) {
+        status_.error(e.what());
+        log("planner", "request " + toText(req.seq_) + " refused: " + e.what());
+        reply(req.guid_, req.seq_, requester, false, e.what(), nullptr, nullptr, 0);
+      }
+    });
+    cancels_.take([&](const plan3d_msgs_msg_dds__Cancel_& c, const dds_sample_info_t&) {
+      std::lock_guard<std::mutex> lock(mutex_);
+      auto match = [&](const std::shared_ptr<Job>& j) { return j->guid == c.client_ && (c.seq_ < 0 || j->seq == c.seq_); };
+      if (running_ && match(running_)) running_->cancel = true;
+      for (auto& j : queue_)
+        if (match(j)) j->cancel = true;
+    });
+    server_.waitForRequest(100ms);
+  }
+}
+
+void PlannerService::planningThread() {
+  while (true) {
+    std::shared_ptr<Job> job;
+    {
+      std::unique_lock<std::mutex> lock(mutex_);
+      cv_.wait(lock, [&] { return stopping_ || !queue_.empty(); });
+      if (stopping_ && queue_.empty()) return;
+      job = queue_.front();
+      queue_.pop_front();
+      running_ = job;
+    }
+    Stopwatch watch;
+    status_.setLoad(1.0);
+    try {
+      PrepareOptions prep = job->options.prepare;
+      if (coordinator_) prep.make_scorer = [this](const PreparedJob& p) { return coordinator_->scorerFor(p); };
+      progress(*job, "map and graph", 0.0, 0, 0);
+      const PreparedJob p = prepareJob(prep);
+      progress(*job, "plan", 0.5, 0, 0);
+      PlannerControl control;
+      control.cancel = &job->cancel;
+      if (job->options.deadline_s > 0)
+        control.deadline = PlannerControl::withTimeLimit(std::max(0.0, job->options.deadline_s - watch.seconds())).deadline;
+      size_t reports = 0;
+      control.progress = [&](const PlannerProgress& pr) {
+        if (++reports % 16 == 0) progress(*job, "plan", 0.75, pr.views, pr.objective);
+      };
+      const PlanJobResult r = planJob(p.job, p.graph, *p.space, *p.scoring, p.graph_options, job->options.plan, control);
+      progress(*job, "done", 1.0, r.plan.captures(), r.plan.objective);
+      reply(job->guid, job->seq, job->requester, true, "", &r.plan, &r.check_errors, watch.seconds());
+      dds::Owned<plan3d_msgs_msg_dds__Plan_> plan_msg;
+      dds::toMsg(r.plan, r.check_errors, &*plan_msg);
+      plans_.write(*plan_msg);
+      dds::Owned<nav_msgs_msg_dds__Path_> path;
+      dds::toPath(r.plan, &*path);
+      paths_.write(*path);
+      dds::Owned<visualization_msgs_msg_dds__MarkerArray_> markers;
+      dds::toMarkers(r.plan, &*markers);
+      markers_.write(*markers);
+      log("planner", "request " + toText(job->seq) + ": " + toText(r.plan.captures()) + " views, " +
+                         toText(std::round(r.plan.length_m)) + " m, " + toString(r.plan.status) + " in " +
+                         toText(watch.seconds()) + " s");
+    } catch (const std::exception& e) {
+      status_.error(e.what());
+      log("planner", "request " + toText(job->seq) + " failed: " + e.what());
+      try {
+        reply(job->guid, job->seq, job->requester, false, e.what(), nullptr, nullptr, watch.seconds());
+      } catch (const std::exception& e2) {
+        log("planner", std::string("could not reply: ") + e2.what());
+      }
+    }
+    status_.setLoad(0.0);
+    std::lock_guard<std::mutex> lock(mutex_);
+    running_.reset();
+  }
+}
+
+}  // namespace plan3d::services

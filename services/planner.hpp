@@ -1,0 +1,66 @@
+#pragma once
+/// The planning service: answers plan requests (service plan3d/plan), one at a time in a
+/// planning thread; reports progress; can be cancelled; publishes every plan (own type, a
+/// nav_msgs/Path and RViz markers). Malformed requests get an error reply; nothing escapes.
+
+#include <atomic>
+#include <condition_variable>
+#include <deque>
+#include <memory>
+#include <mutex>
+#include <thread>
+
+#include "dds/service.hpp"
+#include "dds/types.hpp"
+#include "services/requests.hpp"
+#include "services/scoring.hpp"
+#include "services/status.hpp"
+
+namespace plan3d::services {
+
+class PlannerService {
+ public:
+  /// @param distributed share scoring with the scoring workers on the status topic
+  PlannerService(const dds::Participant& p, StatusPublisher& status, bool distributed);
+  ~PlannerService();
+  void run(const std::atomic<bool>& stop);
+
+ private:
+  using Request = plan3d_msgs_srv_dds__Plan_Request_;
+  using Response = plan3d_msgs_srv_dds__Plan_Response_;
+  struct Job {
+    uint64_t guid;
+    int64_t seq;
+    dds_instance_handle_t requester;
+    PlanRequestOptions options;
+    std::atomic<bool> cancel{false};
+  };
+  void reply(uint64_t guid, int64_t seq, dds_instance_handle_t requester, bool ok, const std::string& error,
+             const Plan* plan, const std::vector<std::string>* check_errors, double compute_s);
+  void progress(const Job& job, const std::string& stage, double fraction, size_t views, double objective);
+  void planningThread();
+
+  const dds::Participant& participant_;
+  StatusPublisher& status_;
+  std::unique_ptr<StatusMonitor> monitor_;
+  std::unique_ptr<ScoringCoordinator> coordinator_;
+  dds::ServiceServer<Request, Response> server_;
+  dds::Topic<plan3d_msgs_msg_dds__Progress_> progress_topic_;
+  dds::Topic<plan3d_msgs_msg_dds__Cancel_> cancel_topic_;
+  dds::Topic<plan3d_msgs_msg_dds__Plan_> plan_topic_;
+  dds::Topic<nav_msgs_msg_dds__Path_> path_topic_;
+  dds::Topic<visualization_msgs_msg_dds__MarkerArray_> markers_topic_;
+  dds::Writer<plan3d_msgs_msg_dds__Progress_> progress_;
+  dds::Reader<plan3d_msgs_msg_dds__Cancel_> cancels_;
+  dds::Writer<plan3d_msgs_msg_dds__Plan_> plans_;
+  dds::Writer<nav_msgs_msg_dds__Path_> paths_;
+  dds::Writer<visualization_msgs_msg_dds__MarkerArray_> markers_;
+  std::mutex mutex_;
+  std::condition_variable cv_;
+  std::deque<std::shared_ptr<Job>> queue_;
+  std::shared_ptr<Job> running_;
+  std::atomic<bool> stopping_{false};
+  std::thread thread_;
+};
+
+}  // namespace plan3d::services

@@ -1,0 +1,277 @@
+#include "services/scoring.hpp"
+
+#include <unistd.h>
+
+#include <algorithm>
+#include <cstdlib>
+
+#include "core/error.hpp"
+#include "core/timer.hpp"
+#include "dds/convert.hpp"
+#include "scoring/scorer.hpp"
+
+namespace plan3d::services {
+
+using namespace std::chrono_literals;
+
+// ---------------------------------------------------------------------------------- worker
+
+struct ScoringWorker::Context {
+  std::unique_ptr<OccupancyMap> map;
+  VoxelGrid grid;
+  std::unique_ptr<ObservableSurface> surface;
+  std::unique_ptr<MeshRaycaster> mesh;
+  std::unique_ptr<RaycastScorer> scorer;
+};
+
+ScoringWorker::ScoringWorker(const dds::Participant& p, StatusPublisher& status, size_t exit_after_tasks)
+    : participant_(p),
+      status_(status),
+      exit_after_(exit_after_tasks),
+      job_topic_(p, dds::topics::kScoringJobs),
+      task_topic_(p, dds::topics::kScoringTasks),
+      result_topic_(p, dds::topics::kScoringResults),
+      jobs_(p, job_topic_, dds::Qos(dds::Profile::kLatched)),
+      tasks_(p, task_topic_, dds::Qos(dds::Profile::kWorkQueue)),
+      results_(p, result_topic_, dds::Qos(dds::Profile::kWorkQueue)) {}
+
+ScoringWorker::~ScoringWorker() = default;
+
+void ScoringWorker::handleJob(const plan3d_msgs_msg_dds__ScoringJob_& job) {
+  if (contexts_.count(job.job_)) return;
+  Stopwatch w;
+  auto c = std::make_unique<Context>();
+  c->map = std::make_unique<OccupancyMap>(dds::fromMsg(job.map_, MapParams()));
+  const Region roi = dds::fromMsg(job.roi_, "scoring_job.roi");
+  Box3 bounds(dds::fromMsg(job.bounds_min_), dds::fromMsg(job.bounds_max_));
+  bounds.check("scoring_job.bounds");
+  c->grid = VoxelGrid::fromMap(*c->map, bounds);
+  c->surface = std::make_unique<ObservableSurface>(c->grid, roi);
+  if (job.use_mesh_) c->mesh = std::make_unique<MeshRaycaster>(dds::meshFromMsg(job));
+  InfoParams ip;
+  ip.camera = CameraIntrinsics::make(static_cast<int>(job.width_), static_cast<int>(job.height_), job.focal_px_);
+  ip.max_range_m = job.max_range_m_;
+  ip.discount = job.discount_;
+  ip.coarse_factor = static_cast<int>(job.coarse_factor_);
+  c->scorer = std::make_unique<RaycastScorer>(*c->surface, ip, c->mesh.get());
+  // Keep the newest jobs only.
+  while (contexts_.size() >= 2) contexts_.erase(contexts_.begin());
+  contexts_[job.job_] = std::move(c);
+  log("scoring", "job " + toText(job.job_) + " ready in " + toText(w.seconds()) + " s");
+}
+
+void ScoringWorker::run(const std::atomic<bool>& stop) {
+  log("scoring", "worker " + status_.instance() + " ready");
+  while (!stop) {
+    jobs_.take([&](const plan3d_msgs_msg_dds__ScoringJob_& j, const dds_sample_info_t&) {
+      try {
+        handleJob(j);
+      } catch (const std::exception& e) {
+        status_.error(e.what());
+        log("scoring", std::string("bad job: ") + e.what());
+      }
+    });
+    tasks_.take([&](const plan3d_msgs_msg_dds__ScoringTask_& t, const dds_sample_info_t&) {
+      if (dds::str(t.worker_) != status_.instance()) return;
+      Pending p{t.job_, t.task_, t.first_, {}};
+      try {
+        for (uint32_t i = 0; i < t.views_._length; ++i)
+          p.views.push_back(dds::fromMsg(t.views_._buffer[i], "scoring_task.views[" + toText(i) + "]"));
+        pending_.push_back(std::move(p));
+      } catch (const std::exception& e) {
+        status_.error(e.what());
+      }
+    });
+    // Score the tasks whose job is here (a task can overtake its job).
+    for (auto it = pending_.begin(); it != pending_.end();) {
+      auto ctx = contexts_.find(it->job);
+      if (ctx == contexts_.end()) {
+        ++it;
+        continue;
+      }
+      status_.setLoad(1.0);
+      const std::vector<ViewObservations> obs = ctx->second->scorer->scoreAll(it->views);
+      dds::Owned<plan3d_msgs_msg_dds__ScoringResult_> r;
+      r->job_ = it->job;
+      r->task_ = it->task;
+      r->first_ = it->first;
+      r->worker_ = dds::dupString(status_.instance());
+      dds::allocSequence<dds_sequence_plan3d_msgs_msg_dds__ScoredView_, plan3d_msgs_msg_dds__ScoredView_>(r->views_,
+                                                                                                         obs.size());
+      for (size_t i = 0; i < obs.size(); ++i) dds::toMsg(obs[i], &r->views_._buffer[i]);
+      results_.write(*r);
+      status_.handled();
+      status_.setLoad(0.0);
+      it = pending_.erase(it);
+      if (exit_after_ && ++done_ >= exit_after_) {
+        log("scoring", "exiting abruptly after " + toText(done_) + " tasks (--exit-after-tasks)");
+        std::_Exit(3);  // as a crash would: no goodbye on the status topic
+      }
+    }
+    if (pending_.empty()) tasks_.waitForData(200ms);
+  }
+}
+
+// --------------------------------------------------------------------------------- monitor
+
+StatusMonitor::StatusMonitor(const dds::Participant& p)
+    : topic_(p, dds::topics::kStatus), reader_(p, topic_, dds::Qos(dds::Profile::kDefault).history(100)) {
+  thread_ = std::thread([this] {
+    while (!stop_) {
+      reader_.take(
+          [&](const plan3d_msgs_msg_dds__ServiceStatus_& s, const dds_sample_info_t&) {
+            std::lock_guard<std::mutex> lock(mutex_);
+            seen_[dds::str(s.instance_)] = {dds::str(s.service_), s.alive_, std::chrono::steady_clock::now()};
+          },
+          64);
+      reader_.waitForData(100ms);
+    }
+  });
+}
+
+StatusMonitor::~StatusMonitor() {
+  stop_ = true;
+  if (thread_.joinable()) thread_.join();
+}
+
+std::vector<std::string> StatusMonitor::alive(const std::string& service, std::chrono::milliseconds fresh) const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  std::vector<std::string> out;
+  const auto now = std::chrono::steady_clock::now();
+  for (const auto& [instance, s] : seen_)
+    if (s.service == service && s.alive && now - s.at <= fresh) out.push_back(instance);
+  return out;
+}
+
+bool StatusMonitor::waitFor(const std::string& service, size_t n, std::chrono::milliseconds timeout) const {
+  const auto deadline = std::chrono::steady_clock::now() + timeout;
+  while (alive(service, 3s).size() < n) {
+    if (std::chrono::steady_clock::now() > deadline) return false;
+    reader_.waitForData(100ms);  // status samples arrive once a second per instance
+    std::this_thread::yield();
+  }
+  return true;
+}
+
+// ----------------------------------------------------------------------------- coordinator
+
+ScoringCoordinator::ScoringCoordinator(const dds::Participant& p, const StatusMonitor& monitor)
+    : monitor_(monitor),
+      job_topic_(p, dds::topics::kScoringJobs),
+      task_topic_(p, dds::topics::kScoringTasks),
+      result_topic_(p, dds::topics::kScoringResults),
+      jobs_(p, job_topic_, dds::Qos(dds::Profile::kLatched)),
+      tasks_(p, task_topic_, dds::Qos(dds::Profile::kWorkQueue)),
+      results_(p, result_topic_, dds::Qos(dds::Profile::kWorkQueue)),
+      next_job_((static_cast<uint64_t>(getpid()) << 32) + 1) {}
+
+ScoringContext::ScoreFunction ScoringCoordinator::scorerFor(const PreparedJob& job) {
+  return [this, &job](const std::vector<ViewPose>& views, ScoringStats* stats) { return score(job, views, stats); };
+}
+
+std::vector<ViewObservations> ScoringCoordinator::score(const PreparedJob& job, const std::vector<ViewPose>& views,
+                                                        ScoringStats* stats) {
+  constexpr auto kFresh = 3s;  // a worker silent for 3 s (status comes every second) is gone
+  std::vector<std::string> workers = monitor_.alive("scoring", kFresh);
+  const RaycastScorer& local = *job.scoring->scorer;
+  if (workers.empty()) return local.scoreAll(views, stats);
+  Stopwatch watch;
+  const uint64_t job_id = next_job_++;
+  {
+    dds::Owned<plan3d_msgs_msg_dds__ScoringJob_> j;
+    j->job_ = job_id;
+    dds::toMsg(*job.map, &j->map_);
+    dds::toMsg(job.job.roi, &j->roi_);
+    const Box3 b = planningBounds(job.job);  // the grid the workers must rebuild, exactly
+    dds::toMsg(b.min_m, &j->bounds_min_);
+    dds::toMsg(b.max_m, &j->bounds_max_);
+    j->use_mesh_ = job.scoring->mesh != nullptr;
+    if (job.scoring->mesh) dds::toMsg(job.scoring->mesh->mesh(), &*j);
+    const InfoParams& ip = local.params();
+    j->width_ = static_cast<uint32_t>(ip.camera.width_px);
+    j->height_ = static_cast<uint32_t>(ip.camera.height_px);
+    j->focal_px_ = ip.camera.fx_px;
+    j->max_range_m_ = ip.max_range_m;
+    j->discount_ = ip.discount;
+    j->coarse_factor_ = static_cast<uint32_t>(ip.coarse_factor);
+    jobs_.write(*j);
+  }
+  // Tasks reach only matched readers: wait for the workers' task readers.
+  tasks_.waitForMatch(workers.size(), 5s);
+  struct Task {
+    uint32_t first, count;
+    std::string worker;
+    std::chrono::steady_clock::time_point sent;
+    bool done = false;
+  };
+  std::vector<Task> tasks;
+  for (size_t first = 0, k = 0; first < views.size(); first += kTaskViews, ++k)
+    tasks.push_back({static_cast<uint32_t>(first), static_cast<uint32_t>(std::min(kTaskViews, views.size() - first)),
+                     workers[k % workers.size()], {}, false});
+  auto send = [&](uint32_t index) {
+    Task& t = tasks[index];
+    dds::Owned<plan3d_msgs_msg_dds__ScoringTask_> m;
+    m->job_ = job_id;
+    m->task_ = index;
+    m->worker_ = dds::dupString(t.worker);
+    m->first_ = t.first;
+    dds::allocSequence<dds_sequence_plan3d_msgs_msg_dds__ViewPose_, plan3d_msgs_msg_dds__ViewPose_>(m->views_, t.count);
+    for (uint32_t i = 0; i < t.count; ++i) dds::toMsg(views[t.first + i], &m->views_._buffer[i]);
+    t.sent = std::chrono::steady_clock::now();
+    tasks_.write(*m);
+  };
+  for (uint32_t i = 0; i < tasks.size(); ++i) send(i);
+  std::vector<ViewObservations> out(views.size());
+  size_t remaining = tasks.size(), reassigned = 0;
+  auto last_check = std::chrono::steady_clock::now();
+  while (remaining > 0) {
+    results_.take(
+        [&](const plan3d_msgs_msg_dds__ScoringResult_& r, const dds_sample_info_t&) {
+          if (r.job_ != job_id || r.task_ >= tasks.size() || tasks[r.task_].done) return;
+          Task& t = tasks[r.task_];
+          if (r.views_._length != t.count || r.first_ != t.first) return;
+          try {
+            for (uint32_t i = 0; i < t.count; ++i) out[t.first + i] = dds::fromMsg(r.views_._buffer[i]);
+          } catch (const std::exception&) {
+            return;  // a broken result: the timeout below redoes the task
+          }
+          t.done = true;
+          --remaining;
+        },
+        64);
+    if (remaining == 0) break;
+    const auto now = std::chrono::steady_clock::now();
+    if (now - last_check > 500ms) {
+      last_check = now;
+      workers = monitor_.alive("scoring", kFresh);
+      for (uint32_t i = 0; i < tasks.size(); ++i) {
+        Task& t = tasks[i];
+        if (t.done) continue;
+        const bool lost = std::find(workers.begin(), workers.end(), t.worker) == workers.end();
+        const bool late = now - t.sent > std::chrono::seconds(60) + std::chrono::milliseconds(200) * t.count;
+        if (!lost && !late) continue;
+        ++reassigned;
+        if (workers.empty()) {  // nobody left: score it here
+          const std::vector<ViewPose> part(views.begin() + t.first, views.begin() + t.first + t.count);
+          const auto obs = local.scoreAll(part);
+          for (uint32_t k = 0; k < t.count; ++k) out[t.first + k] = obs[k];
+          t.done = true;
+          --remaining;
+        } else {
+          t.worker = workers[i % workers.size()];
+          send(i);
+        }
+      }
+    }
+    results_.waitForData(100ms);
+  }
+  if (reassigned) log("planner", "scoring: " + toText(reassigned) + " task(s) redone after a worker was lost");
+  if (stats) {
+    stats->views += views.size();
+    stats->rays += views.size() * local.params().camera.pixelCount();
+    stats->seconds += watch.seconds();
+  }
+  return out;
+}
+
+}  // namespace plan3d::services

@@ -1,0 +1,98 @@
+#pragma once
+/// Scoring that scales past one machine, through DDS itself: a coordinator (in the planner)
+/// publishes a scoring job (the map, ROI, bounds, normals mesh, camera) and tasks (views) for the
+/// live workers it sees on the status topic; workers score their tasks with the TBB/Embree scorer
+/// and publish the observations. A task whose worker stops reporting is given to another worker
+/// (or scored locally), so a lost worker's share is redone.
+
+#include <atomic>
+#include <chrono>
+#include <map>
+#include <memory>
+#include <mutex>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "dds/types.hpp"
+#include "pipeline/prepare.hpp"
+#include "services/status.hpp"
+
+namespace plan3d::services {
+
+class ScoringWorker {
+ public:
+  /// @param exit_after_tasks for tests: the process exits abruptly after this many tasks (0: never)
+  ScoringWorker(const dds::Participant& p, StatusPublisher& status, size_t exit_after_tasks = 0);
+  ~ScoringWorker();
+  void run(const std::atomic<bool>& stop);
+
+ private:
+  struct Context;
+  void handleJob(const plan3d_msgs_msg_dds__ScoringJob_& job);
+  void handleTask(const plan3d_msgs_msg_dds__ScoringTask_& task);
+
+  const dds::Participant& participant_;
+  StatusPublisher& status_;
+  size_t exit_after_;
+  size_t done_ = 0;
+  dds::Topic<plan3d_msgs_msg_dds__ScoringJob_> job_topic_;
+  dds::Topic<plan3d_msgs_msg_dds__ScoringTask_> task_topic_;
+  dds::Topic<plan3d_msgs_msg_dds__ScoringResult_> result_topic_;
+  dds::Reader<plan3d_msgs_msg_dds__ScoringJob_> jobs_;
+  dds::Reader<plan3d_msgs_msg_dds__ScoringTask_> tasks_;
+  dds::Writer<plan3d_msgs_msg_dds__ScoringResult_> results_;
+  std::map<uint64_t, std::unique_ptr<Context>> contexts_;
+  struct Pending {
+    uint64_t job;
+    uint32_t task, first;
+    std::vector<ViewPose> views;
+  };
+  std::vector<Pending> pending_;
+};
+
+/// Tracks the services' status topic: which instances are alive.
+class StatusMonitor {
+ public:
+  explicit StatusMonitor(const dds::Participant& p);
+  ~StatusMonitor();
+  /// Instances of `service` alive and heard from within `fresh`.
+  std::vector<std::string> alive(const std::string& service, std::chrono::milliseconds fresh) const;
+  /// Blocks until at least n instances of `service` are alive (or the timeout).
+  bool waitFor(const std::string& service, size_t n, std::chrono::milliseconds timeout) const;
+
+ private:
+  dds::Topic<plan3d_msgs_msg_dds__ServiceStatus_> topic_;
+  dds::Reader<plan3d_msgs_msg_dds__ServiceStatus_> reader_;
+  mutable std::mutex mutex_;
+  struct Seen {
+    std::string service;
+    bool alive;
+    std::chrono::steady_clock::time_point at;
+  };
+  std::map<std::string, Seen> seen_;
+  std::atomic<bool> stop_{false};
+  std::thread thread_;
+};
+
+class ScoringCoordinator {
+ public:
+  ScoringCoordinator(const dds::Participant& p, const StatusMonitor& monitor);
+  /// A scoring function for the job: remote workers if any are alive, else the local scorer.
+  ScoringContext::ScoreFunction scorerFor(const PreparedJob& job);
+  /// Views per task.
+  static constexpr size_t kTaskViews = 32;
+
+ private:
+  std::vector<ViewObservations> score(const PreparedJob& job, const std::vector<ViewPose>& views, ScoringStats* stats);
+  const StatusMonitor& monitor_;
+  dds::Topic<plan3d_msgs_msg_dds__ScoringJob_> job_topic_;
+  dds::Topic<plan3d_msgs_msg_dds__ScoringTask_> task_topic_;
+  dds::Topic<plan3d_msgs_msg_dds__ScoringResult_> result_topic_;
+  dds::Writer<plan3d_msgs_msg_dds__ScoringJob_> jobs_;
+  dds::Writer<plan3d_msgs_msg_dds__ScoringTask_> tasks_;
+  dds::Reader<plan3d_msgs_msg_dds__ScoringResult_> results_;
+  uint64_t next_job_;
+};
+
+}  // namespace plan3d::services

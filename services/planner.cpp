@@ -8,7 +8,8 @@ namespace plan3d::services {
 
 using namespace std::chrono_literals;
 
-PlannerService::PlannerService(const dds::Participant& p, StatusPublisher& status, bool distributed)
+PlannerService::PlannerService(const dds::Participant& p, StatusPublisher& status, bool distributed,
+                               size_t wait_workers)
     : participant_(p),
       status_(status),
       server_(p, dds::topics::kPlanService),
@@ -24,7 +25,7 @@ PlannerService::PlannerService(const dds::Participant& p, StatusPublisher& statu
       markers_(p, markers_topic_, dds::Qos(dds::Profile::kLatched)) {
   if (distributed) {
     monitor_ = std::make_unique<StatusMonitor>(p);
-    coordinator_ = std::make_unique<ScoringCoordinator>(p, *monitor_);
+    coordinator_ = std::make_unique<ScoringCoordinator>(p, *monitor_, wait_workers);
   }
   thread_ = std::thread([this] { planningThread(); });
 }

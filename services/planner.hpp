@@ -21,7 +21,8 @@ namespace plan3d::services {
 class PlannerService {
  public:
   /// @param distributed share scoring with the scoring workers on the status topic
-  PlannerService(const dds::Participant& p, StatusPublisher& status, bool distributed);
+  /// @param wait_workers with distributed: wait for this many workers before scoring (0: no wait)
+  PlannerService(const dds::Participant& p, StatusPublisher& status, bool distributed, size_t wait_workers = 0);
   ~PlannerService();
   void run(const std::atomic<bool>& stop);
 

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cstdlib>
+#include <utility>
 
 #include "core/error.hpp"
 #include "core/timer.hpp"
@@ -155,8 +156,11 @@ bool StatusMonitor::waitFor(const std::string& service, size_t n, std::chrono::m
 
 // ----------------------------------------------------------------------------- coordinator
 
-ScoringCoordinator::ScoringCoordinator(const dds::Participant& p, const StatusMonitor& monitor)
+ScoringCoordinator::ScoringCoordinator(const dds::Participant& p, const StatusMonitor& monitor, size_t wait_workers,
+                                       std::chrono::milliseconds wait_timeout)
     : monitor_(monitor),
+      wait_workers_(wait_workers),
+      wait_timeout_(wait_timeout),
       job_topic_(p, dds::topics::kScoringJobs),
       task_topic_(p, dds::topics::kScoringTasks),
       result_topic_(p, dds::topics::kScoringResults),
@@ -172,6 +176,11 @@ ScoringContext::ScoreFunction ScoringCoordinator::scorerFor(const PreparedJob& j
 std::vector<ViewObservations> ScoringCoordinator::score(const PreparedJob& job, const std::vector<ViewPose>& views,
                                                         ScoringStats* stats) {
   constexpr auto kFresh = 3s;  // a worker silent for 3 s (status comes every second) is gone
+  // Wait once, for the first job: later jobs go on with whoever is alive (a lost worker is not waited for).
+  if (wait_workers_ > 0 && !std::exchange(waited_, true) &&
+      !monitor_.waitFor("scoring", wait_workers_, wait_timeout_))
+    log("planner", "scoring: fewer than " + toText(wait_workers_) + " workers after " +
+                       toText(wait_timeout_.count() / 1000.0) + " s; going on with those alive");
   std::vector<std::string> workers = monitor_.alive("scoring", kFresh);
   const RaycastScorer& local = *job.scoring->scorer;
   if (workers.empty()) return local.scoreAll(views, stats);

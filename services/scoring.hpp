@@ -77,7 +77,10 @@ class StatusMonitor {
 
 class ScoringCoordinator {
  public:
-  ScoringCoordinator(const dds::Participant& p, const StatusMonitor& monitor);
+  /// @param wait_workers before the first job, wait (up to wait_timeout) until this many workers are
+  ///        alive; 0: use whoever is alive now
+  ScoringCoordinator(const dds::Participant& p, const StatusMonitor& monitor, size_t wait_workers = 0,
+                     std::chrono::milliseconds wait_timeout = std::chrono::seconds(30));
   /// A scoring function for the job: remote workers if any are alive, else the local scorer.
   ScoringContext::ScoreFunction scorerFor(const PreparedJob& job);
   /// Views per task.
@@ -86,6 +89,9 @@ class ScoringCoordinator {
  private:
   std::vector<ViewObservations> score(const PreparedJob& job, const std::vector<ViewPose>& views, ScoringStats* stats);
   const StatusMonitor& monitor_;
+  size_t wait_workers_;
+  std::chrono::milliseconds wait_timeout_;
+  bool waited_ = false;
   dds::Topic<plan3d_msgs_msg_dds__ScoringJob_> job_topic_;
   dds::Topic<plan3d_msgs_msg_dds__ScoringTask_> task_topic_;
   dds::Topic<plan3d_msgs_msg_dds__ScoringResult_> result_topic_;

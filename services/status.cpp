@@ -2,6 +2,7 @@
 
 #include <unistd.h>
 
+#include <atomic>
 #include <chrono>
 #include <cstdio>
 #include <ctime>
@@ -23,7 +24,10 @@ void log(const std::string& service, const std::string& line) {
 std::string instanceName(const std::string& service) {
   char host[256] = "host";
   gethostname(host, sizeof(host) - 1);
-  return service + "@" + host + ":" + std::to_string(getpid());
+  // Several instances of a service in one process (tests, `plan3d up`) get a counter.
+  static std::atomic<int> count{0};
+  const int k = ++count;
+  return service + "@" + host + ":" + std::to_string(getpid()) + (k > 1 ? "." + std::to_string(k) : "");
 }
 
 StatusPublisher::StatusPublisher(const dds::Participant& p, std::string service)

@@ -3,14 +3,19 @@ add_library(plan3d_test_main STATIC test_main.cpp)
 target_link_libraries(plan3d_test_main PUBLIC Catch2::Catch2 plan3d::core)
 
 function(plan3d_add_test name)
-  cmake_parse_arguments(ARG "" "" "SOURCES;DEPS" ${ARGN})
+  cmake_parse_arguments(ARG "" "ENV" "SOURCES;DEPS" ${ARGN})
   add_executable(${name} ${ARG_SOURCES})
   target_link_libraries(${name} PRIVATE plan3d_test_main ${ARG_DEPS} plan3d::warnings)
   target_compile_definitions(${name} PRIVATE
     PLAN3D_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data"
     PLAN3D_BINARY_DIR="${CMAKE_BINARY_DIR}")
-  catch_discover_tests(${name} PROPERTIES LABELS ${name})
+  if(ARG_ENV)
+    catch_discover_tests(${name} PROPERTIES LABELS ${name} ENVIRONMENT "${ARG_ENV}")
+  else()
+    catch_discover_tests(${name} PROPERTIES LABELS ${name})
+  endif()
 endfunction()
+set(PLAN3D_LOOPBACK_DDS "CYCLONEDDS_URI=file://${PROJECT_SOURCE_DIR}/deploy/cyclonedds/loopback.xml")
 
 plan3d_add_test(test_core SOURCES core/test_geometry.cpp core/test_camera.cpp DEPS plan3d::core)
 plan3d_add_test(test_scene SOURCES scene/test_scene.cpp scene/test_raycaster.cpp scene/test_capture.cpp
@@ -25,6 +30,15 @@ plan3d_add_test(test_planning SOURCES planning/test_objective.cpp planning/test_
   planning/test_plan.cpp DEPS plan3d::pipeline)
 target_include_directories(test_planning PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 plan3d_add_test(test_eval SOURCES eval/test_eval.cpp DEPS plan3d::eval)
+plan3d_add_test(test_dds SOURCES dds/test_wire.cpp dds/test_services.cpp DEPS plan3d::dds plan3d::services
+  ENV ${PLAN3D_LOOPBACK_DDS})
+# The services as real processes, on loopback only.
+add_executable(test_dds_processes dds/test_processes.cpp)
+target_link_libraries(test_dds_processes PRIVATE plan3d_test_main plan3d::io plan3d::warnings)
+target_compile_definitions(test_dds_processes PRIVATE PLAN3D_BINARY_DIR="${CMAKE_BINARY_DIR}")
+add_dependencies(test_dds_processes plan3d)
+catch_discover_tests(test_dds_processes PROPERTIES LABELS test_dds_processes
+  ENVIRONMENT ${PLAN3D_LOOPBACK_DDS})
 plan3d_add_test(test_io SOURCES io/test_colmap.cpp io/test_site.cpp DEPS plan3d::pipeline)
 
 # Real third-party scenes (../shared/scenes): one test per file, only when they are there.

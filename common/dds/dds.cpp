@@ -1,5 +1,7 @@
 #include "dds/dds.hpp"
 
+#include <cstdlib>
+
 namespace plan3d::dds {
 
 dds_instance_handle_t Entity::instanceHandle() const {
@@ -47,8 +49,21 @@ Qos& Qos::userData(const std::string& data) {
   return *this;
 }
 
+dds_domainid_t domainFromEnvironment() {
+  const char* v = std::getenv("ROS_DOMAIN_ID");
+  if (!v || !*v) return DDS_DOMAIN_DEFAULT;
+  char* end = nullptr;
+  const long id = std::strtol(v, &end, 10);
+  // Cyclone maps domain d to UDP ports 7400 + 250 d + ...: 232 is the last that fits.
+  if (*end != '\0' || id < 0 || id > 232)
+    throw std::invalid_argument("ROS_DOMAIN_ID: '" + std::string(v) + "' must be an integer within [0, 232]");
+  return static_cast<dds_domainid_t>(id);
+}
+
 Participant::Participant(dds_domainid_t domain)
-    : Entity(check(dds_create_participant(domain, nullptr, nullptr), "create participant")) {}
+    : Entity(check(dds_create_participant(domain == DDS_DOMAIN_DEFAULT ? domainFromEnvironment() : domain, nullptr,
+                                          nullptr),
+                   "create participant")) {}
 
 bool waitForStatus(dds_entity_t entity, uint32_t status_mask, std::chrono::milliseconds timeout) {
   // An entity attached to a waitset triggers it through its own status condition.

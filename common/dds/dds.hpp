@@ -85,8 +85,13 @@ class Qos {
   dds_qos_t* q_;
 };
 
-/// A domain participant. The domain and its network settings come from CYCLONEDDS_URI (see
-/// deploy/cyclonedds/*.xml); nothing network-related is hard-coded.
+/// The domain id from ROS_DOMAIN_ID (as ROS 2 nodes take it), else DDS_DOMAIN_DEFAULT (the
+/// id in the CYCLONEDDS_URI configuration, or 0). Throws std::invalid_argument for a bad value.
+dds_domainid_t domainFromEnvironment();
+
+/// A domain participant. The network settings come from CYCLONEDDS_URI (see
+/// deploy/cyclonedds/*.xml), the domain from ROS_DOMAIN_ID or that file; nothing
+/// network-related is hard-coded.
 class Participant : public Entity {
  public:
   explicit Participant(dds_domainid_t domain = DDS_DOMAIN_DEFAULT);

@@ -39,13 +39,14 @@ struct ServeArgs {
   std::string map_file, colmap;
   double publish_period_s = 1.0;
   size_t exit_after_tasks = 0;
+  size_t wait_workers = 0;
   bool local_scoring = false;
 };
 
 void serveOne(const std::string& name, const ServeArgs& a, const dds::Participant& p) {
   services::StatusPublisher status(p, name);
   if (name == "planner") {
-    services::PlannerService s(p, status, !a.local_scoring);
+    services::PlannerService s(p, status, !a.local_scoring, a.wait_workers);
     s.run(g_stop);
   } else if (name == "scoring") {
     services::ScoringWorker s(p, status, a.exit_after_tasks);
@@ -83,6 +84,8 @@ void addServeCommand(CLI::App& app) {
       ->capture_default_str();
   cmd->add_option("--exit-after-tasks", a->exit_after_tasks, "scoring, for tests: exit abruptly after N tasks");
   cmd->add_flag("--local-scoring", a->local_scoring, "planner: never use scoring workers");
+  cmd->add_option("--wait-workers", a->wait_workers,
+                  "planner: before the first scoring job, wait up to 30 s for this many scoring workers (0: use those alive)");
   cmd->callback([a] {
     installStop();
     const dds::Participant p;
@@ -252,6 +255,110 @@ void addTopicsCommand(CLI::App& app) {
   });
 }
 
+// One summary line (and a JSON object) per sample of a known topic.
+template <typename T>
+size_t echoTopic(const dds::Participant& p, const std::string& name, dds::Profile profile, size_t count,
+                 double timeout_s, const std::function<Json(const T&)>& summarize, Json* last) {
+  const dds::Topic<T> topic(p, name);
+  const dds::Reader<T> reader(p, topic, dds::Qos(profile));
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::milliseconds(static_cast<int64_t>(timeout_s * 1000));
+  size_t seen = 0;
+  while (seen < count) {
+    reader.take([&](const T& sample, const dds_sample_info_t&) {
+      if (seen >= count) return;
+      ++seen;
+      *last = summarize(sample);
+      std::printf("%s %s\n", name.c_str(), last->dump().c_str());
+      std::fflush(stdout);
+    });
+    const auto left = std::chrono::duration_cast<std::chrono::milliseconds>(deadline - std::chrono::steady_clock::now());
+    if (seen >= count || left.count() <= 0) break;
+    reader.waitForData(left);
+  }
+  return seen;
+}
+
+double stampSeconds(const std_msgs_msg_dds__Header_& h) { return h.stamp_.sec_ + 1e-9 * h.stamp_.nanosec_; }
+
+void addEchoCommand(CLI::App& app) {
+  struct EchoArgs {
+    std::string topic;
+    size_t count = 1;
+    double timeout_s = 10;
+    std::string json;
+  };
+  auto a = std::make_shared<EchoArgs>();
+  CLI::App* cmd = app.add_subcommand("echo", "Print samples of a plan3d topic (a one-line JSON summary each)");
+  cmd->add_option("topic", a->topic,
+                  "octomap | occupancy_updates | graph | plan | path | progress | status (or the DDS name, rt/plan3d/...)")
+      ->required();
+  cmd->add_option("--count", a->count, "samples to print, then exit")->capture_default_str();
+  cmd->add_option("--timeout", a->timeout_s, "give up after this many seconds")->capture_default_str();
+  cmd->add_option("--json", a->json, "write the last sample's summary here");
+  cmd->callback([a] {
+    std::string t = a->topic;
+    if (t.rfind("rt/plan3d/", 0) == 0) t = t.substr(10);
+    const dds::Participant p;
+    Json last;
+    size_t n = 0;
+    const std::string name = "rt/plan3d/" + t;
+    using namespace dds;
+    if (t == "octomap") {
+      n = echoTopic<octomap_msgs_msg_dds__Octomap_>(p, name, Profile::kLatched, a->count, a->timeout_s,
+          [](const octomap_msgs_msg_dds__Octomap_& m) {
+            return Json{{"stamp_s", stampSeconds(m.header_)}, {"frame", str(m.header_.frame_id_)}, {"id", str(m.id_)},
+                        {"binary", m.binary_}, {"resolution_m", m.resolution_}, {"bytes", m.data_._length}};
+          }, &last);
+    } else if (t == "occupancy_updates") {
+      n = echoTopic<plan3d_msgs_msg_dds__OccupancyUpdate_>(p, name, Profile::kDefault, a->count, a->timeout_s,
+          [](const plan3d_msgs_msg_dds__OccupancyUpdate_& m) {
+            size_t by_state[3] = {0, 0, 0};
+            for (uint32_t i = 0; i < m.states_._length; ++i) by_state[std::min<uint8_t>(m.states_._buffer[i], 2)]++;
+            return Json{{"stamp_s", stampSeconds(m.header_)}, {"scans", m.scans_}, {"voxels", m.states_._length},
+                        {"unknown", by_state[0]}, {"free", by_state[1]}, {"occupied", by_state[2]}};
+          }, &last);
+    } else if (t == "graph") {
+      n = echoTopic<plan3d_msgs_msg_dds__CandidateGraph_>(p, name, Profile::kLatched, a->count, a->timeout_s,
+          [](const plan3d_msgs_msg_dds__CandidateGraph_& m) {
+            return Json{{"views", m.views_._length}, {"edges", m.edge_a_._length}, {"rrt_edges", m.rrt_edges_},
+                        {"components", m.components_}, {"largest_component", m.largest_component_},
+                        {"voxel_size_m", m.voxel_size_m_}, {"scoring_s", m.scoring_s_}, {"motions_s", m.motions_s_}};
+          }, &last);
+    } else if (t == "plan") {
+      n = echoTopic<plan3d_msgs_msg_dds__Plan_>(p, name, Profile::kLatched, a->count, a->timeout_s,
+          [](const plan3d_msgs_msg_dds__Plan_& m) {
+            return Json{{"method", str(m.method_)}, {"status", str(m.status_)}, {"viewpoints", m.viewpoints_._length},
+                        {"length_m", m.length_m_}, {"flight_time_s", m.flight_time_s_}, {"objective", m.objective_},
+                        {"check_ok", m.check_ok_}};
+          }, &last);
+    } else if (t == "path") {
+      n = echoTopic<nav_msgs_msg_dds__Path_>(p, name, Profile::kLatched, a->count, a->timeout_s,
+          [](const nav_msgs_msg_dds__Path_& m) {
+            return Json{{"frame", str(m.header_.frame_id_)}, {"poses", m.poses_._length}};
+          }, &last);
+    } else if (t == "progress") {
+      n = echoTopic<plan3d_msgs_msg_dds__Progress_>(p, name, Profile::kDefault, a->count, a->timeout_s,
+          [](const plan3d_msgs_msg_dds__Progress_& m) {
+            return Json{{"client", m.client_}, {"seq", m.seq_}, {"stage", str(m.stage_)}, {"fraction", m.fraction_},
+                        {"views", m.views_}, {"objective", m.objective_}};
+          }, &last);
+    } else if (t == "status") {
+      n = echoTopic<plan3d_msgs_msg_dds__ServiceStatus_>(p, name, Profile::kDefault, a->count, a->timeout_s,
+          [](const plan3d_msgs_msg_dds__ServiceStatus_& m) {
+            return Json{{"service", str(m.service_)}, {"instance", str(m.instance_)}, {"version", str(m.version_)},
+                        {"alive", m.alive_}, {"load", m.load_}, {"handled", m.handled_},
+                        {"last_error", str(m.last_error_)}};
+          }, &last);
+    } else {
+      throw InputError("topic", a->topic, "must be octomap, occupancy_updates, graph, plan, path, progress or status");
+    }
+    if (!a->json.empty() && n > 0) writeJsonFile(a->json, last);
+    if (n < a->count)
+      throw std::runtime_error("topic " + name + ": " + toText(n) + " of " + toText(a->count) + " samples within " +
+                               toText(a->timeout_s) + " s");
+  });
+}
+
 }  // namespace
 
 void addDdsCommands(CLI::App& app) {
@@ -259,6 +366,7 @@ void addDdsCommands(CLI::App& app) {
   addUpCommand(app);
   addCallCommand(app);
   addTopicsCommand(app);
+  addEchoCommand(app);
 }
 
 }  // namespace plan3d::cli

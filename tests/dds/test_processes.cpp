@@ -1,0 +1,223 @@
+// The services as separate processes on loopback (CYCLONEDDS_URI = deploy/cyclonedds/loopback.xml,
+// set by CTest), driven through the real `plan3d` binary: what a user runs. Each test case uses its
+// own ROS_DOMAIN_ID so that CTest can run them side by side. Processes find each other by DDS
+// matching (`plan3d call` waits for the service, the planner for its workers), never by sleeps.
+#include <fcntl.h>
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <catch2/catch.hpp>
+#include <chrono>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "io/json_io.hpp"
+
+namespace fs = std::filesystem;
+using plan3d::Json;
+
+namespace {
+
+const std::string kPlan3d = std::string(PLAN3D_BINARY_DIR) + "/bin/plan3d";
+
+/// A child process running plan3d with the given arguments; output goes to `log`. Killed (SIGTERM,
+/// then SIGKILL) when it goes out of scope if still running.
+class Process {
+ public:
+  Process(const std::vector<std::string>& args, const fs::path& log) : log_(log) {
+    pid_ = fork();
+    REQUIRE(pid_ >= 0);
+    if (pid_ == 0) {
+      const int fd = open(log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+      dup2(fd, 1);
+      dup2(fd, 2);
+      std::vector<char*> argv;
+      argv.push_back(const_cast<char*>(kPlan3d.c_str()));
+      for (const auto& a : args) argv.push_back(const_cast<char*>(a.c_str()));
+      argv.push_back(nullptr);
+      execv(kPlan3d.c_str(), argv.data());
+      _exit(127);
+    }
+  }
+  ~Process() {
+    if (running()) {
+      kill(pid_, SIGTERM);
+      if (!waitExit(std::chrono::seconds(10))) {
+        kill(pid_, SIGKILL);
+        waitExit(std::chrono::seconds(10));
+      }
+    }
+  }
+  bool running() {
+    if (exited_) return false;
+    int status = 0;
+    const pid_t r = waitpid(pid_, &status, WNOHANG);
+    if (r == pid_) {
+      exited_ = true;
+      code_ = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+    }
+    return !exited_;
+  }
+  /// Waits for the process to end (polling its state; the process's own work is not timed).
+  bool waitExit(std::chrono::seconds timeout) {
+    const auto deadline = std::chrono::steady_clock::now() + timeout;
+    while (running()) {
+      if (std::chrono::steady_clock::now() > deadline) return false;
+      std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    }
+    return true;
+  }
+  int exitCode() const { return code_; }
+  std::string output() const {
+    std::ifstream in(log_);
+    std::stringstream s;
+    s << in.rdbuf();
+    return s.str();
+  }
+  void stop() {
+    kill(pid_, SIGTERM);
+    REQUIRE(waitExit(std::chrono::seconds(20)));
+  }
+
+ private:
+  fs::path log_;
+  pid_t pid_ = -1;
+  bool exited_ = false;
+  int code_ = -1;
+};
+
+/// Runs plan3d to completion; REQUIREs exit code 0 and returns the output.
+std::string run(const std::vector<std::string>& args, const fs::path& log, int timeout_s = 600) {
+  Process p(args, log);
+  REQUIRE(p.waitExit(std::chrono::seconds(timeout_s)));
+  INFO("plan3d " << args[0] << " output:\n" << p.output());
+  REQUIRE(p.exitCode() == 0);
+  return p.output();
+}
+
+fs::path workDir(const std::string& name, int domain) {
+  const fs::path d = fs::path(PLAN3D_BINARY_DIR) / "test_out" / ("dds_" + name);
+  fs::remove_all(d);
+  fs::create_directories(d);
+  setenv("ROS_DOMAIN_ID", std::to_string(domain).c_str(), 1);
+  return d;
+}
+
+// The same small job for `plan3d call plan` and `plan3d plan`.
+const std::vector<std::string> kCallJob = {"--scene", "builtin:house", "--budget", "150", "--candidates", "300",
+                                           "--views", "10", "--width", "120", "--height", "90", "--focal", "69",
+                                           "--seed", "3", "--wait-service", "60", "--timeout", "600"};
+const std::vector<std::string> kPlanJob = {"--scene", "builtin:house", "--budget-m", "150", "--candidates", "300",
+                                           "--views", "10", "--width", "120", "--height", "90", "--focal", "69",
+                                           "--seed", "3"};
+
+std::vector<std::string> with(std::vector<std::string> a, const std::vector<std::string>& more) {
+  a.insert(a.end(), more.begin(), more.end());
+  return a;
+}
+
+Json readJson(const fs::path& p) {
+  std::ifstream in(p);
+  REQUIRE(in.good());
+  return Json::parse(in);
+}
+
+/// Same viewpoints (position, orientation, type, in order), length and objective.
+void requireSamePlan(const Json& a, const Json& b) {
+  REQUIRE(a.at("viewpoints").size() == b.at("viewpoints").size());
+  REQUIRE(a.at("viewpoints").size() > 0);
+  for (size_t i = 0; i < a.at("viewpoints").size(); ++i) {
+    const Json& va = a.at("viewpoints")[i];
+    const Json& vb = b.at("viewpoints")[i];
+    INFO("viewpoint " << i << ": " << va.dump() << " vs " << vb.dump());
+    for (int k = 0; k < 3; ++k)
+      REQUIRE(va.at("position")[k].get<double>() == Approx(vb.at("position")[k].get<double>()).margin(1e-6));
+    REQUIRE(va.at("yaw_deg").get<double>() == Approx(vb.at("yaw_deg").get<double>()).margin(1e-6));
+    REQUIRE(va.at("pitch_deg").get<double>() == Approx(vb.at("pitch_deg").get<double>()).margin(1e-6));
+    REQUIRE(va.at("type") == vb.at("type"));
+  }
+  REQUIRE(a.at("length_m").get<double>() == Approx(b.at("length_m").get<double>()).margin(1e-6));
+  REQUIRE(a.at("objective").get<double>() == Approx(b.at("objective").get<double>()).epsilon(1e-9));
+}
+
+}  // namespace
+
+TEST_CASE("a plan requested from the planner process equals plan3d plan's", "[dds][processes]") {
+  const fs::path d = workDir("planner", 51);
+  Process planner({"serve", "planner", "--local-scoring"}, d / "planner.log");
+  const std::string out = run(with({"call", "plan"}, with(kCallJob, {"--progress", "--out", (d / "called.json").string()})),
+                              d / "call.log");
+  CHECK(out.find("progress: plan") != std::string::npos);  // progress reports reached the client
+  run(with({"plan"}, with(kPlanJob, {"--out", (d / "local.json").string()})), d / "plan.log");
+  const Json called = readJson(d / "called.json"), local = readJson(d / "local.json");
+  requireSamePlan(called, local);
+  CHECK(called.at("method") == "recursive");
+
+  // The planner latched its plan: a client that joins now still gets it.
+  run({"echo", "plan", "--timeout", "30", "--json", (d / "echo.json").string()}, d / "echo.log");
+  const Json echoed = readJson(d / "echo.json");
+  CHECK(echoed.at("viewpoints").get<size_t>() == called.at("viewpoints").size());
+  CHECK(echoed.at("check_ok") == true);
+  CHECK(planner.running());
+}
+
+TEST_CASE("the mapping process's latched map reaches a late joiner", "[dds][processes]") {
+  const fs::path d = workDir("mapping", 52);
+  run({"map", "--scene", "builtin:house", "--views", "8", "--width", "160", "--height", "120", "--focal", "92",
+       "--out", (d / "house.ot").string(), "--json", (d / "map.json").string()},
+      d / "map.log");
+  Process mapping({"serve", "mapping", "--map", (d / "house.ot").string()}, d / "mapping.log");
+  // A first reader waits for the map (so it has been published) ...
+  run({"echo", "octomap", "--timeout", "60", "--json", (d / "early.json").string()}, d / "early.log");
+  // ... a second one joins afterwards and gets it from the writer's history.
+  run({"echo", "octomap", "--timeout", "30", "--json", (d / "late.json").string()}, d / "late.log");
+  const Json early = readJson(d / "early.json"), late = readJson(d / "late.json");
+  CHECK(late.at("bytes") == early.at("bytes"));
+  CHECK(late.at("bytes").get<size_t>() > 1000);
+  CHECK(late.at("resolution_m").get<double>() == Approx(0.2));
+  CHECK(late.at("binary") == true);
+  CHECK(mapping.running());
+}
+
+TEST_CASE("scoring workers in other processes give the same plan as one, and a lost worker's share is redone",
+          "[dds][processes]") {
+  const fs::path d = workDir("scoring", 53);
+  run(with({"plan"}, with(kPlanJob, {"--out", (d / "local.json").string()})), d / "local.log");
+  const Json local = readJson(d / "local.json");
+
+  Process w1({"serve", "scoring"}, d / "w1.log");
+  {
+    INFO("one worker");
+    Process planner({"serve", "planner", "--wait-workers", "1"}, d / "planner1.log");
+    run(with({"call", "plan"}, with(kCallJob, {"--out", (d / "one.json").string()})), d / "call1.log");
+    requireSamePlan(readJson(d / "one.json"), local);
+    planner.stop();
+    CHECK(w1.output().find("ready in") != std::string::npos);  // it did score
+  }
+  {
+    INFO("two workers");
+    Process w2({"serve", "scoring"}, d / "w2.log");
+    Process planner({"serve", "planner", "--wait-workers", "2"}, d / "planner2.log");
+    run(with({"call", "plan"}, with(kCallJob, {"--out", (d / "two.json").string()})), d / "call2.log");
+    requireSamePlan(readJson(d / "two.json"), local);
+    planner.stop();
+    CHECK(w2.output().find("ready in") != std::string::npos);
+  }
+  {
+    INFO("a worker dies after its first task");
+    Process w3({"serve", "scoring", "--exit-after-tasks", "1"}, d / "w3.log");
+    Process planner({"serve", "planner", "--wait-workers", "2"}, d / "planner3.log");
+    run(with({"call", "plan"}, with(kCallJob, {"--out", (d / "lost.json").string()})), d / "call3.log");
+    requireSamePlan(readJson(d / "lost.json"), local);
+    REQUIRE(w3.waitExit(std::chrono::seconds(10)));
+    CHECK(w3.exitCode() == 3);
+    planner.stop();
+    CHECK(planner.output().find("redone after a worker was lost") != std::string::npos);
+  }
+  CHECK(w1.running());
+}

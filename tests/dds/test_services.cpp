@@ -1,0 +1,222 @@
+// The services in one process, over real Cyclone DDS (each test case on its own domain, so ctest
+// can run them side by side): latched topics, malformed plan requests, distributed scoring.
+// Every wait is on a DDS condition (matching, data available), never a fixed sleep.
+#include <catch2/catch.hpp>
+#include <cmath>
+#include <limits>
+#include <thread>
+
+#include "dds/convert.hpp"
+#include "dds/service.hpp"
+#include "dds/types.hpp"
+#include "services/planner.hpp"
+#include "services/requests.hpp"
+#include "services/scoring.hpp"
+
+using namespace plan3d;
+using namespace std::chrono_literals;
+
+namespace {
+
+using Request = plan3d_msgs_srv_dds__Plan_Request_;
+using Response = plan3d_msgs_srv_dds__Plan_Response_;
+
+/// Runs a service's run(stop) loop in a thread for the scope's lifetime.
+class Running {
+ public:
+  template <typename S>
+  explicit Running(S& s) : thread_([this, &s] { s.run(stop_); }) {}
+  ~Running() {
+    stop_ = true;
+    thread_.join();
+  }
+
+ private:
+  std::atomic<bool> stop_{false};
+  std::thread thread_;
+};
+
+/// A small, quick request on builtin:house (low-resolution camera, few candidates).
+services::CallArgs smallRequest() {
+  services::CallArgs a;
+  a.scene = "builtin:house";
+  a.budget = 150;
+  a.max_candidates = 300;
+  a.initial_views = 10;
+  a.width = 120;
+  a.height = 90;
+  a.focal_px = 69;
+  a.seed = 3;
+  return a;
+}
+
+struct Reply {
+  bool ok = false;
+  std::string error;
+  Plan plan;
+};
+
+Reply call(dds::ServiceClient<Request, Response>& client, dds::Owned<Request>& req, std::chrono::seconds timeout) {
+  Reply out;
+  const int64_t seq = client.send(*req);
+  const bool got = client.waitForReply(seq, timeout, [&](const Response& r) {
+    out.ok = r.ok_;
+    out.error = dds::str(r.error_);
+    if (r.ok_) out.plan = dds::fromMsg(r.plan_);
+  });
+  REQUIRE(got);
+  return out;
+}
+
+}  // namespace
+
+TEST_CASE("a latched topic reaches a participant that joins after the write", "[dds][services]") {
+  constexpr dds_domainid_t kDomain = 42;
+  const dds::Participant early(kDomain);
+  const dds::Topic<octomap_msgs_msg_dds__Octomap_> t1(early, dds::topics::kOctomap);
+  const dds::Writer<octomap_msgs_msg_dds__Octomap_> w(early, t1, dds::Qos(dds::Profile::kLatched));
+  OccupancyMap map{MapParams()};
+  ScanPoints scan;
+  scan.origins_m = {Eigen::Vector3f(0, 0, 3)};
+  for (int i = 0; i < 20; ++i) scan.points_m.emplace_back(0.2f * i, 0.0f, 0.0f);
+  map.integrate(scan);
+  dds::Owned<octomap_msgs_msg_dds__Octomap_> m;
+  dds::toMsg(map, &*m);
+  w.write(*m);
+
+  // Joins after the write; a volatile reader next to it gets nothing, the latched one the map.
+  const dds::Participant late(kDomain);
+  const dds::Topic<octomap_msgs_msg_dds__Octomap_> t2(late, dds::topics::kOctomap);
+  const dds::Reader<octomap_msgs_msg_dds__Octomap_> latched(late, t2, dds::Qos(dds::Profile::kLatched));
+  const dds::Reader<octomap_msgs_msg_dds__Octomap_> volatile_reader(late, t2, dds::Qos(dds::Profile::kDefault));
+  REQUIRE(w.waitForMatch(2, 10s));
+  REQUIRE(latched.waitForData(10s));
+  size_t got = 0;
+  latched.take([&](const octomap_msgs_msg_dds__Octomap_& s, const dds_sample_info_t&) {
+    ++got;
+    CHECK(s.resolution_ == map.resolution());
+    CHECK(s.data_._length == m->data_._length);
+    const OccupancyMap back = dds::fromMsg(s, MapParams());
+    CHECK(back.tree().getNumLeafNodes() == map.tree().getNumLeafNodes());
+  });
+  CHECK(got == 1);
+  CHECK(volatile_reader.take([](const auto&, const auto&) {}) == 0);
+}
+
+TEST_CASE("malformed plan requests get an error reply naming the field, and the service keeps serving",
+          "[dds][services]") {
+  constexpr dds_domainid_t kDomain = 43;
+  const dds::Participant server_side(kDomain);
+  services::StatusPublisher status(server_side, "planner");
+  services::PlannerService planner(server_side, status, /*distributed=*/false);
+  const Running running(planner);
+
+  const dds::Participant client_side(kDomain);
+  dds::ServiceClient<Request, Response> client(client_side, dds::topics::kPlanService);
+  REQUIRE(client.waitForService(10s));
+
+  struct Bad {
+    const char* what;
+    std::function<void(services::CallArgs&)> change;
+    std::function<void(Request&)> raw;  // for what CallArgs cannot express
+    const char* field;
+  };
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  const std::vector<Bad> bad = {
+      {"NaN budget", [&](auto& a) { a.budget = nan; }, {}, "request.budget"},
+      {"negative budget", [](auto& a) { a.budget = -5; }, {}, "request.budget"},
+      {"zero budget", [](auto& a) { a.budget = 0; }, {}, "request.budget"},
+      {"huge budget", [](auto& a) { a.budget = 1e300; }, {}, "request.budget"},
+      {"infinite budget", [](auto& a) { a.budget = std::numeric_limits<double>::infinity(); }, {}, "request.budget"},
+      {"empty ROI", [](auto& a) { a.roi = Box3(Vec3(1, 1, 1), Vec3(1, 1, 1)); }, {}, "request.roi"},
+      {"inverted ROI", [](auto& a) { a.roi = Box3(Vec3(5, 5, 5), Vec3(-5, -5, 0)); }, {}, "request.roi"},
+      {"NaN ROI", [&](auto& a) { a.roi = Box3(Vec3(nan, 0, 0), Vec3(5, 5, 5)); }, {}, "request.roi"},
+      {"unknown method", [](auto& a) { a.method = "teleport"; }, {}, "method"},
+      {"unknown budget kind", [](auto& a) { a.budget_kind = "fuel"; }, {}, "request.budget_kind"},
+      {"huge candidate count", [](auto& a) { a.max_candidates = 4000000000u; }, {}, "request.max_candidates"},
+      {"huge image", [](auto& a) { a.width = 100000; }, {}, "request.width"},
+      {"huge view count", [](auto& a) { a.initial_views = 50000000; }, {}, "request.initial_views"},
+      {"NaN focal length", [&](auto& a) { a.focal_px = nan; }, {}, "request.focal_px"},
+      {"NaN start", [&](auto& a) { a.start = Vec3(nan, 0, 0); }, {}, "request.start"},
+      {"negative deadline", [](auto& a) { a.deadline_s = -1; }, {}, "request.deadline_s"},
+      {"NaN minimum altitude", [&](auto& a) { a.min_altitude_m = nan; }, {}, "request.min_altitude_m"},
+      {"unknown scene", [](auto& a) { a.scene = "builtin:castle"; }, {}, "scene"},
+      {"huge scene name", [](auto& a) { a.scene = std::string(100000, 'x'); }, {}, "request.scene"},
+      {"too many no-fly zones",
+       [](auto& a) { a.no_fly.assign(5000, Box3(Vec3(0, 0, 0), Vec3(1, 1, 1))); }, {}, "request.no_fly"},
+      {"NaN in a no-fly footprint", {},
+       [&](Request& r) {
+         dds::allocSequence<dds_sequence_plan3d_msgs_msg_dds__Region_, plan3d_msgs_msg_dds__Region_>(r.no_fly_, 1);
+         auto& z = r.no_fly_._buffer[0];
+         z.kind_ = 1;
+         dds::allocSequence<dds_sequence_double, double>(z.footprint_xy_, 6);
+         for (int i = 0; i < 6; ++i) z.footprint_xy_._buffer[i] = i == 3 ? nan : i;
+         z.z_min_ = 0;
+         z.z_max_ = 10;
+       },
+       "request.no_fly[0]"},
+      {"unknown region kind", {}, [](Request& r) { r.roi_.kind_ = 9; r.has_roi_ = true; }, "request.roi"},
+  };
+  for (const Bad& b : bad) {
+    INFO(b.what);
+    services::CallArgs a = smallRequest();
+    if (b.change) b.change(a);
+    dds::Owned<Request> req;
+    services::toRequest(a, req);
+    if (b.raw) b.raw(*req);
+    const Reply r = call(client, req, 60s);
+    CHECK_FALSE(r.ok);
+    CHECK(r.error.find(b.field) != std::string::npos);
+  }
+
+  // Still serving: a good request gets a plan within its budget that passed the recheck.
+  services::CallArgs a = smallRequest();
+  dds::Owned<Request> req;
+  services::toRequest(a, req);
+  const Reply good = call(client, req, 300s);
+  REQUIRE(good.ok);
+  CHECK(good.plan.captures() > 0);
+  CHECK(good.plan.length_m <= a.budget + 1e-6);
+}
+
+TEST_CASE("two scoring workers give the same observations as the local scorer", "[dds][services]") {
+  constexpr dds_domainid_t kDomain = 44;
+  PrepareOptions o;
+  o.scan.views = 10;
+  o.scan.camera = CameraIntrinsics::make(160, 120, 92);
+  o.graph.scoring.camera = CameraIntrinsics::make(160, 120, 92);
+  o.build_graph = false;
+  const PreparedJob job = prepareJob(o);
+
+  std::vector<ViewPose> views;
+  for (int i = 0; i < 150; ++i) {  // 5 tasks of 32 views
+    const double a = 2 * M_PI * i / 150;
+    ViewPose v;
+    v.position_m = Vec3(22 * std::cos(a), 22 * std::sin(a), 6 + (i % 5));
+    v.yaw_rad = a + M_PI;
+    v.pitch_rad = -0.3;
+    views.push_back(v);
+  }
+  const std::vector<ViewObservations> local = job.scoring->scorer->scoreAll(views);
+
+  const dds::Participant coordinator_side(kDomain);
+  services::StatusMonitor monitor(coordinator_side);
+  services::ScoringCoordinator coordinator(coordinator_side, monitor, /*wait_workers=*/2, 30s);
+  const dds::Participant w1_side(kDomain), w2_side(kDomain);
+  services::StatusPublisher s1(w1_side, "scoring"), s2(w2_side, "scoring");
+  services::ScoringWorker w1(w1_side, s1), w2(w2_side, s2);
+  const Running r1(w1), r2(w2);
+
+  ScoringStats stats;
+  const std::vector<ViewObservations> remote = coordinator.scorerFor(job)(views, &stats);
+  REQUIRE(monitor.alive("scoring", 3s).size() == 2);
+  REQUIRE(remote.size() == local.size());
+  size_t observed = 0;
+  for (size_t i = 0; i < views.size(); ++i) {
+    INFO("view " << i);
+    REQUIRE(remote[i] == local[i]);
+    observed += local[i].voxelCount();
+  }
+  CHECK(observed > 1000);  // the views do see the house
+  CHECK(stats.views == views.size());
+}

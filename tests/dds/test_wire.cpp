@@ -1,0 +1,235 @@
+// Byte-level checks of the ROS 2 layouts: what our idlc types put on the wire must equal what
+// rmw_cyclonedds writes for the same message (../shared/ROS2_WIRE.md): the XCDR1 encapsulation
+// 00 01 00 00 (CDR, little endian), then the members in order, each aligned to its own size (at
+// most 8) counted from the start of the payload; strings as uint32 length (with the NUL) + bytes +
+// NUL; sequences as uint32 count + elements; service messages start with uint64 guid, int64 seq.
+//
+// The expected bytes are built by hand by CdrBytes below (an independent writer of those rules),
+// never by Cyclone; the sample's bytes come from Cyclone's own serializer (dds_takecdr).
+#include <dds/ddsi/ddsi_serdata.h>
+
+#include <catch2/catch.hpp>
+#include <cstring>
+#include <string>
+#include <vector>
+
+#include "dds/convert.hpp"
+#include "dds/types.hpp"
+
+using namespace plan3d;
+using namespace plan3d::dds;
+
+namespace {
+
+constexpr dds_domainid_t kDomain = 41;  // in-process only; distinct from the other DDS tests
+
+/// ROS 2's CDR as rmw_cyclonedds writes it (little-endian host).
+class CdrBytes {
+ public:
+  CdrBytes() : bytes_{0x00, 0x01, 0x00, 0x00} {}
+  template <typename T>
+  CdrBytes& put(T v) {
+    align(sizeof(T) > 8 ? 8 : sizeof(T));
+    const auto* p = reinterpret_cast<const uint8_t*>(&v);
+    bytes_.insert(bytes_.end(), p, p + sizeof(T));
+    return *this;
+  }
+  CdrBytes& str(const std::string& s) {
+    put<uint32_t>(static_cast<uint32_t>(s.size() + 1));
+    bytes_.insert(bytes_.end(), s.begin(), s.end());
+    bytes_.push_back(0);
+    return *this;
+  }
+  CdrBytes& octets(const std::vector<uint8_t>& o) {
+    put<uint32_t>(static_cast<uint32_t>(o.size()));
+    bytes_.insert(bytes_.end(), o.begin(), o.end());
+    return *this;
+  }
+  CdrBytes& time(int32_t sec, uint32_t nsec) { return put(sec).put(nsec); }
+  CdrBytes& header(int32_t sec, uint32_t nsec, const std::string& frame) { return time(sec, nsec).str(frame); }
+  CdrBytes& point(double x, double y, double z) { return put(x).put(y).put(z); }
+  CdrBytes& region(uint8_t kind, const Vec3& mn, const Vec3& mx, const std::vector<double>& xy, double z0, double z1) {
+    put(kind).point(mn.x(), mn.y(), mn.z()).point(mx.x(), mx.y(), mx.z());
+    put<uint32_t>(static_cast<uint32_t>(xy.size()));
+    for (double v : xy) put(v);
+    return put(z0).put(z1);
+  }
+  const std::vector<uint8_t>& bytes() const { return bytes_; }
+
+ private:
+  void align(size_t a) {
+    while ((bytes_.size() - 4) % a) bytes_.push_back(0);
+  }
+  std::vector<uint8_t> bytes_;
+};
+
+std::string hex(const std::vector<uint8_t>& b) {
+  std::string s;
+  char buf[4];
+  for (size_t i = 0; i < b.size(); ++i) {
+    std::snprintf(buf, sizeof(buf), "%02x", b[i]);
+    s += buf;
+    s += (i % 16 == 15) ? '\n' : ' ';
+  }
+  return s;
+}
+
+/// Cyclone's serialization of `sample` (through a writer and a local reader), and the sertype.
+template <typename T>
+std::vector<uint8_t> serialize(const Participant& p, const T& sample, const std::string& topic,
+                               std::vector<uint8_t>* reparsed_out = nullptr, T* decoded = nullptr) {
+  const Topic<T> t(p, topic);
+  const Writer<T> w(p, t, Qos());
+  const Reader<T> r(p, t, Qos());
+  w.write(sample);
+  REQUIRE(r.waitForData(std::chrono::seconds(5)));
+  ddsi_serdata* d[1] = {nullptr};
+  dds_sample_info_t info[1];
+  REQUIRE(dds_takecdr(r.get(), d, 1, info, DDS_ANY_STATE) == 1);
+  std::vector<uint8_t> bytes(ddsi_serdata_size(d[0]));
+  ddsi_serdata_to_ser(d[0], 0, bytes.size(), bytes.data());
+  if (reparsed_out && decoded) {
+    // The other direction: bytes as rmw writes them, read into our C type.
+    ddsrt_iovec_t iov;
+    iov.iov_base = reparsed_out->data();
+    iov.iov_len = static_cast<ddsrt_iov_len_t>(reparsed_out->size());
+    ddsi_serdata* in = ddsi_serdata_from_ser_iov(d[0]->type, SDK_DATA, 1, &iov, reparsed_out->size());
+    REQUIRE(in != nullptr);
+    REQUIRE(ddsi_serdata_to_sample(in, decoded, nullptr, nullptr));
+    ddsi_serdata_unref(in);
+  }
+  ddsi_serdata_unref(d[0]);
+  return bytes;
+}
+
+/// Cyclone pads the serialized size to a multiple of 4 (and says so in the encapsulation options'
+/// low bits); rmw readers ignore the options and the padding. Compare the payload proper.
+void requireSameWire(const std::vector<uint8_t>& cyclone, const std::vector<uint8_t>& expected) {
+  INFO("cyclone:\n" << hex(cyclone) << "\nexpected (rmw layout):\n" << hex(expected));
+  REQUIRE(cyclone.size() >= expected.size());
+  REQUIRE(cyclone.size() - expected.size() < 4);
+  REQUIRE(cyclone[0] == 0x00);
+  REQUIRE(cyclone[1] == 0x01);  // CDR_LE, XCDR1: what ROS 2 endpoints use
+  const size_t pad = cyclone[3] & 0x3;
+  REQUIRE(pad == cyclone.size() - expected.size());
+  REQUIRE(std::equal(expected.begin() + 4, expected.end(), cyclone.begin() + 4));
+  for (size_t i = expected.size(); i < cyclone.size(); ++i) REQUIRE(cyclone[i] == 0);
+}
+
+}  // namespace
+
+TEST_CASE("geometry_msgs/PoseStamped has the rmw_cyclonedds byte layout", "[dds][wire]") {
+  const Participant p(kDomain);
+  Owned<geometry_msgs_msg_dds__PoseStamped_> s;
+  s->header_.stamp_.sec_ = 1700000000;
+  s->header_.stamp_.nanosec_ = 123456789;
+  s->header_.frame_id_ = dupString("map");
+  s->pose_.position_ = {1.5, -2.25, 30.0};
+  s->pose_.orientation_ = {0.0, 0.0, 0.38268343236508984, 0.9238795325112867};
+  CdrBytes e;
+  e.header(1700000000, 123456789, "map").point(1.5, -2.25, 30.0);
+  e.put(0.0).put(0.0).put(0.38268343236508984).put(0.9238795325112867);
+  // The header is 4 + 4 + (4 + 4) = 16 bytes, so the first double starts at payload offset 16.
+  REQUIRE(e.bytes().size() == 4 + 16 + 7 * 8);
+  std::vector<uint8_t> rmw = e.bytes();
+  Owned<geometry_msgs_msg_dds__PoseStamped_> decoded;
+  requireSameWire(serialize(p, *s, "rt/wire/pose", &rmw, &*decoded), e.bytes());
+  CHECK(decoded->header_.stamp_.sec_ == 1700000000);
+  CHECK(std::string(decoded->header_.frame_id_) == "map");
+  CHECK(decoded->pose_.position_.y_ == -2.25);
+  CHECK(decoded->pose_.orientation_.w_ == 0.9238795325112867);
+
+  SECTION("a frame id whose length makes the doubles need padding") {
+    Owned<geometry_msgs_msg_dds__PoseStamped_> s2;
+    s2->header_.frame_id_ = dupString("world");  // 4 + 6 bytes: pad to 8
+    s2->pose_.position_.x_ = 7;
+    CdrBytes e2;
+    e2.header(0, 0, "world").point(7, 0, 0).put(0.0).put(0.0).put(0.0).put(0.0);
+    REQUIRE(e2.bytes().size() == 4 + 24 + 7 * 8);
+    requireSameWire(serialize(p, *s2, "rt/wire/pose2"), e2.bytes());
+  }
+}
+
+TEST_CASE("octomap_msgs/Octomap of a real map has the rmw_cyclonedds byte layout", "[dds][wire]") {
+  const Participant p(kDomain);
+  MapParams params;
+  OccupancyMap map(params);
+  ScanPoints scan;
+  scan.origins_m = {Eigen::Vector3f(0, 0, 5)};
+  for (int i = 0; i < 50; ++i) scan.points_m.emplace_back(0.1f * i, 1.0f, 0.0f);
+  map.integrate(scan);
+  Owned<octomap_msgs_msg_dds__Octomap_> m;
+  toMsg(map, &*m);
+  const std::string data = toString(m->data_);
+  REQUIRE(data.size() > 10);
+  REQUIRE(m->binary_);
+  CdrBytes e;
+  e.header(m->header_.stamp_.sec_, m->header_.stamp_.nanosec_, str(m->header_.frame_id_));
+  e.put<uint8_t>(1).str(str(m->id_)).put(m->resolution_);
+  e.octets(std::vector<uint8_t>(data.begin(), data.end()));
+  CHECK(str(m->id_) == "OcTree");  // what octomap_msgs' binaryMapToMsg writes, so RViz reads it
+  CHECK(str(m->header_.frame_id_) == "world");
+  std::vector<uint8_t> rmw = e.bytes();
+  Owned<octomap_msgs_msg_dds__Octomap_> decoded;
+  requireSameWire(serialize(p, *m, "rt/wire/octomap", &rmw, &*decoded), e.bytes());
+  // The bytes ROS writes decode into the same map.
+  const OccupancyMap back = fromMsg(*decoded, params);
+  CHECK(back.tree().getNumLeafNodes() == map.tree().getNumLeafNodes());
+  CHECK(back.tree().size() == map.tree().size());
+}
+
+TEST_CASE("the plan service request has the rmw_cyclonedds request layout (guid, seq first)", "[dds][wire]") {
+  const Participant p(kDomain);
+  Owned<plan3d_msgs_srv_dds__Plan_Request_> r;
+  r->guid_ = 0x0123456789abcdefULL;
+  r->seq_ = 42;
+  r->scene_ = dupString("builtin:house");
+  r->has_roi_ = true;
+  toMsg(Region::fromBox(Box3(Vec3(-10, -8, 0), Vec3(10, 8, 9))), &r->roi_);
+  allocSequence<dds_sequence_plan3d_msgs_msg_dds__Region_, plan3d_msgs_msg_dds__Region_>(r->no_fly_, 1);
+  toMsg(Region::fromBox(Box3(Vec3(20, 20, 0), Vec3(25, 25, 40))), &r->no_fly_._buffer[0]);
+  r->has_flight_box_ = false;
+  r->min_altitude_m_ = 2.5;
+  r->budget_kind_ = dupString("distance");
+  r->budget_ = 900;
+  r->method_ = dupString("recursive");
+  r->has_start_ = true;
+  r->start_ = {-30, 0, 10};
+  r->deadline_s_ = 120;
+  r->max_candidates_ = 3000;
+  r->seed_ = 7;
+  r->initial_views_ = 20;
+  r->width_ = 600;
+  r->height_ = 450;
+  r->focal_px_ = 345;
+
+  CdrBytes e;
+  e.put<uint64_t>(0x0123456789abcdefULL).put<int64_t>(42);  // the 16-byte request header
+  e.str("builtin:house").put<uint8_t>(1);
+  e.region(0, Vec3(-10, -8, 0), Vec3(10, 8, 9), {}, 0, 0);
+  e.put<uint32_t>(1).region(0, Vec3(20, 20, 0), Vec3(25, 25, 40), {}, 0, 0);
+  e.put<uint8_t>(0).point(0, 0, 0).point(0, 0, 0);
+  e.put(2.5).str("distance").put(900.0).str("recursive");
+  e.put<uint8_t>(1).point(-30, 0, 10).put(120.0);
+  e.put<uint32_t>(3000).put<uint64_t>(7).put<uint32_t>(20).put<uint32_t>(600).put<uint32_t>(450).put(345.0);
+  // The first 16 payload bytes are exactly the guid and seq, little endian.
+  const std::vector<uint8_t> head(e.bytes().begin() + 4, e.bytes().begin() + 20);
+  CHECK(head == std::vector<uint8_t>{0xef, 0xcd, 0xab, 0x89, 0x67, 0x45, 0x23, 0x01, 42, 0, 0, 0, 0, 0, 0, 0});
+  std::vector<uint8_t> rmw = e.bytes();
+  Owned<plan3d_msgs_srv_dds__Plan_Request_> decoded;
+  requireSameWire(serialize(p, *r, "rq/wire/planRequest", &rmw, &*decoded), e.bytes());
+  CHECK(decoded->guid_ == 0x0123456789abcdefULL);
+  CHECK(decoded->seq_ == 42);
+  CHECK(std::string(decoded->method_) == "recursive");
+  CHECK(decoded->focal_px_ == 345.0);
+}
+
+TEST_CASE("topic and type names follow ROS 2's mapping", "[dds][wire]") {
+  CHECK(std::string(geometry_msgs_msg_dds__PoseStamped__desc.m_typename) == "geometry_msgs::msg::dds_::PoseStamped_");
+  CHECK(std::string(octomap_msgs_msg_dds__Octomap__desc.m_typename) == "octomap_msgs::msg::dds_::Octomap_");
+  CHECK(std::string(nav_msgs_msg_dds__Path__desc.m_typename) == "nav_msgs::msg::dds_::Path_");
+  CHECK(std::string(plan3d_msgs_srv_dds__Plan_Request__desc.m_typename) == "plan3d_msgs::srv::dds_::Plan_Request_");
+  CHECK(std::string(plan3d_msgs_srv_dds__Plan_Response__desc.m_typename) == "plan3d_msgs::srv::dds_::Plan_Response_");
+  CHECK(std::string(topics::kOctomap) == "rt/plan3d/octomap");
+  CHECK(std::string(topics::kPlanService) == "plan3d/plan");  // rq/plan3d/planRequest, rr/plan3d/planReply
+}

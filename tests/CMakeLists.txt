@@ -35,10 +35,11 @@ plan3d_add_test(test_dds SOURCES dds/test_wire.cpp dds/test_services.cpp DEPS pl
 # The services as real processes, on loopback only.
 add_executable(test_dds_processes dds/test_processes.cpp)
 target_link_libraries(test_dds_processes PRIVATE plan3d_test_main plan3d::io plan3d::warnings)
-target_compile_definitions(test_dds_processes PRIVATE PLAN3D_BINARY_DIR="${CMAKE_BINARY_DIR}")
+target_compile_definitions(test_dds_processes PRIVATE PLAN3D_BINARY_DIR="${CMAKE_BINARY_DIR}"
+  PLAN3D_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_dependencies(test_dds_processes plan3d)
 catch_discover_tests(test_dds_processes PROPERTIES LABELS test_dds_processes
-  ENVIRONMENT ${PLAN3D_LOOPBACK_DDS})
+  ENVIRONMENT ${PLAN3D_LOOPBACK_DDS} SKIP_RETURN_CODE 77)
 plan3d_add_test(test_io SOURCES io/test_colmap.cpp io/test_site.cpp DEPS plan3d::pipeline)
 
 # Real third-party scenes (../shared/scenes): one test per file, only when they are there.

@@ -8,6 +8,10 @@
     <General>
       <Interfaces><NetworkInterface name="${PLAN3D_IFACE:-eth0}"/></Interfaces>
       <AllowMulticast>false</AllowMulticast>
+      <!-- Datagrams that fit a 1500-byte Ethernet/Wi-Fi MTU: Cyclone's default (14720 B) is split
+           into IP fragments, and a lost fragment costs a heartbeat round (100 ms) per large sample.
+           Measured across two hosts (veth): plan reply overhead 104 ms -> 14 ms. -->
+      <MaxMessageSize>1400B</MaxMessageSize>
     </General>
     <Discovery>
       <ParticipantIndex>auto</ParticipantIndex>

@@ -9,6 +9,8 @@
 
 #include <catch2/catch.hpp>
 #include <chrono>
+#include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -29,7 +31,9 @@ const std::string kPlan3d = std::string(PLAN3D_BINARY_DIR) + "/bin/plan3d";
 /// then SIGKILL) when it goes out of scope if still running.
 class Process {
  public:
-  Process(const std::vector<std::string>& args, const fs::path& log) : log_(log) {
+  /// @param prefix run plan3d through this command (e.g. ip netns exec NS env VAR=...), if given
+  Process(const std::vector<std::string>& args, const fs::path& log, const std::vector<std::string>& prefix = {})
+      : log_(log) {
     pid_ = fork();
     REQUIRE(pid_ >= 0);
     if (pid_ == 0) {
@@ -37,10 +41,11 @@ class Process {
       dup2(fd, 1);
       dup2(fd, 2);
       std::vector<char*> argv;
+      for (const auto& a : prefix) argv.push_back(const_cast<char*>(a.c_str()));
       argv.push_back(const_cast<char*>(kPlan3d.c_str()));
       for (const auto& a : args) argv.push_back(const_cast<char*>(a.c_str()));
       argv.push_back(nullptr);
-      execv(kPlan3d.c_str(), argv.data());
+      execvp(argv[0], argv.data());
       _exit(127);
     }
   }
@@ -92,8 +97,9 @@ class Process {
 };
 
 /// Runs plan3d to completion; REQUIREs exit code 0 and returns the output.
-std::string run(const std::vector<std::string>& args, const fs::path& log, int timeout_s = 600) {
-  Process p(args, log);
+std::string run(const std::vector<std::string>& args, const fs::path& log, int timeout_s = 600,
+                const std::vector<std::string>& prefix = {}) {
+  Process p(args, log, prefix);
   REQUIRE(p.waitExit(std::chrono::seconds(timeout_s)));
   INFO("plan3d " << args[0] << " output:\n" << p.output());
   REQUIRE(p.exitCode() == 0);
@@ -220,4 +226,66 @@ TEST_CASE("scoring workers in other processes give the same plan as one, and a l
     CHECK(planner.output().find("redone after a worker was lost") != std::string::npos);
   }
   CHECK(w1.running());
+}
+
+namespace {
+
+/// Two network namespaces joined by a veth pair: two hosts on one machine.
+class TwoHosts {
+ public:
+  TwoHosts() {
+    const std::string id = std::to_string(getpid() % 100000);
+    ns_[0] = "p3d_a_" + id;
+    ns_[1] = "p3d_b_" + id;
+    veth_[0] = "p3da" + id;
+    veth_[1] = "p3db" + id;
+    ok_ = sh("ip netns add " + ns_[0]) && sh("ip netns add " + ns_[1]) &&
+          sh("ip link add " + veth_[0] + " type veth peer name " + veth_[1]);
+    for (int h = 0; ok_ && h < 2; ++h) {
+      const std::string in = "ip -n " + ns_[h] + " ";
+      ok_ = sh("ip link set " + veth_[h] + " netns " + ns_[h]) &&
+            sh(in + "addr add " + address(h) + "/24 dev " + veth_[h]) && sh(in + "link set " + veth_[h] + " up") &&
+            sh(in + "link set lo up");
+    }
+  }
+  ~TwoHosts() {
+    for (int h = 0; h < 2; ++h) sh("ip netns del " + ns_[h] + " 2>/dev/null");  // takes the veth pair with it
+  }
+  bool ok() const { return ok_; }
+  static std::string address(int h) { return h == 0 ? "10.231.77.1" : "10.231.77.2"; }
+  /// Runs plan3d on host h with deploy/cyclonedds/ground-station.xml: its veth, the other host as peer.
+  std::vector<std::string> on(int h) const {
+    return {"ip", "netns", "exec", ns_[h], "env",
+            "CYCLONEDDS_URI=file://" + std::string(PLAN3D_SOURCE_DIR) + "/deploy/cyclonedds/ground-station.xml",
+            "PLAN3D_IFACE=" + veth_[h], "PLAN3D_PEER=" + address(1 - h)};
+  }
+
+ private:
+  static bool sh(const std::string& c) { return std::system((c + " >/dev/null 2>&1").c_str()) == 0; }
+  std::string ns_[2], veth_[2];
+  bool ok_ = false;
+};
+
+}  // namespace
+
+TEST_CASE("planner on one host, client and scoring worker on another (network namespaces joined by veth)",
+          "[dds][processes][netns]") {
+  const fs::path d = workDir("two_hosts", 54);
+  const TwoHosts hosts;
+  if (geteuid() != 0 || !hosts.ok()) {
+    // Needs root and `ip netns` (iproute2); CTest reports exit code 77 as skipped.
+    std::fprintf(stderr, "SKIPPED: cannot create network namespaces here (root and iproute2 needed)\n");
+    std::exit(77);
+  }
+  // No loopback shortcut: the namespaces see only their own lo and the veth.
+  Process planner({"serve", "planner", "--wait-workers", "1"}, d / "planner.log", hosts.on(0));
+  Process worker({"serve", "scoring"}, d / "worker.log", hosts.on(1));
+  run(with({"call", "plan"}, with(kCallJob, {"--out", (d / "called.json").string()})), d / "call.log", 600,
+      hosts.on(1));
+  run(with({"plan"}, with(kPlanJob, {"--out", (d / "local.json").string()})), d / "local.log");
+  requireSamePlan(readJson(d / "called.json"), readJson(d / "local.json"));
+  CHECK(worker.output().find("ready in") != std::string::npos);  // the worker on host b scored
+  CHECK(planner.output().find("distributed") != std::string::npos);
+  planner.stop();
+  worker.stop();
 }

@@ -1,6 +1,7 @@
 #include "services/mapping.hpp"
 
 #include <chrono>
+#include <cstring>
 
 #include "core/error.hpp"
 #include "dds/convert.hpp"
@@ -16,7 +17,6 @@ template <typename M>
 void bound(M& m) {
   while (m.size() > kMaxPending) m.erase(m.begin());  // oldest stamps first
 }
-uint64_t pack(const octomap::OcTreeKey& k) { return uint64_t(k[0]) | (uint64_t(k[1]) << 16) | (uint64_t(k[2]) << 32); }
 }  // namespace
 
 MappingService::MappingService(const dds::Participant& p, StatusPublisher& status, const MappingOptions& o)
@@ -37,6 +37,8 @@ MappingService::MappingService(const dds::Participant& p, StatusPublisher& statu
       origins_(p, origin_topic_, dds::Qos(dds::Profile::kDefault)),
       octomaps_(p, octomap_topic_, dds::Qos(dds::Profile::kLatched)),
       updates_(p, update_topic_, dds::Qos(dds::Profile::kDefault)) {
+  requireNonNegative(o.publish_period_s, "publish_period");
+  requireNonNegative(o.map_period_s, "map_period");
   if (!o.colmap_workspace.empty()) {
     const ColmapWorkspace ws = readColmapWorkspace(o.colmap_workspace);
     for (const PosedDepth& im : ws.images) map_.integrate(im);
@@ -47,9 +49,11 @@ MappingService::MappingService(const dds::Participant& p, StatusPublisher& statu
 void MappingService::integrate(const ScanPoints& scan) {
   std::vector<OccupancyMap::VoxelChange> changes;
   map_.integrate(scan, nullptr, &changes);
-  for (const auto& c : changes) changed_[pack(c.key)] = c.after;
-  dirty_ = true;
+  for (const auto& c : changes) changed_.add(c.key, c.after);
+  dirty_ = map_dirty_ = true;
+  last_data_ = std::chrono::steady_clock::now();
   status_.handled();
+  publishDue();  // between images too: a burst of images must not make one giant update
 }
 
 void MappingService::tryDepth(const Stamp& s) {
@@ -69,30 +73,47 @@ void MappingService::tryDepth(const Stamp& s) {
   integrate(pointsFromDepth(pd));
 }
 
-void MappingService::publish() {
+void MappingService::publishMap() {
   dds::Owned<octomap_msgs_msg_dds__Octomap_> m;
   dds::toMsg(map_, &*m);
   octomaps_.write(*m);
+  map_dirty_ = false;
+}
+
+void MappingService::publishUpdate() {
   dds::Owned<plan3d_msgs_msg_dds__OccupancyUpdate_> u;
   dds::setHeader(&u->header_, "world");
   u->resolution_ = map_.resolution();
   u->scans_ = static_cast<uint32_t>(map_.scans());
-  dds::allocSequence<dds_sequence_uint16, uint16_t>(u->keys_, 3 * changed_.size());
-  dds::allocSequence<dds_sequence_octet, uint8_t>(u->states_, changed_.size());
-  size_t i = 0;
-  for (const auto& [key, state] : changed_) {
-    for (int a = 0; a < 3; ++a) u->keys_._buffer[3 * i + a] = static_cast<uint16_t>(key >> (16 * a));
-    u->states_._buffer[i++] = static_cast<uint8_t>(state);
-  }
+  u->sequence_ = ++update_sequence_;
+  size_t voxels = 0;
+  const std::vector<uint8_t> runs = changed_.encode(&voxels);
+  u->voxels_ = static_cast<uint32_t>(voxels);
+  dds::allocSequence<dds_sequence_octet, uint8_t>(u->runs_, runs.size());
+  if (!runs.empty()) std::memcpy(u->runs_._buffer, runs.data(), runs.size());
   updates_.write(*u);
   changed_.clear();
   dirty_ = false;
 }
 
+void MappingService::publishDue() {
+  const auto now = std::chrono::steady_clock::now();
+  const auto period = std::chrono::duration<double>(options_.publish_period_s);
+  if (dirty_ && now - last_update_ >= period) {
+    publishUpdate();
+    last_update_ = now;
+  }
+  const bool idle = now - last_data_ >= period;
+  if (map_dirty_ && (idle || now - last_map_ >= std::chrono::duration<double>(options_.map_period_s))) {
+    publishMap();
+    last_map_ = now;
+  }
+}
+
 void MappingService::run(const std::atomic<bool>& stop) {
   log("mapping", "integrating depth (" + std::string(dds::topics::kDepthImage) + ") and points (" +
                      dds::topics::kPoints + ")");
-  auto last = std::chrono::steady_clock::now() - 1h;
+  last_update_ = last_map_ = std::chrono::steady_clock::now() - 1h;
   auto guard = [&](const char* what, const std::function<void()>& f) {
     try {
       f();
@@ -155,11 +176,7 @@ void MappingService::run(const std::atomic<bool>& stop) {
         }
       });
     });
-    const auto now = std::chrono::steady_clock::now();
-    if (dirty_ && now - last >= std::chrono::duration<double>(options_.publish_period_s)) {
-      guard("publish", [&] { publish(); });
-      last = now;
-    }
+    guard("publish", [&] { publishDue(); });
     images_.waitForData(50ms);
   }
 }

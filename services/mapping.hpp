@@ -5,11 +5,13 @@
 /// voxels whose state changed (incremental updates), at most once per publish period.
 
 #include <atomic>
+#include <chrono>
 #include <map>
 #include <string>
 
 #include "dds/types.hpp"
 #include "mapping/occupancy_map.hpp"
+#include "mapping/voxel_changes.hpp"
 #include "services/status.hpp"
 
 namespace plan3d::services {
@@ -18,7 +20,10 @@ struct MappingOptions {
   MapParams map;                ///< sensor model and bounds
   std::string map_file;         ///< start from a saved map
   std::string colmap_workspace; ///< or integrate a COLMAP workspace first
-  double publish_period_s = 1.0;
+  double publish_period_s = 1.0;  ///< incremental updates at most this often
+  /// The whole map (latched, for late joiners and RViz) at most this often while data arrives,
+  /// and once more when it stops: on a city block it is megabytes, an update kilobytes.
+  double map_period_s = 5.0;
 };
 
 class MappingService {
@@ -30,7 +35,11 @@ class MappingService {
  private:
   using Stamp = std::pair<int32_t, uint32_t>;
   void integrate(const ScanPoints& scan);
-  void publish();
+  void publishUpdate();
+  void publishMap();
+  /// Publishes what is due: an update each publish period, the map each map period or when idle.
+  void publishDue();
+  std::chrono::steady_clock::time_point last_update_{}, last_map_{};
   void tryDepth(const Stamp& s);
 
   StatusPublisher& status_;
@@ -56,8 +65,11 @@ class MappingService {
   std::map<Stamp, Eigen::Isometry3d> pose_;
   std::map<Stamp, ScanPoints> clouds_;
   std::map<Stamp, Vec3> origin_;
-  std::map<uint64_t, VoxelState> changed_;  // since the last publish, by packed key
-  bool dirty_ = true;
+  VoxelChangeSet changed_;  // since the last update
+  uint32_t update_sequence_ = 0;
+  bool dirty_ = true;      // changes not yet in an update
+  bool map_dirty_ = true;  // changes not yet in a published map
+  std::chrono::steady_clock::time_point last_data_{};
 };
 
 }  // namespace plan3d::services

@@ -39,6 +39,7 @@ PlannerService::~PlannerService() {
   }
   cv_.notify_all();
   if (thread_.joinable()) thread_.join();
+  if (reaper_.joinable()) reaper_.join();
 }
 
 void PlannerService::reply(uint64_t guid, int64_t seq, dds_instance_handle_t requester, bool ok,
@@ -55,7 +56,8 @@ void PlannerService::reply(uint64_t guid, int64_t seq, dds_instance_handle_t req
   } else {
     dds::toMsg(Plan(), {}, &r->plan_);
   }
-  if (!server_.reply(*r, requester)) log("planner", "reply to request " + toText(seq) + " lost: client reader gone");
+  const bool sent = server_.reply(*r, requester);
+  if (!sent) log("planner", "reply to request " + toText(seq) + " lost: client reader gone");
 }
 
 void PlannerService::progress(const Job& job, const std::string& stage, double fraction, size_t views,
@@ -82,6 +84,7 @@ void PlannerService::run(const std::atomic<bool>& stop) {
         job->guid = req.guid_;
         job->seq = req.seq_;
         job->requester = requester;
+        job->received = std::chrono::steady_clock::now();
         job->options = fromRequest(req);
         std::lock_guard<std::mutex> lock(mutex_);
         queue_.push_back(job);
@@ -103,6 +106,11 @@ void PlannerService::run(const std::atomic<bool>& stop) {
   }
 }
 
+void PlannerService::reap(std::unique_ptr<PreparedJob> done) {
+  if (reaper_.joinable()) reaper_.join();
+  reaper_ = std::thread([d = std::move(done)]() mutable { d.reset(); });
+}
+
 void PlannerService::planningThread() {
   while (true) {
     std::shared_ptr<Job> job;
@@ -115,12 +123,15 @@ void PlannerService::planningThread() {
       running_ = job;
     }
     Stopwatch watch;
+    // The service time a client sees: from the request's arrival (waiting in the queue included).
+    auto service_s = [&] { return std::chrono::duration<double>(std::chrono::steady_clock::now() - job->received).count(); };
     status_.setLoad(1.0);
     try {
       PrepareOptions prep = job->options.prepare;
       if (coordinator_) prep.make_scorer = [this](const PreparedJob& p) { return coordinator_->scorerFor(p); };
       progress(*job, "map and graph", 0.0, 0, 0);
-      const PreparedJob p = prepareJob(prep);
+      auto prepared = std::make_unique<PreparedJob>(prepareJob(prep));
+      const PreparedJob& p = *prepared;
       progress(*job, "plan", 0.5, 0, 0);
       PlannerControl control;
       control.cancel = &job->cancel;
@@ -132,7 +143,7 @@ void PlannerService::planningThread() {
       };
       const PlanJobResult r = planJob(p.job, p.graph, *p.space, *p.scoring, p.graph_options, job->options.plan, control);
       progress(*job, "done", 1.0, r.plan.captures(), r.plan.objective);
-      reply(job->guid, job->seq, job->requester, true, "", &r.plan, &r.check_errors, watch.seconds());
+      reply(job->guid, job->seq, job->requester, true, "", &r.plan, &r.check_errors, service_s());
       dds::Owned<plan3d_msgs_msg_dds__Plan_> plan_msg;
       dds::toMsg(r.plan, r.check_errors, &*plan_msg);
       plans_.write(*plan_msg);
@@ -145,11 +156,13 @@ void PlannerService::planningThread() {
       log("planner", "request " + toText(job->seq) + ": " + toText(r.plan.captures()) + " views, " +
                          toText(std::round(r.plan.length_m)) + " m, " + toString(r.plan.status) + " in " +
                          toText(watch.seconds()) + " s");
+      // Freeing a job's map, Embree scenes and graph takes ~0.1 s: not in the next request's way.
+      reap(std::move(prepared));
     } catch (const std::exception& e) {
       status_.error(e.what());
       log("planner", "request " + toText(job->seq) + " failed: " + e.what());
       try {
-        reply(job->guid, job->seq, job->requester, false, e.what(), nullptr, nullptr, watch.seconds());
+        reply(job->guid, job->seq, job->requester, false, e.what(), nullptr, nullptr, service_s());
       } catch (const std::exception& e2) {
         log("planner", std::string("could not reply: ") + e2.what());
       }

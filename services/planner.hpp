@@ -33,6 +33,7 @@ class PlannerService {
     uint64_t guid;
     int64_t seq;
     dds_instance_handle_t requester;
+    std::chrono::steady_clock::time_point received;
     PlanRequestOptions options;
     std::atomic<bool> cancel{false};
   };
@@ -40,6 +41,7 @@ class PlannerService {
              const Plan* plan, const std::vector<std::string>* check_errors, double compute_s);
   void progress(const Job& job, const std::string& stage, double fraction, size_t views, double objective);
   void planningThread();
+  void reap(std::unique_ptr<PreparedJob> done);
 
   const dds::Participant& participant_;
   StatusPublisher& status_;
@@ -62,6 +64,7 @@ class PlannerService {
   std::shared_ptr<Job> running_;
   std::atomic<bool> stopping_{false};
   std::thread thread_;
+  std::thread reaper_;  // frees the previous job while the next one runs
 };
 
 }  // namespace plan3d::services

@@ -4,11 +4,15 @@
 #include <catch2/catch.hpp>
 #include <cmath>
 #include <limits>
+#include <map>
 #include <thread>
 
 #include "dds/convert.hpp"
 #include "dds/service.hpp"
 #include "dds/types.hpp"
+#include "mapping/voxel_changes.hpp"
+#include "pipeline/job.hpp"
+#include "services/mapping.hpp"
 #include "services/planner.hpp"
 #include "services/requests.hpp"
 #include "services/scoring.hpp"
@@ -219,4 +223,81 @@ TEST_CASE("two scoring workers give the same observations as the local scorer", 
   }
   CHECK(observed > 1000);  // the views do see the house
   CHECK(stats.views == views.size());
+}
+
+TEST_CASE("the mapping service's incremental updates rebuild its map exactly", "[dds][services]") {
+  constexpr dds_domainid_t kDomain = 45;
+  const Job job = loadJob(SiteOptions());
+  ScanOptions so;
+  so.views = 6;
+  so.camera = CameraIntrinsics::make(80, 60, 46);
+  const InitialScan scan = runInitialScan(job, so);
+
+  const dds::Participant service_side(kDomain);
+  services::StatusPublisher status(service_side, "mapping");
+  services::MappingOptions mo;
+  mo.publish_period_s = 0;  // an update after every image
+  services::MappingService mapping(service_side, status, mo);
+  const Running running(mapping);
+
+  const dds::Participant p(kDomain);
+  const dds::Topic<sensor_msgs_msg_dds__Image_> image_topic(p, dds::topics::kDepthImage);
+  const dds::Topic<sensor_msgs_msg_dds__CameraInfo_> info_topic(p, dds::topics::kDepthCameraInfo);
+  const dds::Topic<geometry_msgs_msg_dds__PoseStamped_> pose_topic(p, dds::topics::kDepthPose);
+  const dds::Topic<plan3d_msgs_msg_dds__OccupancyUpdate_> update_topic(p, dds::topics::kOccupancyUpdates);
+  const dds::Writer<sensor_msgs_msg_dds__Image_> images(p, image_topic, dds::Qos());
+  const dds::Writer<sensor_msgs_msg_dds__CameraInfo_> infos(p, info_topic, dds::Qos());
+  const dds::Writer<geometry_msgs_msg_dds__PoseStamped_> poses(p, pose_topic, dds::Qos());
+  const dds::Reader<plan3d_msgs_msg_dds__OccupancyUpdate_> updates(p, update_topic, dds::Qos().history(1000));
+  REQUIRE(images.waitForMatch(1, 10s));
+  REQUIRE(infos.waitForMatch(1, 10s));
+  REQUIRE(poses.waitForMatch(1, 10s));
+  REQUIRE(updates.waitForMatch(1, 10s));
+
+  std::map<uint64_t, VoxelState> rebuilt;
+  uint32_t scans = 0, last_sequence = 0;
+  auto drain = [&] {
+    updates.take([&](const plan3d_msgs_msg_dds__OccupancyUpdate_& u, const dds_sample_info_t&) {
+      if (last_sequence) CHECK(u.sequence_ == last_sequence + 1);  // none lost once matched
+      last_sequence = u.sequence_;
+      scans = u.scans_;
+      const size_t n = VoxelChangeSet::decode(u.runs_._buffer, u.runs_._length, "runs",
+                                              [&](const octomap::OcTreeKey& k, VoxelState s) {
+                                                rebuilt[VoxelChangeSet::index(k)] = s;
+                                              });
+      CHECK(n == u.voxels_);
+    });
+  };
+  for (size_t i = 0; i < scan.images.size(); ++i) {
+    dds::Owned<sensor_msgs_msg_dds__Image_> im;
+    dds::Owned<sensor_msgs_msg_dds__CameraInfo_> info;
+    dds::Owned<geometry_msgs_msg_dds__PoseStamped_> pose;
+    dds::toMsgs(scan.images[i], &*im, &*info, &*pose);
+    for (auto* h : {&im->header_, &info->header_, &pose->header_}) h->stamp_ = {static_cast<int32_t>(i + 1), 0};
+    images.write(*im);
+    infos.write(*info);
+    poses.write(*pose);
+  }
+  const auto deadline = std::chrono::steady_clock::now() + 120s;
+  while (scans < scan.images.size() && std::chrono::steady_clock::now() < deadline) {
+    updates.waitForData(1s);
+    drain();
+  }
+  REQUIRE(scans == scan.images.size());
+
+  // The same images integrated here, in the same order: every known voxel, with its state.
+  OccupancyMap local{MapParams()};
+  for (const PosedDepth& im : scan.images) local.integrate(im);
+  uint64_t known = 0;
+  const int depth = static_cast<int>(local.tree().getTreeDepth());
+  for (auto it = local.tree().begin_leafs(), end = local.tree().end_leafs(); it != end; ++it)
+    known += uint64_t(1) << (3 * (depth - static_cast<int>(it.getDepth())));
+  CHECK(rebuilt.size() == known);
+  size_t wrong = 0, occupied = 0;
+  for (const auto& [index, state] : rebuilt) {
+    wrong += local.state(VoxelChangeSet::key(index)) != state;
+    occupied += state == VoxelState::kOccupied;
+  }
+  CHECK(wrong == 0);
+  CHECK(occupied > 100);
 }

@@ -4,6 +4,10 @@
 
 #include "core/error.hpp"
 #include "mapping/occupancy_map.hpp"
+#include "mapping/voxel_changes.hpp"
+
+#include <map>
+#include <random>
 
 using namespace plan3d;
 namespace fs = std::filesystem;
@@ -78,4 +82,51 @@ TEST_CASE("missing or malformed map files are clear errors; failed saves leave n
   std::ofstream(blocked) << "x";
   CHECK_THROWS_AS(map.save(blocked + "/sub/map.ot"), InputError);  // parent is a file
   CHECK_FALSE(fs::exists(blocked + "/sub/map.ot"));
+}
+
+TEST_CASE("voxel change runs round-trip, keep each voxel's last state and reject broken streams", "[mapping]") {
+  VoxelChangeSet set;
+  std::map<uint64_t, VoxelState> expected;
+  std::mt19937 rng(5);
+  std::uniform_int_distribution<int> coord(32000, 33000);
+  for (int i = 0; i < 20000; ++i) {  // random voxels, some twice
+    const octomap::OcTreeKey k(coord(rng), coord(rng), coord(rng));
+    const VoxelState s = (i % 3) ? VoxelState::kFree : VoxelState::kOccupied;
+    set.add(k, s);
+    expected[VoxelChangeSet::index(k)] = s;
+  }
+  for (int x = 100; x < 5100; ++x) {  // and a long run along x, as a frustum of free space gives
+    const octomap::OcTreeKey k(x, 7, 9);
+    set.add(k, VoxelState::kFree);
+    expected[VoxelChangeSet::index(k)] = VoxelState::kFree;
+  }
+  size_t voxels = 0;
+  const std::vector<uint8_t> bytes = set.encode(&voxels);
+  CHECK(voxels == expected.size());
+  std::map<uint64_t, VoxelState> decoded;
+  const size_t n = VoxelChangeSet::decode(bytes.data(), bytes.size(), "runs", [&](const octomap::OcTreeKey& k, VoxelState s) {
+    CHECK(decoded.emplace(VoxelChangeSet::index(k), s).second);  // each voxel once
+  });
+  CHECK(n == expected.size());
+  CHECK(decoded == expected);
+  // The 5000-voxel run costs a few bytes, not 5000 entries.
+  CHECK(bytes.size() < 6 * 20000 + 16);
+
+  // Truncated streams and bad states are errors naming the field.
+  for (size_t cut : {bytes.size() - 1, bytes.size() - 2}) {
+    try {
+      VoxelChangeSet::decode(bytes.data(), cut, "update.runs", [](const auto&, auto) {});
+      FAIL("truncated stream accepted");
+    } catch (const InputError& e) {
+      CHECK(e.field() == "update.runs");
+    }
+  }
+  const std::vector<uint8_t> bad_state = {0, 0, 7};
+  CHECK_THROWS_AS(VoxelChangeSet::decode(bad_state.data(), bad_state.size(), "r", [](const auto&, auto) {}), InputError);
+  // A huge run in a few bytes is refused before any voxel is visited.
+  const std::vector<uint8_t> huge = {0, 0xFF, 0xFF, 0xFF, 0xFF, 0x0F, 1};
+  size_t visited = 0;
+  CHECK_THROWS_AS(VoxelChangeSet::decode(huge.data(), huge.size(), "r", [&](const auto&, auto) { ++visited; }, 1000000),
+                  InputError);
+  CHECK(visited == 0);
 }

@@ -11,6 +11,7 @@
 #include "core/timer.hpp"
 #include "dds/convert.hpp"
 #include "dds/service.hpp"
+#include "mapping/voxel_changes.hpp"
 #include "io/plan_json.hpp"
 #include "services/graph.hpp"
 #include "services/mapping.hpp"
@@ -38,6 +39,7 @@ struct ServeArgs {
   ScanArgs scan;
   std::string map_file, colmap;
   double publish_period_s = 1.0;
+  double map_period_s = 5.0;
   size_t exit_after_tasks = 0;
   size_t wait_workers = 0;
   bool local_scoring = false;
@@ -58,6 +60,7 @@ void serveOne(const std::string& name, const ServeArgs& a, const dds::Participan
     o.map_file = a.map_file;
     o.colmap_workspace = a.colmap;
     o.publish_period_s = a.publish_period_s;
+    o.map_period_s = a.map_period_s;
     services::MappingService s(p, status, o);
     s.run(g_stop);
   } else if (name == "graph") {
@@ -80,7 +83,9 @@ void addServeCommand(CLI::App& app) {
   a->scan.add(*cmd);
   cmd->add_option("--map", a->map_file, "mapping: start from this map (.ot)");
   cmd->add_option("--colmap-workspace", a->colmap, "mapping: integrate this COLMAP workspace first");
-  cmd->add_option("--publish-period", a->publish_period_s, "mapping: publish at most this often (s)")
+  cmd->add_option("--publish-period", a->publish_period_s, "mapping: occupancy updates at most this often (s)")
+      ->capture_default_str();
+  cmd->add_option("--map-period", a->map_period_s, "mapping: the whole map at most this often while data arrives (s)")
       ->capture_default_str();
   cmd->add_option("--exit-after-tasks", a->exit_after_tasks, "scoring, for tests: exit abruptly after N tasks");
   cmd->add_flag("--local-scoring", a->local_scoring, "planner: never use scoring workers");
@@ -183,11 +188,12 @@ void addCallCommand(CLI::App& app) {
     std::string error;
     Plan plan;
     bool check_ok = false;
-    double compute_s = 0;
+    double compute_s = 0, round_trip_s = 0;
     const auto deadline = std::chrono::steady_clock::now() + std::chrono::milliseconds(static_cast<int64_t>(a->timeout_s * 1000));
     bool got = false;
     while (!got && std::chrono::steady_clock::now() < deadline) {
-      got = client.waitForReply(seq, 200ms, [&](const plan3d_msgs_srv_dds__Plan_Response_& r) {
+      got = client.waitForReply(seq, 20ms, [&](const plan3d_msgs_srv_dds__Plan_Response_& r) {
+        round_trip_s = w.seconds();
         ok = r.ok_;
         error = dds::str(r.error_);
         compute_s = r.compute_s_;
@@ -210,7 +216,7 @@ void addCallCommand(CLI::App& app) {
                   "plan: %s, status %s, %zu views, %.0f m, objective %.1f; round trip %.3f s (compute %.3f s, "
                   "overhead %.1f ms); wrote %s",
                   plan.method.c_str(), toString(plan.status), plan.viewpoints.size(), plan.length_m, plan.objective,
-                  w.seconds(), compute_s, 1000 * (w.seconds() - compute_s), a->out.c_str());
+                  round_trip_s, compute_s, 1000 * (round_trip_s - compute_s), a->out.c_str());
     say(line);
   });
 }
@@ -313,9 +319,13 @@ void addEchoCommand(CLI::App& app) {
       n = echoTopic<plan3d_msgs_msg_dds__OccupancyUpdate_>(p, name, Profile::kDefault, a->count, a->timeout_s,
           [](const plan3d_msgs_msg_dds__OccupancyUpdate_& m) {
             size_t by_state[3] = {0, 0, 0};
-            for (uint32_t i = 0; i < m.states_._length; ++i) by_state[std::min<uint8_t>(m.states_._buffer[i], 2)]++;
-            return Json{{"stamp_s", stampSeconds(m.header_)}, {"scans", m.scans_}, {"voxels", m.states_._length},
-                        {"unknown", by_state[0]}, {"free", by_state[1]}, {"occupied", by_state[2]}};
+            const size_t voxels = VoxelChangeSet::decode(m.runs_._buffer, m.runs_._length, "occupancy_update.runs",
+                                                         [&](const octomap::OcTreeKey&, VoxelState st) {
+                                                           by_state[static_cast<int>(st)]++;
+                                                         });
+            return Json{{"stamp_s", stampSeconds(m.header_)}, {"sequence", m.sequence_}, {"scans", m.scans_},
+                        {"voxels", voxels}, {"run_bytes", m.runs_._length}, {"unknown", by_state[0]},
+                        {"free", by_state[1]}, {"occupied", by_state[2]}};
           }, &last);
     } else if (t == "graph") {
       n = echoTopic<plan3d_msgs_msg_dds__CandidateGraph_>(p, name, Profile::kLatched, a->count, a->timeout_s,

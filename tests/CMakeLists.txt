@@ -32,6 +32,7 @@ target_include_directories(test_planning PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 plan3d_add_test(test_eval SOURCES eval/test_eval.cpp DEPS plan3d::eval)
 plan3d_add_test(test_dds SOURCES dds/test_wire.cpp dds/test_services.cpp DEPS plan3d::dds plan3d::services
   ENV ${PLAN3D_LOOPBACK_DDS})
+target_compile_definitions(test_dds PRIVATE PLAN3D_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 # The services as real processes, on loopback only.
 add_executable(test_dds_processes dds/test_processes.cpp)
 target_link_libraries(test_dds_processes PRIVATE plan3d_test_main plan3d::io plan3d::warnings)

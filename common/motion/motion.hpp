@@ -19,7 +19,7 @@ struct MotionParams {
   double check_step_m = kDefaultCheckStep_m;
   /// RRT* budget per motion: iterations (deterministic), and a wall-clock cap.
   int rrt_iterations = 600;
-  double rrt_time_limit_s = 0.05;
+  double rrt_time_limit_s = 0.5;  ///< a guard only: at 0.05 s a loaded machine hit it and lost determinism
   /// RRT* samples a box around the two ends grown by this factor of their distance (min 2 m):
   /// a detour much longer than that is no neighbour motion.
   double rrt_box_growth = 0.75;

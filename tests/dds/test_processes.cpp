@@ -172,7 +172,7 @@ TEST_CASE("a plan requested from the planner process equals plan3d plan's", "[dd
   CHECK(planner.running());
 }
 
-TEST_CASE("the mapping process's latched map reaches a late joiner", "[dds][processes]") {
+TEST_CASE("the mapping process's latched map reaches a late joiner, and the graph service builds on it", "[dds][processes]") {
   const fs::path d = workDir("mapping", 52);
   run({"map", "--scene", "builtin:house", "--views", "8", "--width", "160", "--height", "120", "--focal", "92",
        "--out", (d / "house.ot").string(), "--json", (d / "map.json").string()},
@@ -187,6 +187,16 @@ TEST_CASE("the mapping process's latched map reaches a late joiner", "[dds][proc
   CHECK(late.at("bytes").get<size_t>() > 1000);
   CHECK(late.at("resolution_m").get<double>() == Approx(0.2));
   CHECK(late.at("binary") == true);
+
+  // The graph service builds candidates from the map it receives and latches them.
+  Process graph({"serve", "graph", "--candidates", "200", "--min-candidates", "100", "--width", "120", "--height",
+                 "90", "--focal", "69"},
+                d / "graph.log");
+  run({"echo", "graph", "--timeout", "300", "--json", (d / "graph.json").string()}, d / "echo_graph.log");
+  const Json g = readJson(d / "graph.json");
+  CHECK(g.at("views").get<size_t>() > 50);
+  CHECK(g.at("edges").get<size_t>() > 0);
+  CHECK(graph.running());
   CHECK(mapping.running());
 }
 

@@ -10,6 +10,11 @@
 
 #include <catch2/catch.hpp>
 #include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <regex>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -232,4 +237,97 @@ TEST_CASE("topic and type names follow ROS 2's mapping", "[dds][wire]") {
   CHECK(std::string(plan3d_msgs_srv_dds__Plan_Response__desc.m_typename) == "plan3d_msgs::srv::dds_::Plan_Response_");
   CHECK(std::string(topics::kOctomap) == "rt/plan3d/octomap");
   CHECK(std::string(topics::kPlanService) == "plan3d/plan");  // rq/plan3d/planRequest, rr/plan3d/planReply
+}
+
+// idl/ros2/plan3d_msgs (.msg/.srv for ROS 2 nodes) must generate exactly our IDL's layout: same
+// members, same order, same types. Checked by translating each field as rosidl does.
+namespace {
+
+std::string readText(const std::string& path) {
+  std::ifstream in(path);
+  REQUIRE(in.good());
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+std::string idlTypeOf(std::string ros) {
+  std::string seq;
+  if (ros.size() > 2 && ros.compare(ros.size() - 2, 2, "[]") == 0) {
+    ros = ros.substr(0, ros.size() - 2);
+    seq = "sequence";
+  }
+  static const std::map<std::string, std::string> prim = {
+      {"float64", "double"}, {"float32", "float"}, {"uint8", "octet"},   {"bool", "boolean"},
+      {"uint32", "uint32"},  {"int32", "int32"},   {"uint64", "uint64"}, {"int64", "int64"},
+      {"string", "string"},  {"uint16", "uint16"}};
+  std::string t;
+  if (prim.count(ros)) {
+    t = prim.at(ros);
+  } else if (ros.find('/') != std::string::npos) {
+    t = ros.substr(0, ros.find('/')) + "::msg::dds_::" + ros.substr(ros.find('/') + 1) + "_";
+  } else {
+    t = ros + "_";  // a type of this package: unqualified, as the IDL names it
+  }
+  return seq.empty() ? t : "sequence<" + t + ">";
+}
+
+/// (type, name) of each member of a .msg (or one half of a .srv).
+std::vector<std::pair<std::string, std::string>> msgFields(const std::string& text) {
+  std::vector<std::pair<std::string, std::string>> out;
+  std::istringstream in(text);
+  std::string line;
+  while (std::getline(in, line)) {
+    line = line.substr(0, line.find('#'));
+    std::istringstream l(line);
+    std::string type, name;
+    if (l >> type >> name) out.emplace_back(idlTypeOf(type), name + "_");
+  }
+  return out;
+}
+
+/// (type, name) of each member of struct `name` in an IDL text ("@final struct name { T a_; ... };").
+std::vector<std::pair<std::string, std::string>> idlFields(const std::string& idl, const std::string& name) {
+  const size_t at = idl.find("struct " + name + " {");
+  REQUIRE(at != std::string::npos);
+  const size_t open = idl.find('{', at), close = idl.find("};", at);
+  std::string body = idl.substr(open + 1, close - open - 1);
+  std::vector<std::pair<std::string, std::string>> out;
+  std::istringstream members(body);
+  std::string m;
+  while (std::getline(members, m, ';')) {
+    m = std::regex_replace(m, std::regex("\\s+"), " ");
+    m = std::regex_replace(m, std::regex("^ | $"), "");
+    m = std::regex_replace(m, std::regex("< "), "<");
+    m = std::regex_replace(m, std::regex("plan3d_msgs::msg::dds_::"), "");  // qualified or not: the same type
+    if (m.empty()) continue;
+    const size_t space = m.rfind(' ');
+    out.emplace_back(m.substr(0, space), m.substr(space + 1));
+  }
+  return out;
+}
+
+}  // namespace
+
+TEST_CASE("the ROS 2 package's .msg and .srv files match the IDL member by member", "[dds][wire]") {
+  const std::string root = PLAN3D_SOURCE_DIR;
+  const std::string idl = readText(root + "/idl/plan3d/plan3d_msgs.idl");
+  size_t checked = 0;
+  for (const auto& e : std::filesystem::directory_iterator(root + "/idl/ros2/plan3d_msgs/msg")) {
+    const std::string type = e.path().stem().string();
+    INFO(type << ".msg");
+    CHECK(msgFields(readText(e.path().string())) == idlFields(idl, type + "_"));
+    ++checked;
+  }
+  CHECK(checked == 14);
+  const std::string srv = readText(root + "/idl/ros2/plan3d_msgs/srv/Plan.srv");
+  const size_t split = srv.find("\n---");
+  REQUIRE(split != std::string::npos);
+  // rmw_cyclonedds puts its 16-byte header in front of both halves.
+  std::vector<std::pair<std::string, std::string>> request = {{"uint64", "guid_"}, {"int64", "seq_"}};
+  std::vector<std::pair<std::string, std::string>> response = request;
+  for (const auto& f : msgFields(srv.substr(0, split))) request.push_back(f);
+  for (const auto& f : msgFields(srv.substr(split + 4))) response.push_back(f);
+  CHECK(request == idlFields(idl, "Plan_Request_"));
+  CHECK(response == idlFields(idl, "Plan_Response_"));
 }

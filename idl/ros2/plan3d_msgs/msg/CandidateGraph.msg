@@ -1,0 +1,14 @@
+std_msgs/Header header
+ViewPose[] views
+float32[] information
+uint32[] edge_a
+uint32[] edge_b
+float32[] edge_length_m
+uint32 rrt_edges
+uint32 components
+uint32 largest_component
+float64 voxel_size_m
+uint32 surface_voxels
+uint32 roi_nonfree_voxels
+float64 scoring_s
+float64 motions_s

@@ -1,0 +1,16 @@
+std_msgs/Header header
+string method
+string status
+string budget_kind
+float64 budget
+float64 length_m
+float64 flight_time_s
+float64 total_time_s
+float64 objective
+uint32 surface_voxels
+uint32 observed_voxels
+PlanViewpoint[] viewpoints
+Segment[] segments
+bool check_ok
+string[] check_errors
+float64 planning_s

@@ -1,0 +1,3 @@
+float32 discount
+uint8[] voxels
+uint8[] coarse

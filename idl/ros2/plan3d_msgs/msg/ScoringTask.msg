@@ -1,0 +1,5 @@
+uint64 job
+uint32 task
+string worker
+uint32 first
+ViewPose[] views

@@ -19,7 +19,9 @@ if [ "$what" = planner ] || [ "$what" = all ]; then
 fi
 if [ "$what" = eval ] || [ "$what" = all ]; then
   for s in "${scenes[@]}"; do
-    build/bin/plan3d bench --scene "$s" --budget-m 900 --out "docs/results/bench/$(name "$s")" |
+    # The house is small: at 900 m every method covers it; 300 m separates them.
+    budget=900; [ "$s" = builtin:house ] && budget=300
+    build/bin/plan3d bench --scene "$s" --budget-m "$budget" --out "docs/results/bench/$(name "$s")" |
       tee "docs/results/bench/$(name "$s").txt"
   done
 fi

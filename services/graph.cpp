@@ -24,6 +24,7 @@ GraphService::GraphService(const dds::Participant& p, StatusPublisher& status, c
 }
 
 void GraphService::build(const OccupancyMap& map) {
+  if (map.tree().size() == 0) return;  // nothing observed yet: wait for data
   // Enough change since the last build? Compare the ROI's voxel states.
   const VoxelGrid roi_grid = VoxelGrid::fromMap(map, job_.roi.bounds());
   std::vector<VoxelState> states(roi_grid.voxelCount());

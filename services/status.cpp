@@ -6,6 +6,7 @@
 #include <chrono>
 #include <cstdio>
 #include <ctime>
+#include <random>
 
 #include "dds/convert.hpp"
 
@@ -24,10 +25,15 @@ void log(const std::string& service, const std::string& line) {
 std::string instanceName(const std::string& service) {
   char host[256] = "host";
   gethostname(host, sizeof(host) - 1);
-  // Several instances of a service in one process (tests, `plan3d up`) get a counter.
+  // Several instances in one process (tests) get a counter; a random tag keeps containers apart
+  // (host networking: the same host name, and every container's service is pid 1).
   static std::atomic<int> count{0};
   const int k = ++count;
-  return service + "@" + host + ":" + std::to_string(getpid()) + (k > 1 ? "." + std::to_string(k) : "");
+  static const unsigned tag = std::random_device{}() & 0xFFFFu;
+  char tag_text[8];
+  std::snprintf(tag_text, sizeof(tag_text), "%04x", tag);
+  return service + "@" + host + ":" + std::to_string(getpid()) + (k > 1 ? "." + std::to_string(k) : "") + "-" +
+         tag_text;
 }
 
 StatusPublisher::StatusPublisher(const dds::Participant& p, std::string service)

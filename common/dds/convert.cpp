@@ -287,7 +287,9 @@ OccupancyMap fromMsg(const octomap_msgs_msg_dds__Octomap_& msg, const MapParams&
     throw InputError("octomap.resolution", toText(msg.resolution_), "must be positive");
   octomap::OcTree tree(msg.resolution_);
   std::istringstream in(toString(msg.data_));
-  if (!tree.readBinaryData(in)) throw InputError("octomap.data", toText(msg.data_._length) + " bytes", "not OctoMap binary data");
+  // No data is an empty map (nothing observed yet), as OctoMap writes one.
+  if (msg.data_._length > 0 && !tree.readBinaryData(in))
+    throw InputError("octomap.data", toText(msg.data_._length) + " bytes", "not OctoMap binary data");
   MapParams p = params;
   p.resolution_m = msg.resolution_;
   OccupancyMap map(p);

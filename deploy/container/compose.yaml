@@ -1,0 +1,25 @@
+# The services as containers on one ground station (host network: DDS discovery as on the host).
+# Started by deploy/container/run.sh up (docker-compose against podman's Docker API).
+version: "3"
+services:
+  mapping:
+    image: localhost/plan3d:latest
+    command: ["serve", "mapping"]
+    network_mode: host
+    environment: [ "ROS_DOMAIN_ID=${ROS_DOMAIN_ID:-0}" ]
+  graph:
+    image: localhost/plan3d:latest
+    command: ["serve", "graph"]
+    network_mode: host
+    environment: [ "ROS_DOMAIN_ID=${ROS_DOMAIN_ID:-0}" ]
+  planner:
+    image: localhost/plan3d:latest
+    command: ["serve", "planner"]
+    network_mode: host
+    environment: [ "ROS_DOMAIN_ID=${ROS_DOMAIN_ID:-0}" ]
+  scoring:
+    image: localhost/plan3d:latest
+    command: ["serve", "scoring"]
+    network_mode: host
+    environment: [ "ROS_DOMAIN_ID=${ROS_DOMAIN_ID:-0}" ]
+    deploy: { replicas: 2 }

@@ -173,6 +173,27 @@ TEST_CASE("malformed plan requests get an error reply naming the field, and the 
     CHECK(r.error.find(b.field) != std::string::npos);
   }
 
+  // A cancelled request still gets a valid plan, the best found before the cancel, saying so.
+  {
+    const dds::Topic<plan3d_msgs_msg_dds__Cancel_> cancel_topic(client_side, dds::topics::kCancel);
+    const dds::Writer<plan3d_msgs_msg_dds__Cancel_> cancels(client_side, cancel_topic, dds::Qos());
+    REQUIRE(cancels.waitForMatch(1, 10s));
+    services::CallArgs a = smallRequest();
+    dds::Owned<Request> req;
+    services::toRequest(a, req);
+    const int64_t seq = client.send(*req);
+    plan3d_msgs_msg_dds__Cancel_ c{client.guid(), seq};
+    cancels.write(c);
+    Reply r;
+    REQUIRE(client.waitForReply(seq, 300s, [&](const Response& m) {
+      r.ok = m.ok_;
+      r.plan = dds::fromMsg(m.plan_);
+    }));
+    CHECK(r.ok);
+    CHECK(r.plan.status == PlanStatus::kCancelled);
+    CHECK(r.plan.length_m <= a.budget + 1e-6);
+  }
+
   // Still serving: a good request gets a plan within its budget that passed the recheck.
   services::CallArgs a = smallRequest();
   dds::Owned<Request> req;

@@ -147,6 +147,12 @@ MilpResult solveOrienteering(const PlanningProblem& p, const std::vector<uint32_
   cbc.setLogLevel(0);
   cbc.messageHandler()->setLogLevel(0);
   cbc.setMaximumSeconds(std::max(0.1, time_limit_s));
+  // CBC checks its time limit between nodes only: on a 60-view Roberts model one node's cut loop
+  // ran for over 10 minutes. Few cut passes, and a wall-clock limit on every LP, keep the limit real.
+  cbc.setMaximumCutPassesAtRoot(10);
+  cbc.setMaximumCutPasses(1);
+  if (auto* clp = dynamic_cast<OsiClpSolverInterface*>(cbc.solver()))
+    clp->getModelPtr()->setMaximumWallSeconds(std::max(0.1, time_limit_s));
   cbc.setAllowableGap(1e-7);
   cbc.setAllowableFractionGap(1e-9);
   // A warm start (a feasible tour) gives CBC an incumbent from the first second on, as MILP

@@ -151,6 +151,11 @@ MilpResult solveOrienteering(const PlanningProblem& p, const std::vector<uint32_
   // ran for over 10 minutes. Few cut passes, and a wall-clock limit on every LP, keep the limit real.
   cbc.setMaximumCutPassesAtRoot(10);
   cbc.setMaximumCutPasses(1);
+  // Strong branching solves many LPs per node without looking at the clock (a node took minutes):
+  // off, and hot starts short, so every node is a few bounded LP solves.
+  cbc.setNumberStrong(0);
+  cbc.setNumberBeforeTrust(0);
+  cbc.solver()->setIntParam(OsiMaxNumIterationHotStart, 50);
   if (auto* clp = dynamic_cast<OsiClpSolverInterface*>(cbc.solver()))
     clp->getModelPtr()->setMaximumWallSeconds(std::max(0.1, time_limit_s));
   cbc.setAllowableGap(1e-7);

@@ -36,19 +36,20 @@ class RecursiveGreedy {
     if (!checkProblem(p_, &path)) return path;
     commit(p_.start);
     commit(p_.end);
-    std::vector<Entry> list;
     if (params_.lazy) {
       // Only what the whole budget reaches: by the triangle inequality no recursion step reaches
       // more, so the rest never needs a gain.
+      bound_.assign(p_.objective.viewCount(), 0);
       const Distances ds = p_.travel.from(p_.start), de = p_.travel.from(p_.end);
       for (uint32_t v = 0; v < p_.objective.viewCount(); ++v) {
-        if (!selected_[v] && p_.isAllowed(v) && (*ds)[v] + (*de)[v] + p_.view_cost_m <= p_.budget_m)
-          list.push_back({p_.objective.gainUnits(v, coverage_), v});
+        if (!selected_[v] && p_.isAllowed(v) && (*ds)[v] + (*de)[v] + p_.view_cost_m <= p_.budget_m) {
+          bound_[v] = p_.objective.gainUnits(v, coverage_);
+          roots_.push_back(v);
+        }
       }
-      std::sort(list.begin(), list.end(), before);
     }
     std::vector<uint32_t> interior;
-    recurse(p_.start, p_.end, p_.budget_m, list, &interior);
+    recurse(p_.start, p_.end, p_.budget_m, &interior);
     path.views = {p_.start};
     path.views.insert(path.views.end(), interior.begin(), interior.end());
     path.views.push_back(p_.end);
@@ -82,25 +83,32 @@ class RecursiveGreedy {
     return best >= 0 && best_gain > 0 ? best : -1;
   }
 
-  template <typename Reachable>
-  int64_t selectLazy(std::vector<Entry>& list, const Reachable& reachable) const {
-    auto next_reachable = [&](size_t from) {
-      while (from < list.size() && !reachable(list[from].v)) ++from;
-      return from;
-    };
-    while (true) {
-      const size_t i = next_reachable(0);
-      if (i == list.size()) return -1;
-      list[i].gain = p_.objective.gainUnits(list[i].v, coverage_);
-      const size_t j = next_reachable(i + 1);
-      if (j == list.size() || !before(list[j], list[i])) return list[i].gain > 0 ? static_cast<int64_t>(list[i].v) : -1;
-      // One bubble pass: the re-evaluated head sinks to its place.
-      for (size_t k = i; k + 1 < list.size() && before(list[k + 1], list[k]); ++k) std::swap(list[k], list[k + 1]);
+  // Lazy evaluation (Plan3D Sec. 7) over a max-heap of (bound, view): pop the best bound,
+  // evaluate it exactly; it is the argmax if no other bound beats it (ties: lower id), else it
+  // goes back with its exact gain. Bounds are shared by the whole recursion (bound_): the covered
+  // set only grows as the path is built, so a gain computed earlier bounds every later one
+  // (submodularity). Same choice as plain evaluation, and once views saturate, one sweep sets
+  // their bounds to 0 for every later step (copied per-step lists re-evaluated them all, each step).
+  int64_t selectLazy(std::vector<Entry>& heap) {
+    auto worse = [](const Entry& a, const Entry& b) { return before(b, a); };  // heap top = best
+    std::make_heap(heap.begin(), heap.end(), worse);
+    while (!heap.empty()) {
+      std::pop_heap(heap.begin(), heap.end(), worse);
+      Entry e = heap.back();
+      heap.pop_back();
+      e.gain = p_.objective.gainUnits(e.v, coverage_);
+      bound_[e.v] = e.gain;
+      if (heap.empty() || !before(heap.front(), e)) return e.gain > 0 ? static_cast<int64_t>(e.v) : -1;
+      heap.push_back(e);
+      std::push_heap(heap.begin(), heap.end(), worse);
     }
+    return -1;
   }
 
-  // Fills `out` with the views strictly between s and e; returns the cost of s..e.
-  double recurse(uint32_t s, uint32_t e, double budget, std::vector<Entry> list, std::vector<uint32_t>* out) {
+  // Fills `out` with the views strictly between s and e; returns the cost of s..e. Each step
+  // filters the whole budget's views (roots_) by its own reachability: a child reaches a subset
+  // of its parent's only up to float rounding of the distances, and plain evaluation sees all.
+  double recurse(uint32_t s, uint32_t e, double budget, std::vector<uint32_t>* out) {
     const Distances ds = p_.travel.from(s), de = p_.travel.from(e);
     const double direct = (*ds)[e];
     if (stopped_ || control_.stop()) {
@@ -111,7 +119,15 @@ class RecursiveGreedy {
     auto reachable = [&](uint32_t v) {
       return !selected_[v] && p_.isAllowed(v) && (*ds)[v] + (*de)[v] + view_cost <= budget;
     };
-    const int64_t found = params_.lazy ? selectLazy(list, reachable) : selectPlain(reachable);
+    std::vector<Entry> list;
+    int64_t found = -1;
+    if (params_.lazy) {
+      for (const uint32_t v : roots_)
+        if (bound_[v] > 0 && reachable(v)) list.push_back({bound_[v], v});
+      found = selectLazy(list);
+    } else {
+      found = selectPlain(reachable);
+    }
     if (found < 0) return direct;
     const auto m = static_cast<uint32_t>(found);
     commit(m);
@@ -121,8 +137,9 @@ class RecursiveGreedy {
     const double rest = budget - view_cost;
     const double b1 = std::clamp(rest / 2, static_cast<double>((*ds)[m]), rest - (*de)[m]);
     std::vector<uint32_t> first, second;
-    const double c1 = recurse(s, m, b1, list, &first);
-    const double c2 = recurse(m, e, rest - c1, list, &second);
+    list = {};  // not needed below: free it before recursing
+    const double c1 = recurse(s, m, b1, &first);
+    const double c2 = recurse(m, e, rest - c1, &second);
     out->insert(out->end(), first.begin(), first.end());
     out->push_back(m);
     out->insert(out->end(), second.begin(), second.end());
@@ -134,6 +151,8 @@ class RecursiveGreedy {
   const PlannerControl& control_;
   Coverage coverage_;
   std::vector<uint8_t> selected_;
+  std::vector<uint32_t> roots_;  // lazy: the views the whole budget reaches
+  std::vector<uint64_t> bound_;  // lazy: the latest exact gain of each view, an upper bound from then on
   bool stopped_ = false;
   size_t committed_ = 0;
 };

@@ -156,6 +156,9 @@ MilpResult solveOrienteering(const PlanningProblem& p, const std::vector<uint32_
   cbc.setNumberStrong(0);
   cbc.setNumberBeforeTrust(0);
   cbc.solver()->setIntParam(OsiMaxNumIterationHotStart, 50);
+  // And a bound on each LP: a resolve inside one node's cut loop ran for over 10 minutes on the
+  // courtyard (CBC then keeps its incumbent: at least the warm start).
+  cbc.solver()->setIntParam(OsiMaxNumIteration, 20000);
   if (auto* clp = dynamic_cast<OsiClpSolverInterface*>(cbc.solver()))
     clp->getModelPtr()->setMaximumWallSeconds(std::max(0.1, time_limit_s));
   cbc.setAllowableGap(1e-7);

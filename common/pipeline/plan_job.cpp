@@ -214,12 +214,31 @@ PlanJobResult planJob(const Job& job, const ViewpointGraph& base_graph, const Fr
   }
   // Every method's order gets 2-opt; ours then fills the budget 2-opt freed (documented as part
   // of our method, not of the baselines).
+  auto improveOurs = [&](ViewpointPath* p) {
+    twoOpt(problem, p);
+    fillBudget(problem, p, ctl);
+    twoOpt(problem, p);
+    removeReinsert(problem, p, static_cast<size_t>(o.local_search_moves), o.local_search_work, ctl);
+  };
+  std::string seed = o.method;
   if (o.improve && !pattern && path.views.size() >= 2) {
-    twoOpt(problem, &path);
     if (o.method == "recursive") {
-      fillBudget(problem, &path, ctl);
+      improveOurs(&path);
+      // At tight budgets the recursion's first middle (the best view anywhere in reach) can cost
+      // half the budget, where cost-benefit creeps outward from the start (Rotterdam at 300 m:
+      // 12% behind). Ours also improves the cost-benefit path the same way and keeps the better:
+      // never below either. The plan says which path it grew from (PlanJobResult::seed).
+      ViewpointPath alt = nextBestView(problem, {true, o.lazy}, ctl);
+      if (alt.views.size() >= 2) {
+        improveOurs(&alt);
+        if (alt.objective > path.objective) {
+          alt.evaluations += path.evaluations;
+          path = alt;
+          seed = "cost-benefit";
+        }
+      }
+    } else {
       twoOpt(problem, &path);
-      removeReinsert(problem, &path, static_cast<size_t>(o.local_search_moves), o.local_search_work, ctl);
     }
   }
   if (path.method.empty()) path.method = o.method;
@@ -230,6 +249,7 @@ PlanJobResult planJob(const Job& job, const ViewpointGraph& base_graph, const Fr
   result.plan = assemblePlan(problem, path, o.budget, o.assembly);
   result.plan.planning_s = watch.seconds();
   result.graph_nodes = graph.nodeCount();
+  result.seed = seed;
   if (home) {
     for (PlanViewpoint& v : result.plan.viewpoints)
       if (v.node == *home) v.type = PlanViewpoint::Type::kHome;

@@ -44,6 +44,9 @@ struct PlanJobResult {
   Plan plan;
   std::vector<std::string> check_errors;  ///< the recheck's findings; empty: the plan is good
   size_t graph_nodes = 0;
+  /// recursive: the path ours grew from ("recursive", or "cost-benefit" when that improved path
+  /// was better); other methods: the method.
+  std::string seed;
 };
 
 /// Plans on a copy of the graph when it must add nodes (a home position, pattern views).

@@ -91,6 +91,7 @@ void run(const Args& a) {
     Json s = graphSummary(p, false);
     s["plan"] = pj;
     s["plan"].erase("segments");
+    s["seed"] = r.seed;
     s["total_s"] = total.seconds();
     writeJsonFile(a.json, s);
   }
@@ -98,13 +99,13 @@ void run(const Args& a) {
   const double share = plan.surface_voxels ? 100.0 * plan.roi_voxels_observed / plan.surface_voxels : 0.0;
   char line[1024];
   std::snprintf(line, sizeof(line),
-                "plan: %s on %s, status %s\n"
+                "plan: %s (grown from %s) on %s, status %s\n"
                 "views: %zu (%zu capture, %zu matching); length %.0f m; flight time %.0f s (%.0f s with %.0f s per view);"
                 " budget %.0f %s\n"
                 "objective %.1f; ROI surface voxels observed %zu of %zu (%.1f%%)\n"
                 "graph %zu candidates, %zu edges; planning %.2f s; recheck %s\n"
                 "wrote %s (%.1f s total)",
-                plan.method.c_str(), p.job.scene.name.c_str(), toString(plan.status), plan.viewpoints.size(), captures,
+                plan.method.c_str(), r.seed.c_str(), p.job.scene.name.c_str(), toString(plan.status), plan.viewpoints.size(), captures,
                 plan.viewpoints.size() - captures, plan.length_m, plan.flight_time_s, plan.total_time_s,
                 options.trajectory.view_time_s, plan.budget.value, plan.budget.unit().c_str(), plan.objective,
                 plan.roi_voxels_observed, plan.surface_voxels, share, p.graph.nodeCount(), p.graph.edges.size(),

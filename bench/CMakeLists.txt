@@ -2,6 +2,7 @@
 function(plan3d_add_bench name)
   add_executable(${name} ${name}.cpp)
   target_link_libraries(${name} PRIVATE ${ARGN} plan3d::warnings)
+  target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR})
 endfunction()
 
 plan3d_add_bench(bench_integration plan3d::pipeline)

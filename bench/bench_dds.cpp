@@ -24,6 +24,7 @@
 #include <thread>
 #include <vector>
 
+#include "bench/shared_scene.hpp"
 #include "core/timer.hpp"
 #include "dds/convert.hpp"
 #include "dds/service.hpp"
@@ -127,22 +128,7 @@ void printRoundTrips(const char* where, const RoundTrips& r) {
                 percentile(r.plan_compute_s, 0.5), r.plan_overhead_ms.size());
 }
 
-std::string defaultScene() {
-  const char* env = std::getenv("PLAN3D_SHARED_DIR");
-  const std::filesystem::path dir = std::filesystem::path(env ? env : PLAN3D_SHARED_DIR_DEFAULT) / "scenes";
-  std::string best;
-  double best_area = 0;
-  std::error_code ec;
-  for (const auto& e : std::filesystem::directory_iterator(dir, ec)) {
-    if (e.path().extension() != ".obj") continue;
-    const Vec3 size = loadMesh(e.path().string()).bounds().size();
-    if (size.x() * size.y() > best_area) {
-      best_area = size.x() * size.y();
-      best = e.path().string();
-    }
-  }
-  return best.empty() ? "builtin:street" : best;
-}
+std::string defaultScene() { return bench::largestSharedScene(); }
 
 /// The CDR size of a taken sample, and the sample itself.
 template <typename T>

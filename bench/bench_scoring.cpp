@@ -13,6 +13,7 @@
 #include <string>
 
 #include "core/parallel.hpp"
+#include "bench/shared_scene.hpp"
 #include "core/timer.hpp"
 #include "mapping/voxel_grid.hpp"
 #include "pipeline/job.hpp"
@@ -31,23 +32,7 @@ double peakRssGiB() {
   return u.ru_maxrss / (1024.0 * 1024.0);
 }
 
-std::string defaultScene() {
-  const char* env = std::getenv("PLAN3D_SHARED_DIR");
-  const std::filesystem::path dir = std::filesystem::path(env ? env : PLAN3D_SHARED_DIR_DEFAULT) / "scenes";
-  // The largest scene: the biggest footprint.
-  std::string best;
-  double best_area = 0;
-  std::error_code ec;
-  for (const auto& e : std::filesystem::directory_iterator(dir, ec)) {
-    if (e.path().extension() != ".obj") continue;
-    const Vec3 size = loadMesh(e.path().string()).bounds().size();
-    if (size.x() * size.y() > best_area) {
-      best_area = size.x() * size.y();
-      best = e.path().string();
-    }
-  }
-  return best.empty() ? "builtin:street" : best;
-}
+std::string defaultScene() { return bench::largestSharedScene(); }
 
 // Raw Embree: first hits of every pixel ray of the views against a scene, nothing else.
 // With `second`, every hit also queries `second` near the hit, as the scorer queries the mesh.

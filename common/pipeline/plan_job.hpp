@@ -26,7 +26,7 @@ struct PlanJobOptions {
   bool lazy = true;            ///< lazy evaluation (recursive, greedy, cost-benefit)
   bool improve = true;         ///< 2-opt for every method; ours then fills the budget it freed
   int local_search_moves = 1000;  ///< ours: moves of remove-and-reinsert local search (0: none)
-  /// ours: local search effort, in insertion costs computed (~1 ns each): bounds it on large graphs
+  /// ours: local search effort, in candidate-edge pairs of cheapest insertion: bounds it on large graphs
   uint64_t local_search_work = 1000000000ull;
   ObjectiveParams objective;
   TrajectoryParams trajectory;

@@ -182,25 +182,39 @@ class TourGrower {
       size_t pos;
       double add;
     };
+    // Cheapest insertion per view, kept up to date as the tour grows: an insertion replaces one
+    // edge by two, so only views whose best edge was the replaced one need a full rescan. Same
+    // result as rescanning every edge (ties to the first position), ~tour-length times faster.
+    auto rescan = [&](uint32_t v) {
+      double best_add = std::numeric_limits<double>::infinity();
+      size_t best_pos = 0;
+      for (size_t k = 0; k + 1 < tour_.size(); ++k) {
+        const double add = edgeAdd(k, v);
+        if (add < best_add) {
+          best_add = add;
+          best_pos = k;
+        }
+      }
+      insert_add_[v] = best_add;
+      insert_pos_[v] = best_pos;
+    };
+    if (insert_add_.empty()) {
+      insert_add_.assign(p_.objective.viewCount(), std::numeric_limits<double>::infinity());
+      insert_pos_.assign(p_.objective.viewCount(), 0);
+      for (uint32_t v = 0; v < p_.objective.viewCount(); ++v)
+        if (!selected_[v] && p_.isAllowed(v)) rescan(v);
+    }
     while (true) {
       if (control.stop()) return true;
       const double remaining = p_.budget_m - cost_;
+      // Effort in candidate-edge pairs, as a full rescan would count them (machine independent).
       work_ += static_cast<uint64_t>(p_.objective.viewCount()) * tour_.size();
       std::vector<Candidate> cands;
       for (uint32_t v = 0; v < p_.objective.viewCount(); ++v) {
         if (selected_[v] || !p_.isAllowed(v)) continue;
-        double best_add = std::numeric_limits<double>::infinity();
-        size_t best_pos = 0;
-        for (size_t k = 0; k + 1 < tour_.size(); ++k) {
-          const double add = (*dist_[k])[v] + (*dist_[k + 1])[v] - (*dist_[k])[tour_[k + 1]];
-          if (add < best_add) {
-            best_add = add;
-            best_pos = k;
-          }
-        }
-        best_add += p_.view_cost_m;
+        const double best_add = insert_add_[v] + p_.view_cost_m;
         if (!(best_add <= remaining)) continue;
-        cands.push_back({0.0, v, best_pos, best_add});
+        cands.push_back({0.0, v, insert_pos_[v], best_add});
       }
       auto scoreOf = [&](uint64_t g, double add) {
         return params.cost_benefit ? static_cast<double>(g) / std::max(add, kMinCost_m) : static_cast<double>(g);
@@ -237,13 +251,30 @@ class TourGrower {
       tour_.insert(tour_.begin() + static_cast<long>(c.pos) + 1, c.v);
       dist_.insert(dist_.begin() + static_cast<long>(c.pos) + 1, p_.travel.from(c.v));
       selected_[c.v] = 1;
+      // Edge c.pos was replaced by edges c.pos and c.pos + 1; later edges moved up by one.
+      for (uint32_t v = 0; v < p_.objective.viewCount(); ++v) {
+        if (selected_[v] || !p_.isAllowed(v)) continue;
+        size_t& pos = insert_pos_[v];
+        if (pos == c.pos) {
+          rescan(v);
+          continue;
+        }
+        if (pos > c.pos) ++pos;
+        for (size_t k : {c.pos, c.pos + 1}) {
+          const double add = edgeAdd(k, v);
+          if (add < insert_add_[v] || (add == insert_add_[v] && k < pos)) {
+            insert_add_[v] = add;
+            pos = k;
+          }
+        }
+      }
       p_.objective.add(c.v, coverage_);
       cost_ += c.add;
       if (control.progress) control.progress({tour_.size() - 2, p_.objective.value(coverage_), cost_});
     }
   }
   const std::vector<uint32_t>& tour() const { return tour_; }
-  /// Insertion costs computed so far (a machine-independent measure of effort).
+  /// Candidate-edge pairs a full rescan per step would have considered (effort, machine independent).
   uint64_t work() const { return work_; }
 
  private:
@@ -253,7 +284,13 @@ class TourGrower {
   std::vector<Distances> dist_;
   Coverage coverage_;
   std::vector<uint8_t> selected_;
+  // Travel added by inserting v on the tour's edge k (between tour_[k] and tour_[k + 1]).
+  double edgeAdd(size_t k, uint32_t v) const {
+    return (*dist_[k])[v] + (*dist_[k + 1])[v] - (*dist_[k])[tour_[k + 1]];
+  }
   std::vector<uint64_t> bound_;  // gain bounds: gains only shrink as the tour grows
+  std::vector<double> insert_add_;  // per view: its cheapest insertion (m) and on which edge
+  std::vector<size_t> insert_pos_;
   double cost_ = 0;
 };
 

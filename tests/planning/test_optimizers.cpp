@@ -1,5 +1,6 @@
 #include <catch2/catch.hpp>
 #include <atomic>
+#include <limits>
 #include <random>
 
 #include "planning/fixture.hpp"
@@ -28,7 +29,71 @@ void checkWithinBudget(const PlanningProblem& p, const ViewpointPath& path) {
   CHECK(path.objective == Approx(p.objective.evaluate(path.views)));
 }
 
+// Insertion tour by a full rescan of every edge per step (the textbook form, plain
+// evaluation): the reference for greedyTour's incrementally kept cheapest insertions.
+std::vector<uint32_t> referenceTour(const PlanningProblem& p, bool cost_benefit) {
+  const Objective& obj = p.objective;
+  std::vector<uint32_t> tour{p.start, p.end};
+  Coverage coverage = obj.emptyCoverage();
+  std::vector<uint8_t> selected(obj.viewCount(), 0);
+  for (uint32_t v : tour) {
+    if (!selected[v]) obj.add(v, coverage);
+    selected[v] = 1;
+  }
+  double cost = pathCost(p, tour);
+  while (true) {
+    int64_t best = -1;
+    size_t best_pos = 0;
+    double best_score = 0, best_add = 0;
+    uint64_t best_gain = 0;
+    for (uint32_t v = 0; v < obj.viewCount(); ++v) {
+      if (selected[v] || !p.isAllowed(v)) continue;
+      double add = std::numeric_limits<double>::infinity();
+      size_t pos = 0;
+      for (size_t k = 0; k + 1 < tour.size(); ++k) {
+        // In float, as the planner sums its float distance tables (ties must break the same way).
+        const float a = (*p.travel.from(tour[k]))[v] + (*p.travel.from(tour[k + 1]))[v] -
+                        (*p.travel.from(tour[k]))[tour[k + 1]];
+        if (a < add) {
+          add = a;
+          pos = k;
+        }
+      }
+      add += p.view_cost_m;
+      if (!(add <= p.budget_m - cost)) continue;
+      const uint64_t g = obj.gainUnits(v, coverage);
+      const double s = cost_benefit ? static_cast<double>(g) / std::max(add, 0.1) : static_cast<double>(g);
+      if (best < 0 || s > best_score) {
+        best = v;
+        best_score = s;
+        best_gain = g;
+        best_pos = pos;
+        best_add = add;
+      }
+    }
+    if (best < 0 || best_gain == 0) return tour;
+    tour.insert(tour.begin() + static_cast<long>(best_pos) + 1, static_cast<uint32_t>(best));
+    selected[best] = 1;
+    obj.add(static_cast<uint32_t>(best), coverage);
+    cost += best_add;
+  }
+}
+
 }  // namespace
+
+TEST_CASE("greedy tour equals a full-rescan cheapest insertion tour", "[planning]") {
+  for (double budget : {60.0, 200.0}) {
+    for (double view_cost : {0.0, 5.0}) {
+      Problem pr(budget, view_cost);
+      for (bool cb : {false, true}) {
+        INFO("budget " << budget << " view cost " << view_cost << " cost-benefit " << cb);
+        const ViewpointPath tour = greedyTour(pr.problem, {cb, true});
+        CHECK(tour.views.size() > 3);
+        CHECK(tour.views == referenceTour(pr.problem, cb));
+      }
+    }
+  }
+}
 
 TEST_CASE("lazy and plain evaluation return identical paths, with fewer evaluations", "[planning]") {
   for (double budget : {40.0, 120.0}) {

@@ -1,14 +1,15 @@
 #include "eval/evaluation.hpp"
 
-#include <tbb/enumerable_thread_specific.h>
 #include <tbb/parallel_for.h>
 #include <tbb/parallel_sort.h>
 
 #include <algorithm>
+#include <array>
 #include <atomic>
 #include <cmath>
 #include <random>
 #include <unordered_map>
+#include <unordered_set>
 
 #include "core/error.hpp"
 
@@ -84,6 +85,8 @@ void FusionParams::check() const {
   requireInRange(max_incidence_deg, 0.0, 90.0, "fusion.max_incidence");
   requirePositive(agree_radius_m, "fusion.agree_radius");
   requireInRange(noise_per_m2, 0.0, 1.0, "fusion.noise");
+  requireInRange(precise_sigma_m, 0.0, 10.0, "fusion.precise_sigma");
+  requireInRange(noisy_reach_m, 1e-3, 10.0, "fusion.noisy_reach");
   if (min_views < 1 || min_views > 64) throw InputError("fusion.min_views", toText(min_views), "must be within [1, 64]");
   if (pixel_stride < 1 || pixel_stride > 64)
     throw InputError("fusion.pixel_stride", toText(pixel_stride), "must be within [1, 64]");
@@ -104,23 +107,33 @@ PointCloud fuseViews(const MeshRaycaster& scene, const std::vector<ViewPose>& vi
   const double inv_cell = 1.0 / f.agree_radius_m;
   const double cos_max = std::cos(degToRad(f.max_incidence_deg));
   const CameraIntrinsics& cam = params.camera;
-  struct Cell {
-    Eigen::Vector3d sum = Eigen::Vector3d::Zero();
+  // Measurements fall in two tiers by their expected error: precise (sigma <= precise_sigma_m)
+  // and noisy. Agreement counts images of both; a cell's point is the mean of its precise
+  // measurements if it has any, else of its noisy ones.
+  constexpr int kTiers = 2;
+  struct Sum {
+    Eigen::Vector3d sum = Eigen::Vector3d::Zero();  // Eigen leaves vectors uninitialised otherwise
+    double sigma_sum_m = 0;
     uint32_t count = 0;
+    void add(const Sum& o) {
+      sum += o.sum;
+      sigma_sum_m += o.sigma_sum_m;
+      count += o.count;
+    }
+  };
+  struct Cell {
+    Sum tier[kTiers];
     uint32_t views[4] = {UINT32_MAX, UINT32_MAX, UINT32_MAX, UINT32_MAX};  // distinct images, first ones
     uint8_t distinct = 0;
   };
-  // Per image: its cells (key -> sum, count), built in parallel over images.
-  struct Sum {
-    Eigen::Vector3d sum = Eigen::Vector3d::Zero();  // Eigen leaves vectors uninitialised otherwise
-    uint32_t count = 0;
-  };
-  std::vector<std::vector<std::pair<int64_t, Sum>>> per_image(views.size());
+  using ImageCell = std::array<Sum, kTiers>;
+  // Per image: its cells (key -> sums), built in parallel over images.
+  std::vector<std::vector<std::pair<int64_t, ImageCell>>> per_image(views.size());
   std::atomic<size_t> raw{0};
   tbb::parallel_for(size_t(0), views.size(), [&](size_t i) {
     const Eigen::Isometry3d t = views[i].worldFromCamera();
     const DepthNormalImage img = scene.renderDepthNormal(cam, t, f.max_distance_m * 2);
-    std::unordered_map<int64_t, Sum> cells;
+    std::unordered_map<int64_t, ImageCell> cells;
     std::mt19937_64 rng(f.seed * 1000003 + i);
     std::normal_distribution<double> unit(0.0, 1.0);
     size_t n = 0;
@@ -134,11 +147,14 @@ PointCloud fuseViews(const MeshRaycaster& scene, const std::vector<ViewPose>& vi
         const Eigen::Vector3f& normal = img.normal[static_cast<size_t>(v) * cam.width_px + u];
         const double cos_incidence = std::abs(normal.cast<double>().dot(ray / ray.norm()));
         if (cos_incidence < cos_max) continue;  // too grazing
-        double depth = z;
-        if (f.noise_per_m2 > 0) depth += f.noise_per_m2 * z * z / std::max(cos_incidence, 0.2) * unit(rng);
+        // Depth error sigma_z; the point moves by sigma_z * |ray| (the ray has z = 1).
+        const double sigma_z = f.noise_per_m2 * z * z / std::max(cos_incidence, 0.2);
+        const double sigma_m = sigma_z * ray.norm();
+        const double depth = f.noise_per_m2 > 0 ? z + sigma_z * unit(rng) : z;
         const Vec3 p = t.translation() + ray * depth;
-        Sum& c = cells[keyOf(cellOf(p.cast<float>(), inv_cell))];
+        Sum& c = cells[keyOf(cellOf(p.cast<float>(), inv_cell))][sigma_m <= f.precise_sigma_m ? 0 : 1];
         c.sum += p;
+        c.sigma_sum_m += sigma_m;
         ++c.count;
         ++n;
       }
@@ -153,8 +169,7 @@ PointCloud fuseViews(const MeshRaycaster& scene, const std::vector<ViewPose>& vi
   for (size_t i = 0; i < per_image.size(); ++i) {
     for (const auto& [key, sc] : per_image[i]) {
       Cell& c = all[key];
-      c.sum += sc.sum;
-      c.count += sc.count;
+      for (int tier = 0; tier < kTiers; ++tier) c.tier[tier].add(sc[tier]);
       if (c.distinct < 4) c.views[c.distinct++] = static_cast<uint32_t>(i);
     }
     per_image[i].clear();
@@ -184,38 +199,65 @@ PointCloud fuseViews(const MeshRaycaster& scene, const std::vector<ViewPose>& vi
         }
     keep[k] = distinct >= f.min_views;
   });
-  PointCloud fused;
+  PointCloud fused, noisy;
+  std::vector<float> noisy_sigma_m;
   for (size_t k = 0; k < cells.size(); ++k) {
-    if (keep[k]) fused.push_back((cells[k].second->sum / cells[k].second->count).cast<float>());
+    if (!keep[k]) continue;
+    const Sum& precise = cells[k].second->tier[0];
+    const Sum& rough = cells[k].second->tier[1];
+    if (precise.count > 0) {
+      fused.push_back((precise.sum / precise.count).cast<float>());
+    } else {
+      noisy.push_back((rough.sum / rough.count).cast<float>());
+      noisy_sigma_m.push_back(static_cast<float>(rough.sigma_sum_m / rough.count));
+    }
   }
+  // A noisy point adds only where no precise point lies within twice its error: there the
+  // surface is known better already, and a noisy sample of it would only add error (MVS fusion
+  // weights measurements by their confidence for the same reason).
+  std::vector<uint8_t> add(noisy.size(), 1);
+  if (!fused.empty() && !noisy.empty()) {
+    const PointHash precise(fused, f.noisy_reach_m);
+    tbb::parallel_for(size_t(0), noisy.size(), [&](size_t k) {
+      const float r = std::min(2.0f * noisy_sigma_m[k], static_cast<float>(f.noisy_reach_m));
+      add[k] = !precise.anyWithin(noisy[k], r);
+    });
+  }
+  for (size_t k = 0; k < noisy.size(); ++k)
+    if (add[k]) fused.push_back(noisy[k]);
   return fused;
 }
 
 PointCloud sampleSurface(const TriangleMesh& mesh, const Region& region, double spacing) {
   requirePositive(spacing, "gt_spacing");
   const Box3 bounds = region.bounds();
-  tbb::enumerable_thread_specific<PointCloud> local;
-  tbb::parallel_for(size_t(0), mesh.triangles.size(), [&](size_t ti) {
+  // Barycentric grid: neighbouring samples are at most `spacing` apart along every edge. Two
+  // passes (count, then write at each triangle's offset) give triangle order without a sort.
+  auto forEachSample = [&](size_t ti, auto&& emit) {
     const auto& t = mesh.triangles[ti];
     const Eigen::Vector3f a = mesh.vertices_m[t[0]], b = mesh.vertices_m[t[1]], c = mesh.vertices_m[t[2]];
     const Eigen::Vector3f lo = a.cwiseMin(b).cwiseMin(c), hi = a.cwiseMax(b).cwiseMax(c);
     if (!bounds.intersects(Box3(lo.cast<double>(), hi.cast<double>()))) return;
     const double longest = std::max({(b - a).norm(), (c - b).norm(), (a - c).norm()});
     const int n = std::max(1, static_cast<int>(std::ceil(longest / spacing)));
-    PointCloud& out = local.local();
-    // Barycentric grid: neighbouring samples are at most `spacing` apart along every edge.
     for (int i = 0; i <= n; ++i)
       for (int j = 0; i + j <= n; ++j) {
         const float u = static_cast<float>(i) / n, v = static_cast<float>(j) / n;
         const Eigen::Vector3f p = a + u * (b - a) + v * (c - a);
-        if (region.contains(p.cast<double>())) out.push_back(p);
+        if (region.contains(p.cast<double>())) emit(p);
       }
+  };
+  std::vector<size_t> offset(mesh.triangles.size() + 1, 0);
+  tbb::parallel_for(size_t(0), mesh.triangles.size(), [&](size_t ti) {
+    size_t n = 0;
+    forEachSample(ti, [&](const Eigen::Vector3f&) { ++n; });
+    offset[ti + 1] = n;
   });
-  PointCloud all;
-  for (auto& l : local) all.insert(all.end(), l.begin(), l.end());
-  // Thread-local order varies: sort for a deterministic cloud.
-  tbb::parallel_sort(all.begin(), all.end(), [](const Eigen::Vector3f& p, const Eigen::Vector3f& q) {
-    return p.x() < q.x() || (p.x() == q.x() && (p.y() < q.y() || (p.y() == q.y() && p.z() < q.z())));
+  for (size_t ti = 0; ti < mesh.triangles.size(); ++ti) offset[ti + 1] += offset[ti];
+  PointCloud all(offset.back());
+  tbb::parallel_for(size_t(0), mesh.triangles.size(), [&](size_t ti) {
+    size_t k = offset[ti];
+    forEachSample(ti, [&](const Eigen::Vector3f& p) { all[k++] = p; });
   });
   return all;
 }
@@ -300,12 +342,32 @@ Scores scoreClouds(const PointCloud& recon, const PointCloud& gt, double delta) 
 double meanNearestNeighbour(const PointCloud& points, size_t max_queries) {
   if (points.size() < 2) return 0;
   // Cells of 5 cm: neighbours of a dense sampling are within reach of the 27 cells around.
-  const PointHash hash(points, 0.05);
+  // Only the points in the queries' neighbourhoods are indexed (clouds of 10^8 points).
+  constexpr double kCell_m = 0.05;
+  const double inv = 1.0 / kCell_m;
   const size_t step = std::max<size_t>(1, points.size() / max_queries);
+  std::unordered_set<int64_t> near_queries;
+  for (size_t i = 0; i < points.size(); i += step) {
+    const Eigen::Vector3i c = cellOf(points[i], inv);
+    for (int dz = -1; dz <= 1; ++dz)
+      for (int dy = -1; dy <= 1; ++dy)
+        for (int dx = -1; dx <= 1; ++dx) near_queries.insert(keyOf(c + Eigen::Vector3i(dx, dy, dz)));
+  }
+  std::vector<uint8_t> in(points.size(), 0);
+  tbb::parallel_for(size_t(0), points.size(),
+                    [&](size_t i) { in[i] = near_queries.count(keyOf(cellOf(points[i], inv))) > 0; });
+  PointCloud subset;
+  std::vector<uint32_t> query_in_subset;
+  for (size_t i = 0; i < points.size(); ++i) {
+    if (!in[i]) continue;
+    if (i % step == 0) query_in_subset.push_back(static_cast<uint32_t>(subset.size()));
+    subset.push_back(points[i]);
+  }
+  const PointHash hash(subset, kCell_m);
   double sum = 0;
   size_t n = 0;
-  for (size_t i = 0; i < points.size(); i += step) {
-    const float d = hash.nearestWithinCells(points[i], static_cast<uint32_t>(i));
+  for (uint32_t q : query_in_subset) {
+    const float d = hash.nearestWithinCells(subset[q], q);
     if (std::isfinite(d)) {
       sum += d;
       ++n;

@@ -1,4 +1,5 @@
 #include <catch2/catch.hpp>
+#include <algorithm>
 #include <cmath>
 
 #include "core/error.hpp"
@@ -127,12 +128,41 @@ TEST_CASE("depth noise grows with distance and costs precision; far views lose m
   const PointCloud gt = voxelResample(sampleSurface(w.scene.mesh, w.roi, 0.01), 0.05);
   EvalParams p = smallParams();
   p.fusion.noise_per_m2 = 5e-4;
+  p.fusion.precise_sigma_m = 0;  // every measurement in one tier: noise shows in full
   const Scores near = scoreClouds(voxelResample(crop(fuseViews(*w.rc, ring(12, 9, 7), p), w.roi), 0.05), gt, 0.1);
   const Scores far = scoreClouds(voxelResample(crop(fuseViews(*w.rc, ring(12, 25, 12), p), w.roi), 0.05), gt, 0.1);
   CHECK(near.precision > far.precision);
   CHECK(near.precision < 100.0);
   // Deterministic for its seed.
   CHECK(fuseViews(*w.rc, ring(4, 9, 7), p) == fuseViews(*w.rc, ring(4, 9, 7), p));
+}
+
+TEST_CASE("precise measurements take over from noisy ones where both see a surface", "[eval]") {
+  const BoxWorld& w = box();
+  const PointCloud gt = voxelResample(sampleSurface(w.scene.mesh, w.roi, 0.01), 0.05);
+  EvalParams p = smallParams();
+  p.fusion.noise_per_m2 = 5e-4;  // sigma 4 cm at 9 m (precise), 20 cm at 20 m (noisy)
+  auto scores = [&](const std::vector<ViewPose>& views) {
+    return scoreClouds(voxelResample(crop(fuseViews(*w.rc, views, p), w.roi), 0.05), gt, 0.1);
+  };
+  const std::vector<ViewPose> near = ring(12, 9, 7), far = ring(36, 20, 12);
+  std::vector<ViewPose> both = near;
+  both.insert(both.end(), far.begin(), far.end());
+  const Scores s_near = scores(near), s_far = scores(far), s_both = scores(both);
+  INFO("near P " << s_near.precision << " R " << s_near.recall << ", far P " << s_far.precision << " R "
+                 << s_far.recall << ", both P " << s_both.precision << " R " << s_both.recall);
+  // Far views alone still reconstruct (noisily): nothing better is there.
+  CHECK(s_far.recall > 50);
+  CHECK(s_far.precision < 80);
+  // Together: the recall of both, and where the near views saw, their precision (the far
+  // views' noise only shows where they alone saw the surface).
+  CHECK(s_both.recall >= std::max(s_near.recall, s_far.recall));
+  CHECK(s_both.precision > s_far.precision + 20.0);
+  // One tier (the plain 3-image rule) charges the near views for the far views' noise.
+  p.fusion.precise_sigma_m = 0;
+  const Scores one_tier = scores(both);
+  INFO("one tier P " << one_tier.precision);
+  CHECK(one_tier.precision < s_both.precision - 5.0);
 }
 
 TEST_CASE("fusion limits: distance and incidence", "[eval]") {

@@ -127,8 +127,13 @@ PointCloud fuseViews(const MeshRaycaster& scene, const std::vector<ViewPose>& vi
     uint8_t distinct = 0;
   };
   using ImageCell = std::array<Sum, kTiers>;
-  // Per image: its cells (key -> sums), built in parallel over images.
-  std::vector<std::vector<std::pair<int64_t, ImageCell>>> per_image(views.size());
+  // Cells are merged in shards (by a hash of the key), in parallel, each in image order.
+  constexpr int kShardBits = 5;
+  auto shardOf = [](int64_t key) {
+    return static_cast<size_t>((static_cast<uint64_t>(key) * 0x9E3779B97F4A7C15ull) >> (64 - kShardBits));
+  };
+  // Per image and shard: its cells (key -> sums), built in parallel over images.
+  std::vector<std::array<std::vector<std::pair<int64_t, ImageCell>>, (1 << kShardBits)>> per_image(views.size());
   std::atomic<size_t> raw{0};
   tbb::parallel_for(size_t(0), views.size(), [&](size_t i) {
     const Eigen::Isometry3d t = views[i].worldFromCamera();
@@ -160,26 +165,38 @@ PointCloud fuseViews(const MeshRaycaster& scene, const std::vector<ViewPose>& vi
       }
     }
     raw += n;
-    per_image[i].assign(cells.begin(), cells.end());
-    std::sort(per_image[i].begin(), per_image[i].end(),
-              [](const auto& a, const auto& b) { return a.first < b.first; });  // deterministic merge order
+    for (const auto& kv : cells) per_image[i][shardOf(kv.first)].push_back(kv);
+    for (auto& shard : per_image[i])
+      std::sort(shard.begin(), shard.end(),
+                [](const auto& a, const auto& b) { return a.first < b.first; });  // deterministic merge order
   });
   if (raw_points) *raw_points = raw;
-  std::unordered_map<int64_t, Cell> all;
-  for (size_t i = 0; i < per_image.size(); ++i) {
-    for (const auto& [key, sc] : per_image[i]) {
-      Cell& c = all[key];
-      for (int tier = 0; tier < kTiers; ++tier) c.tier[tier].add(sc[tier]);
-      if (c.distinct < 4) c.views[c.distinct++] = static_cast<uint32_t>(i);
+  std::vector<std::unordered_map<int64_t, Cell>> shards(1 << kShardBits);
+  tbb::parallel_for(size_t(0), shards.size(), [&](size_t sh) {
+    std::unordered_map<int64_t, Cell>& all = shards[sh];
+    for (size_t i = 0; i < per_image.size(); ++i) {
+      for (const auto& [key, sc] : per_image[i][sh]) {
+        Cell& c = all[key];
+        for (int tier = 0; tier < kTiers; ++tier) c.tier[tier].add(sc[tier]);
+        if (c.distinct < 4) c.views[c.distinct++] = static_cast<uint32_t>(i);
+      }
+      per_image[i][sh].clear();
+      per_image[i][sh].shrink_to_fit();
     }
-    per_image[i].clear();
-    per_image[i].shrink_to_fit();
-  }
+  });
+  auto find = [&](int64_t key) -> const Cell* {
+    const auto& all = shards[shardOf(key)];
+    auto it = all.find(key);
+    return it == all.end() ? nullptr : &it->second;
+  };
   // Keep a cell when its neighbourhood holds points of min_views different images.
   std::vector<std::pair<int64_t, const Cell*>> cells;
-  cells.reserve(all.size());
-  for (const auto& kv : all) cells.emplace_back(kv.first, &kv.second);
-  std::sort(cells.begin(), cells.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
+  size_t cell_count = 0;
+  for (const auto& all : shards) cell_count += all.size();
+  cells.reserve(cell_count);
+  for (const auto& all : shards)
+    for (const auto& kv : all) cells.emplace_back(kv.first, &kv.second);
+  tbb::parallel_sort(cells.begin(), cells.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
   std::vector<uint8_t> keep(cells.size(), 0);
   tbb::parallel_for(size_t(0), cells.size(), [&](size_t k) {
     const int64_t key = cells[k].first;
@@ -190,10 +207,10 @@ PointCloud fuseViews(const MeshRaycaster& scene, const std::vector<ViewPose>& vi
     for (int dz = -1; dz <= 1 && distinct < f.min_views; ++dz)
       for (int dy = -1; dy <= 1 && distinct < f.min_views; ++dy)
         for (int dx = -1; dx <= 1 && distinct < f.min_views; ++dx) {
-          auto it = all.find(keyOf(c + Eigen::Vector3i(dx, dy, dz)));
-          if (it == all.end()) continue;
-          for (uint8_t q = 0; q < it->second.distinct && distinct < f.min_views; ++q) {
-            const uint32_t v = it->second.views[q];
+          const Cell* n = find(keyOf(c + Eigen::Vector3i(dx, dy, dz)));
+          if (!n) continue;
+          for (uint8_t q = 0; q < n->distinct && distinct < f.min_views; ++q) {
+            const uint32_t v = n->views[q];
             if (std::find(seen, seen + distinct, v) == seen + distinct) seen[distinct++] = v;
           }
         }

@@ -86,7 +86,8 @@ Prepared prepare(const SiteArgs& site, const ScanArgs& scan, const GraphArgs& gr
 /// JSON summary of a graph build.
 Json graphSummary(const Prepared& p, bool list);
 
-/// Evaluation options (--max-distance, --max-incidence, --min-views, --delta, --voxel, --gt-spacing).
+/// Evaluation options (--max-distance, --max-incidence, --min-views, --delta, --voxel, --gt-spacing,
+/// --depth-noise, --precise-sigma).
 struct EvalArgs {
   double max_distance_m = FusionParams().max_distance_m;
   double max_incidence_deg = FusionParams().max_incidence_deg;
@@ -95,6 +96,7 @@ struct EvalArgs {
   double voxel_m = EvalParams().voxel_m;
   double gt_spacing_m = EvalParams().gt_spacing_m;
   double depth_noise = FusionParams().noise_per_m2;
+  double precise_sigma_m = FusionParams().precise_sigma_m;
   void add(CLI::App& cmd);
   EvalParams toParams(const CameraIntrinsics& camera) const;
 };

@@ -73,6 +73,10 @@ void EvalArgs::add(CLI::App& cmd) {
   cmd.add_option("--gt-spacing", gt_spacing_m, "ground-truth sampling step (m)")->capture_default_str();
   cmd.add_option("--depth-noise", depth_noise, "stereo depth noise: sigma = this * depth^2 (0: exact depth)")
       ->capture_default_str();
+  cmd.add_option("--precise-sigma", precise_sigma_m,
+                 "fusion: measurements with expected error up to this are precise and take over from noisier "
+                 "ones nearby (m; 0: one tier)")
+      ->capture_default_str();
 }
 
 EvalParams EvalArgs::toParams(const CameraIntrinsics& camera) const {
@@ -84,6 +88,7 @@ EvalParams EvalArgs::toParams(const CameraIntrinsics& camera) const {
   p.voxel_m = voxel_m;
   p.gt_spacing_m = gt_spacing_m;
   p.fusion.noise_per_m2 = depth_noise;
+  p.fusion.precise_sigma_m = precise_sigma_m;
   p.camera = camera;
   p.check();
   return p;
@@ -106,7 +111,8 @@ Json evalToJson(const EvalResult& r, const GroundTruth& gt, const EvalParams& pa
                  {"max_distance_m", params.fusion.max_distance_m},
                  {"max_incidence_deg", params.fusion.max_incidence_deg},
                  {"min_views", params.fusion.min_views},
-                 {"depth_noise_per_m2", params.fusion.noise_per_m2}};
+                 {"depth_noise_per_m2", params.fusion.noise_per_m2},
+                 {"precise_sigma_m", params.fusion.precise_sigma_m}};
   j["timings_s"] = {{"ground_truth", gt.seconds}, {"fusion", r.fuse_s}, {"scoring", r.score_s}};
   return j;
 }

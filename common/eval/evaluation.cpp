@@ -245,38 +245,114 @@ PointCloud fuseViews(const MeshRaycaster& scene, const std::vector<ViewPose>& vi
   return fused;
 }
 
-PointCloud sampleSurface(const TriangleMesh& mesh, const Region& region, double spacing) {
-  requirePositive(spacing, "gt_spacing");
+namespace {
+
+// Calls emit(p) for every sample of triangle ti inside the region: a barycentric grid whose
+// neighbouring samples are at most `spacing` apart along every edge.
+template <typename Emit>
+void forEachSurfaceSample(const TriangleMesh& mesh, const Region& region, const Box3& bounds, size_t ti,
+                          double spacing, Emit&& emit) {
+  const auto& t = mesh.triangles[ti];
+  const Eigen::Vector3f a = mesh.vertices_m[t[0]], b = mesh.vertices_m[t[1]], c = mesh.vertices_m[t[2]];
+  const Eigen::Vector3f lo = a.cwiseMin(b).cwiseMin(c), hi = a.cwiseMax(b).cwiseMax(c);
+  if (!bounds.intersects(Box3(lo.cast<double>(), hi.cast<double>()))) return;
+  const double longest = std::max({(b - a).norm(), (c - b).norm(), (a - c).norm()});
+  const int n = std::max(1, static_cast<int>(std::ceil(longest / spacing)));
+  for (int i = 0; i <= n; ++i)
+    for (int j = 0; i + j <= n; ++j) {
+      const float u = static_cast<float>(i) / n, v = static_cast<float>(j) / n;
+      const Eigen::Vector3f p = a + u * (b - a) + v * (c - a);
+      if (region.contains(p.cast<double>())) emit(p);
+    }
+}
+
+// Samples per triangle, as a prefix sum: triangle ti's samples are [offset[ti], offset[ti + 1]).
+std::vector<size_t> sampleOffsets(const TriangleMesh& mesh, const Region& region, double spacing) {
   const Box3 bounds = region.bounds();
-  // Barycentric grid: neighbouring samples are at most `spacing` apart along every edge. Two
-  // passes (count, then write at each triangle's offset) give triangle order without a sort.
-  auto forEachSample = [&](size_t ti, auto&& emit) {
-    const auto& t = mesh.triangles[ti];
-    const Eigen::Vector3f a = mesh.vertices_m[t[0]], b = mesh.vertices_m[t[1]], c = mesh.vertices_m[t[2]];
-    const Eigen::Vector3f lo = a.cwiseMin(b).cwiseMin(c), hi = a.cwiseMax(b).cwiseMax(c);
-    if (!bounds.intersects(Box3(lo.cast<double>(), hi.cast<double>()))) return;
-    const double longest = std::max({(b - a).norm(), (c - b).norm(), (a - c).norm()});
-    const int n = std::max(1, static_cast<int>(std::ceil(longest / spacing)));
-    for (int i = 0; i <= n; ++i)
-      for (int j = 0; i + j <= n; ++j) {
-        const float u = static_cast<float>(i) / n, v = static_cast<float>(j) / n;
-        const Eigen::Vector3f p = a + u * (b - a) + v * (c - a);
-        if (region.contains(p.cast<double>())) emit(p);
-      }
-  };
   std::vector<size_t> offset(mesh.triangles.size() + 1, 0);
   tbb::parallel_for(size_t(0), mesh.triangles.size(), [&](size_t ti) {
     size_t n = 0;
-    forEachSample(ti, [&](const Eigen::Vector3f&) { ++n; });
+    forEachSurfaceSample(mesh, region, bounds, ti, spacing, [&](const Eigen::Vector3f&) { ++n; });
     offset[ti + 1] = n;
   });
   for (size_t ti = 0; ti < mesh.triangles.size(); ++ti) offset[ti + 1] += offset[ti];
-  PointCloud all(offset.back());
-  tbb::parallel_for(size_t(0), mesh.triangles.size(), [&](size_t ti) {
-    size_t k = offset[ti];
-    forEachSample(ti, [&](const Eigen::Vector3f& p) { all[k++] = p; });
+  return offset;
+}
+
+// The samples of triangles [t0, t1), in triangle order (no sort needed).
+PointCloud sampleTriangles(const TriangleMesh& mesh, const Region& region, double spacing,
+                           const std::vector<size_t>& offset, size_t t0, size_t t1) {
+  const Box3 bounds = region.bounds();
+  PointCloud out(offset[t1] - offset[t0]);
+  tbb::parallel_for(t0, t1, [&](size_t ti) {
+    size_t k = offset[ti] - offset[t0];
+    forEachSurfaceSample(mesh, region, bounds, ti, spacing, [&](const Eigen::Vector3f& p) { out[k++] = p; });
   });
-  return all;
+  return out;
+}
+
+}  // namespace
+
+PointCloud sampleSurface(const TriangleMesh& mesh, const Region& region, double spacing) {
+  requirePositive(spacing, "gt_spacing");
+  const std::vector<size_t> offset = sampleOffsets(mesh, region, spacing);
+  return sampleTriangles(mesh, region, spacing, offset, 0, mesh.triangles.size());
+}
+
+PointCloud sampleSurfaceResampled(const TriangleMesh& mesh, const Region& region, double spacing, double voxel,
+                                  size_t* samples, double* mean_spacing_m, size_t chunk_samples) {
+  requirePositive(spacing, "gt_spacing");
+  requirePositive(voxel, "voxel");
+  const std::vector<size_t> offset = sampleOffsets(mesh, region, spacing);
+  if (samples) *samples = offset.back();
+  const double inv = 1.0 / voxel;
+  // Per chunk of triangles: samples -> (cell, sum, count), so that at most a chunk of samples is
+  // held at once (a 150 m city window at 1 cm is ~10^9 samples, more than the machine's memory).
+  struct Partial {
+    int64_t key;
+    uint32_t chunk;
+    uint32_t count;
+    Eigen::Vector3d sum;
+  };
+  std::vector<Partial> partials;
+  uint32_t chunk = 0;
+  bool measured = false;
+  for (size_t t0 = 0; t0 < mesh.triangles.size(); ++chunk) {
+    size_t t1 = t0 + 1;
+    while (t1 < mesh.triangles.size() && offset[t1 + 1] - offset[t0] <= chunk_samples) ++t1;
+    const PointCloud points = sampleTriangles(mesh, region, spacing, offset, t0, t1);
+    // Spacing measured on the first chunk big enough to say something (or all samples, if few).
+    if (mean_spacing_m && !measured && points.size() >= std::min<size_t>(offset.back(), 10000)) {
+      *mean_spacing_m = meanNearestNeighbour(points);
+      measured = true;
+    }
+    std::vector<std::pair<int64_t, uint32_t>> keyed(points.size());
+    tbb::parallel_for(size_t(0), points.size(),
+                      [&](size_t i) { keyed[i] = {keyOf(cellOf(points[i], inv)), static_cast<uint32_t>(i)}; });
+    tbb::parallel_sort(keyed.begin(), keyed.end());
+    for (size_t i = 0; i < keyed.size();) {
+      Partial part{keyed[i].first, chunk, 0, Eigen::Vector3d::Zero()};
+      for (; i < keyed.size() && keyed[i].first == part.key; ++i, ++part.count)
+        part.sum += points[keyed[i].second].cast<double>();
+      partials.push_back(part);
+    }
+    t0 = t1;
+  }
+  tbb::parallel_sort(partials.begin(), partials.end(), [](const Partial& a, const Partial& b) {
+    return a.key < b.key || (a.key == b.key && a.chunk < b.chunk);
+  });
+  PointCloud out;
+  for (size_t i = 0; i < partials.size();) {
+    Eigen::Vector3d sum = Eigen::Vector3d::Zero();
+    uint64_t count = 0;
+    const int64_t key = partials[i].key;
+    for (; i < partials.size() && partials[i].key == key; ++i) {
+      sum += partials[i].sum;
+      count += partials[i].count;
+    }
+    out.push_back((sum / static_cast<double>(count)).cast<float>());
+  }
+  return out;
 }
 
 PointCloud voxelResample(const PointCloud& points, double voxel) {

@@ -58,6 +58,12 @@ PointCloud fuseViews(const MeshRaycaster& scene, const std::vector<ViewPose>& vi
 /// barycentric steps no wider than spacing_m. Deterministic.
 PointCloud sampleSurface(const TriangleMesh& mesh, const Region& region, double spacing_m);
 
+/// sampleSurface followed by voxelResample(voxel_m), without holding every sample: triangles are
+/// sampled in chunks of at most chunk_samples samples. Reports the number of samples and their
+/// mean nearest-neighbour distance (measured on the first chunk of 10^4 samples or more). Deterministic.
+PointCloud sampleSurfaceResampled(const TriangleMesh& mesh, const Region& region, double spacing_m, double voxel_m,
+                                  size_t* samples, double* mean_spacing_m, size_t chunk_samples = 50000000);
+
 /// The mean of the points in each cell of the grid, one point per occupied cell.
 PointCloud voxelResample(const PointCloud& points, double voxel_m);
 

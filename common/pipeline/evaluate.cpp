@@ -8,14 +8,20 @@ GroundTruth makeGroundTruth(const Job& job, const EvalParams& params, bool keep_
   Stopwatch w;
   GroundTruth gt;
   gt.spacing_m = params.gt_spacing_m;
-  PointCloud raw = sampleSurface(job.scene.mesh, job.roi, params.gt_spacing_m);
-  gt.raw_points = raw.size();
-  gt.mean_spacing_m = meanNearestNeighbour(raw);
-  const PointCloud all = voxelResample(raw, params.voxel_m);
+  PointCloud all;
+  if (keep_raw) {
+    PointCloud raw = sampleSurface(job.scene.mesh, job.roi, params.gt_spacing_m);
+    gt.raw_points = raw.size();
+    gt.mean_spacing_m = meanNearestNeighbour(raw);
+    all = voxelResample(raw, params.voxel_m);
+    gt.raw = std::move(raw);
+  } else {
+    all = sampleSurfaceResampled(job.scene.mesh, job.roi, params.gt_spacing_m, params.voxel_m, &gt.raw_points,
+                                 &gt.mean_spacing_m);
+  }
   const MeshRaycaster scene(job.scene.mesh);
   gt.resampled = exposedOnly(all, scene, job.roi.bounds().expanded(1.0));
   gt.hidden_points = all.size() - gt.resampled.size();
-  if (keep_raw) gt.raw = std::move(raw);
   gt.seconds = w.seconds();
   return gt;
 }

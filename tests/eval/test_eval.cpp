@@ -123,6 +123,24 @@ TEST_CASE("a wall seen by fewer than 3 views contributes no fused points", "[eva
   CHECK_FALSE(crop(fuseViews(*w.rc, two, p), w.roi).empty());
 }
 
+TEST_CASE("ground truth sampled in chunks equals sampling everything, then resampling", "[eval]") {
+  const BoxWorld& w = box();
+  const PointCloud whole = voxelResample(sampleSurface(w.scene.mesh, w.roi, 0.01), 0.05);
+  size_t samples = 0;
+  double spacing = 0;
+  // Chunks far smaller than the cloud: cells split across chunks must merge back.
+  const PointCloud chunked = sampleSurfaceResampled(w.scene.mesh, w.roi, 0.01, 0.05, &samples, &spacing, 200000);
+  CHECK(samples == sampleSurface(w.scene.mesh, w.roi, 0.01).size());
+  CHECK(samples > 1000000);
+  CHECK(spacing > 0);
+  CHECK(spacing < 0.01);
+  REQUIRE(chunked.size() == whole.size());
+  float worst = 0;
+  for (size_t i = 0; i < whole.size(); ++i) worst = std::max(worst, (chunked[i] - whole[i]).norm());
+  CHECK(worst < 1e-5f);
+  CHECK(sampleSurfaceResampled(w.scene.mesh, w.roi, 0.01, 0.05, nullptr, nullptr, 200000) == chunked);
+}
+
 TEST_CASE("depth noise grows with distance and costs precision; far views lose more", "[eval]") {
   const BoxWorld& w = box();
   const PointCloud gt = voxelResample(sampleSurface(w.scene.mesh, w.roi, 0.01), 0.05);

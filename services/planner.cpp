@@ -87,6 +87,8 @@ void PlannerService::run(const std::atomic<bool>& stop) {
         job->received = std::chrono::steady_clock::now();
         job->options = fromRequest(req);
         std::lock_guard<std::mutex> lock(mutex_);
+        for (const EarlyCancel& c : early_cancels_)
+          if (c.guid == job->guid && (c.seq < 0 || c.seq == job->seq)) job->cancel = true;
         queue_.push_back(job);
         cv_.notify_all();
       } catch (const std::exception& e) {
@@ -98,9 +100,17 @@ void PlannerService::run(const std::atomic<bool>& stop) {
     cancels_.take([&](const plan3d_msgs_msg_dds__Cancel_& c, const dds_sample_info_t&) {
       std::lock_guard<std::mutex> lock(mutex_);
       auto match = [&](const std::shared_ptr<Job>& j) { return j->guid == c.client_ && (c.seq_ < 0 || j->seq == c.seq_); };
-      if (running_ && match(running_)) running_->cancel = true;
+      bool matched = false;
+      if (running_ && match(running_)) matched = running_->cancel = true;
       for (auto& j : queue_)
-        if (match(j)) j->cancel = true;
+        if (match(j)) matched = j->cancel = true;
+      const auto now = std::chrono::steady_clock::now();
+      constexpr auto kKeep = std::chrono::seconds(30);
+      constexpr size_t kMaxEarly = 256;
+      while (!early_cancels_.empty() &&
+             (now - early_cancels_.front().received > kKeep || early_cancels_.size() >= kMaxEarly))
+        early_cancels_.pop_front();
+      if (!matched && c.seq_ >= 0) early_cancels_.push_back({c.client_, c.seq_, now});
     });
     server_.waitForRequest(100ms);
   }

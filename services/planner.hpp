@@ -62,6 +62,14 @@ class PlannerService {
   std::condition_variable cv_;
   std::deque<std::shared_ptr<Job>> queue_;
   std::shared_ptr<Job> running_;
+  // Cancels that matched no job yet: request and cancel travel on different topics, so a cancel
+  // sent right after its request can be read first. Kept briefly and applied when it arrives.
+  struct EarlyCancel {
+    uint64_t guid;
+    int64_t seq;
+    std::chrono::steady_clock::time_point received;
+  };
+  std::deque<EarlyCancel> early_cancels_;
   std::atomic<bool> stopping_{false};
   std::thread thread_;
   std::thread reaper_;  // frees the previous job while the next one runs

@@ -88,7 +88,7 @@ void PlannerService::run(const std::atomic<bool>& stop) {
         job->options = fromRequest(req);
         std::lock_guard<std::mutex> lock(mutex_);
         for (const EarlyCancel& c : early_cancels_)
-          if (c.guid == job->guid && (c.seq < 0 || c.seq == job->seq)) job->cancel = true;
+          if (c.guid == job->guid && c.seq == job->seq) job->cancel = true;
         queue_.push_back(job);
         cv_.notify_all();
       } catch (const std::exception& e) {

@@ -63,7 +63,8 @@ class PlannerService {
   std::deque<std::shared_ptr<Job>> queue_;
   std::shared_ptr<Job> running_;
   // Cancels that matched no job yet: request and cancel travel on different topics, so a cancel
-  // sent right after its request can be read first. Kept briefly and applied when it arrives.
+  // sent right after its request can be read first. Kept briefly and applied when it arrives
+  // (only cancels of one request: a "cancel all" applies to what is already there).
   struct EarlyCancel {
     uint64_t guid;
     int64_t seq;

@@ -247,6 +247,27 @@ PointCloud fuseViews(const MeshRaycaster& scene, const std::vector<ViewPose>& vi
 
 namespace {
 
+// The points of each occupied grid cell (cell size 1 / inv_cell), summed: in key order, sums in
+// index order (deterministic).
+struct CellSum {
+  int64_t key;
+  uint64_t count;
+  Eigen::Vector3d sum;
+};
+std::vector<CellSum> cellSums(const PointCloud& points, double inv_cell) {
+  std::vector<std::pair<int64_t, uint32_t>> keyed(points.size());
+  tbb::parallel_for(size_t(0), points.size(),
+                    [&](size_t i) { keyed[i] = {keyOf(cellOf(points[i], inv_cell)), static_cast<uint32_t>(i)}; });
+  tbb::parallel_sort(keyed.begin(), keyed.end());
+  std::vector<CellSum> out;
+  for (size_t i = 0; i < keyed.size();) {
+    CellSum c{keyed[i].first, 0, Eigen::Vector3d::Zero()};
+    for (; i < keyed.size() && keyed[i].first == c.key; ++i, ++c.count) c.sum += points[keyed[i].second].cast<double>();
+    out.push_back(c);
+  }
+  return out;
+}
+
 // Calls emit(p) for every sample of triangle ti inside the region: a barycentric grid whose
 // neighbouring samples are at most `spacing` apart along every edge.
 template <typename Emit>
@@ -309,10 +330,8 @@ PointCloud sampleSurfaceResampled(const TriangleMesh& mesh, const Region& region
   // Per chunk of triangles: samples -> (cell, sum, count), so that at most a chunk of samples is
   // held at once (a 150 m city window at 1 cm is ~10^9 samples, more than the machine's memory).
   struct Partial {
-    int64_t key;
     uint32_t chunk;
-    uint32_t count;
-    Eigen::Vector3d sum;
+    CellSum cell;
   };
   std::vector<Partial> partials;
   uint32_t chunk = 0;
@@ -326,29 +345,20 @@ PointCloud sampleSurfaceResampled(const TriangleMesh& mesh, const Region& region
       *mean_spacing_m = meanNearestNeighbour(points);
       measured = true;
     }
-    std::vector<std::pair<int64_t, uint32_t>> keyed(points.size());
-    tbb::parallel_for(size_t(0), points.size(),
-                      [&](size_t i) { keyed[i] = {keyOf(cellOf(points[i], inv)), static_cast<uint32_t>(i)}; });
-    tbb::parallel_sort(keyed.begin(), keyed.end());
-    for (size_t i = 0; i < keyed.size();) {
-      Partial part{keyed[i].first, chunk, 0, Eigen::Vector3d::Zero()};
-      for (; i < keyed.size() && keyed[i].first == part.key; ++i, ++part.count)
-        part.sum += points[keyed[i].second].cast<double>();
-      partials.push_back(part);
-    }
+    for (const CellSum& c : cellSums(points, inv)) partials.push_back({chunk, c});
     t0 = t1;
   }
   tbb::parallel_sort(partials.begin(), partials.end(), [](const Partial& a, const Partial& b) {
-    return a.key < b.key || (a.key == b.key && a.chunk < b.chunk);
+    return a.cell.key < b.cell.key || (a.cell.key == b.cell.key && a.chunk < b.chunk);
   });
   PointCloud out;
   for (size_t i = 0; i < partials.size();) {
     Eigen::Vector3d sum = Eigen::Vector3d::Zero();
     uint64_t count = 0;
-    const int64_t key = partials[i].key;
-    for (; i < partials.size() && partials[i].key == key; ++i) {
-      sum += partials[i].sum;
-      count += partials[i].count;
+    const int64_t key = partials[i].cell.key;
+    for (; i < partials.size() && partials[i].cell.key == key; ++i) {
+      sum += partials[i].cell.sum;
+      count += partials[i].cell.count;
     }
     out.push_back((sum / static_cast<double>(count)).cast<float>());
   }
@@ -357,19 +367,8 @@ PointCloud sampleSurfaceResampled(const TriangleMesh& mesh, const Region& region
 
 PointCloud voxelResample(const PointCloud& points, double voxel) {
   requirePositive(voxel, "voxel");
-  const double inv = 1.0 / voxel;
-  std::vector<std::pair<int64_t, uint32_t>> keyed(points.size());
-  tbb::parallel_for(size_t(0), points.size(),
-                    [&](size_t i) { keyed[i] = {keyOf(cellOf(points[i], inv)), static_cast<uint32_t>(i)}; });
-  tbb::parallel_sort(keyed.begin(), keyed.end());
   PointCloud out;
-  for (size_t i = 0; i < keyed.size();) {
-    size_t j = i;
-    Eigen::Vector3d sum = Eigen::Vector3d::Zero();
-    while (j < keyed.size() && keyed[j].first == keyed[i].first) sum += points[keyed[j++].second].cast<double>();
-    out.push_back((sum / static_cast<double>(j - i)).cast<float>());
-    i = j;
-  }
+  for (const CellSum& c : cellSums(points, 1.0 / voxel)) out.push_back((c.sum / static_cast<double>(c.count)).cast<float>());
   return out;
 }
 

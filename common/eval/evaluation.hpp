@@ -27,10 +27,11 @@ struct FusionParams {
   /// NOTE: 2e-4 gives 2.6 cm at 11.5 m, where the information model's resolution factor starts to
   /// decay (6 px per 0.2 m voxel), and 18 cm at 30 m. 0: the rendered depth as is. Seeded.
   double noise_per_m2 = 2e-4;
-  /// Measurements whose expected error (sigma, m) is at most this are precise: they form the
-  /// surface. Noisier ones fuse among themselves and add a point only where no precise point lies
-  /// within min(2 sigma, noisy_reach_m): a plan that also sees a wall up close is not charged for
-  /// the noise of its distant views of it. Default: half of delta (0.1 m).
+  /// Measurements whose expected error (sigma, m) is at most this are precise. A kept cell with
+  /// precise measurements is their mean; a cell with only noisier ones adds its mean only where no
+  /// precise point lies within min(2 sigma, noisy_reach_m): a plan that also sees a wall up close
+  /// is not charged for the noise of its distant views of it. 0: one tier (every measurement
+  /// counts alike). Default: half of delta (0.1 m).
   double precise_sigma_m = 0.05;
   double noisy_reach_m = 0.3;
   uint64_t seed = 1;
@@ -48,9 +49,9 @@ struct EvalParams {
 
 /// Depth images at the views, back-projected (within the distance and incidence limits) and
 /// fused: a point survives where at least min_views different images put a point in its cell or
-/// a neighbouring one; the fused point is the mean of the cell. Precise and noisy measurements
-/// fuse separately; noisy points only fill in where the precise ones leave no surface nearby
-/// (FusionParams::precise_sigma_m). TBB-parallel. Thread safe.
+/// a neighbouring one (measurements of either tier count); the fused point is the mean of the
+/// cell's precise measurements, and noisy-only cells fill in only where the precise ones leave no
+/// surface nearby (FusionParams::precise_sigma_m). TBB-parallel. Thread safe.
 PointCloud fuseViews(const MeshRaycaster& scene, const std::vector<ViewPose>& views, const EvalParams& params,
                      size_t* raw_points = nullptr);
 

@@ -398,44 +398,116 @@ PointCloud sampleSurface(const TriangleMesh& mesh, const Region& region, double 
 }
 
 PointCloud sampleSurfaceResampled(const TriangleMesh& mesh, const Region& region, double spacing, double voxel,
-                                  size_t* samples, double* mean_spacing_m, size_t chunk_samples) {
+                                  size_t* samples, double* mean_spacing_m, size_t block_samples) {
   requirePositive(spacing, "gt_spacing");
   requirePositive(voxel, "voxel");
-  const std::vector<size_t> offset = sampleOffsets(mesh, region, spacing);
-  if (samples) *samples = offset.back();
+  if (block_samples == 0) throw InputError("block_samples", "0", "must be positive");
   const double inv = 1.0 / voxel;
-  // Per chunk of triangles: samples -> (cell, sum, count), so that at most a chunk of samples is
-  // held at once (a 150 m city window at 1 cm is ~10^9 samples, more than the machine's memory).
-  struct Partial {
-    uint32_t chunk;
-    CellSum cell;
-  };
-  std::vector<Partial> partials;
-  uint32_t chunk = 0;
-  bool measured = false;
-  for (size_t t0 = 0; t0 < mesh.triangles.size(); ++chunk) {
-    size_t t1 = t0 + 1;
-    while (t1 < mesh.triangles.size() && offset[t1 + 1] - offset[t0] <= chunk_samples) ++t1;
-    const PointCloud points = sampleTriangles(mesh, region, spacing, offset, t0, t1);
-    // Spacing measured on the first chunk big enough to say something (or all samples, if few).
-    if (mean_spacing_m && !measured && points.size() >= std::min<size_t>(offset.back(), 10000)) {
-      *mean_spacing_m = meanNearestNeighbour(points);
-      measured = true;
+  const Box3 bounds = region.bounds();
+  // Blocks of consecutive triangles of about block_samples samples each (estimated from the
+  // area and perimeter, so no counting pass over 10^8-10^9 samples is needed).
+  std::vector<size_t> block_start{0};
+  double in_block = 0;
+  for (size_t ti = 0; ti < mesh.triangles.size(); ++ti) {
+    const auto& t = mesh.triangles[ti];
+    const Eigen::Vector3d a = mesh.vertices_m[t[0]].cast<double>(), b = mesh.vertices_m[t[1]].cast<double>(),
+                          c = mesh.vertices_m[t[2]].cast<double>();
+    const double area = 0.5 * (b - a).cross(c - a).norm();
+    const double perimeter = (b - a).norm() + (c - b).norm() + (a - c).norm();
+    in_block += area / (spacing * spacing) + perimeter / spacing + 1;
+    if (in_block >= static_cast<double>(block_samples) && ti + 1 < mesh.triangles.size()) {
+      block_start.push_back(ti + 1);
+      in_block = 0;
     }
-    for (const CellSum& c : cellSums(points, inv)) partials.push_back({chunk, c});
-    t0 = t1;
   }
-  tbb::parallel_sort(partials.begin(), partials.end(), [](const Partial& a, const Partial& b) {
-    return a.cell.key < b.cell.key || (a.cell.key == b.cell.key && a.chunk < b.chunk);
+  block_start.push_back(mesh.triangles.size());
+  const size_t blocks = block_start.size() - 1;
+
+  // Per block, samples are summed into cells as they are generated: consecutive samples along a
+  // row, and the neighbouring rows, mostly share a cell, so a small direct-mapped table of open
+  // cells turns ~25 samples (1 cm samples, 5 cm cells) into one partial sum. Nothing of the size
+  // of the samples is held (a 150 m city window at 1 cm is ~4 * 10^8 samples).
+  struct Partial {
+    int64_t key;
+    uint32_t block, seq;  // merge order: deterministic sums
+    uint64_t count;
+    Eigen::Vector3d sum;
+  };
+  std::vector<std::vector<Partial>> partials(blocks);
+  std::vector<size_t> block_count(blocks, 0);
+  tbb::parallel_for(size_t(0), blocks, [&](size_t bi) {
+    constexpr int kTableBits = 14;
+    struct Slot {
+      int64_t key = -1;
+      uint64_t count = 0;
+      Eigen::Vector3d sum = Eigen::Vector3d::Zero();
+    };
+    std::vector<Slot> table(size_t(1) << kTableBits);
+    std::vector<Partial>& out = partials[bi];
+    uint32_t seq = 0;
+    size_t n = 0;
+    const auto flush = [&](Slot& s) {
+      if (s.count) out.push_back({s.key, static_cast<uint32_t>(bi), seq++, s.count, s.sum});
+    };
+    for (size_t ti = block_start[bi]; ti < block_start[bi + 1]; ++ti)
+      forEachSurfaceSample(mesh, region, bounds, ti, spacing, [&](const Eigen::Vector3f& p) {
+        ++n;
+        const int64_t key = keyOf(cellOf(p, inv));
+        Slot& s = table[(static_cast<uint64_t>(key) * 0x9E3779B97F4A7C15ull) >> (64 - kTableBits)];
+        if (s.key != key) {
+          flush(s);
+          s.key = key;
+          s.count = 0;
+          s.sum.setZero();
+        }
+        ++s.count;
+        s.sum += p.cast<double>();
+      });
+    for (Slot& s : table) flush(s);
+    block_count[bi] = n;
+  });
+  if (samples) {
+    *samples = 0;
+    for (size_t n : block_count) *samples += n;
+  }
+  if (mean_spacing_m) {
+    // Measured on the samples of up to 8 blocks spread over the mesh (all of them if fewer),
+    // at most kProbe per block (a block can be one ground triangle of 10^8 samples).
+    constexpr size_t kProbe = 250000;
+    PointCloud probe;
+    const size_t stride = std::max<size_t>(1, blocks / 8);
+    for (size_t bi = 0; bi < blocks; bi += stride) {
+      const size_t limit = probe.size() + kProbe;
+      for (size_t ti = block_start[bi]; ti < block_start[bi + 1] && probe.size() < limit; ++ti)
+        forEachSurfaceSample(mesh, region, bounds, ti, spacing, [&](const Eigen::Vector3f& p) {
+          if (probe.size() < limit) probe.push_back(p);
+        });
+    }
+    *mean_spacing_m = meanNearestNeighbour(probe);
+  }
+
+  std::vector<Partial> all;
+  {
+    size_t total = 0;
+    for (const auto& v : partials) total += v.size();
+    all.reserve(total);
+    for (auto& v : partials) {
+      all.insert(all.end(), v.begin(), v.end());
+      std::vector<Partial>().swap(v);
+    }
+  }
+  tbb::parallel_sort(all.begin(), all.end(), [](const Partial& a, const Partial& b) {
+    if (a.key != b.key) return a.key < b.key;
+    return a.block != b.block ? a.block < b.block : a.seq < b.seq;
   });
   PointCloud out;
-  for (size_t i = 0; i < partials.size();) {
+  for (size_t i = 0; i < all.size();) {
     Eigen::Vector3d sum = Eigen::Vector3d::Zero();
     uint64_t count = 0;
-    const int64_t key = partials[i].cell.key;
-    for (; i < partials.size() && partials[i].cell.key == key; ++i) {
-      sum += partials[i].cell.sum;
-      count += partials[i].cell.count;
+    const int64_t key = all[i].key;
+    for (; i < all.size() && all[i].key == key; ++i) {
+      sum += all[i].sum;
+      count += all[i].count;
     }
     out.push_back((sum / static_cast<double>(count)).cast<float>());
   }
@@ -457,26 +529,52 @@ PointCloud crop(const PointCloud& points, const Region& region) {
 }
 
 PointCloud exposedOnly(const PointCloud& points, const MeshRaycaster& scene, const Box3& box) {
-  std::vector<Vec3> dirs;
-  for (int dz = -1; dz <= 1; ++dz)
+  // Up first, down last: most exposed points (roofs, walls, ground) see the sky, so they are
+  // settled by the first packets; the order does not change the result.
+  std::vector<Eigen::Vector3f> dirs;
+  for (int dz = 1; dz >= -1; --dz)
     for (int dy = -1; dy <= 1; ++dy)
       for (int dx = -1; dx <= 1; ++dx)
-        if (dx || dy || dz) dirs.push_back(Vec3(dx, dy, dz).normalized());
+        if (dx || dy || dz) dirs.push_back(Eigen::Vector3f(dx, dy, dz).normalized());
+  constexpr float kStart_m = 0.02f;  // off the surface the point lies on
+  const Eigen::Vector3f box_min = box.min_m.cast<float>(), box_max = box.max_m.cast<float>();
   std::vector<uint8_t> keep(points.size(), 0);
-  tbb::parallel_for(size_t(0), points.size(), [&](size_t i) {
-    const Vec3 p = points[i].cast<double>();
-    for (const Vec3& d : dirs) {
-      // Where the ray leaves the box (slab method).
-      double t_exit = INFINITY;
-      for (int a = 0; a < 3; ++a) {
-        if (std::abs(d[a]) < 1e-12) continue;
-        t_exit = std::min(t_exit, ((d[a] > 0 ? box.max_m[a] : box.min_m[a]) - p[a]) / d[a]);
+  // Packets of 16 neighbouring points (the clouds come in cell order) and one direction at a time:
+  // coherent rays, and each packet only carries the points not yet seen to be exposed.
+  const size_t packets = (points.size() + 15) / 16;
+  tbb::parallel_for(size_t(0), packets, [&](size_t pi) {
+    const size_t i0 = pi * 16;
+    const int n = static_cast<int>(std::min<size_t>(16, points.size() - i0));
+    uint32_t pending = (1u << n) - 1;
+    Eigen::Vector3f origin[16];
+    float tnear[16], tfar[16];
+    for (const Eigen::Vector3f& d : dirs) {
+      int m = 0;
+      int index[16];
+      for (int k = 0; k < n; ++k) {
+        if (!(pending >> k & 1u)) continue;
+        const Eigen::Vector3f& p = points[i0 + k];
+        // Where the ray leaves the box (slab method).
+        float t_exit = INFINITY;
+        for (int a = 0; a < 3; ++a) {
+          if (d[a] == 0.f) continue;
+          t_exit = std::min(t_exit, ((d[a] > 0 ? box_max[a] : box_min[a]) - p[a]) / d[a]);
+        }
+        if (t_exit <= kStart_m) continue;
+        // Start off the surface (in double, as a single ray would: in-plane rays are degenerate
+        // and flip with the last bit of the origin).
+        origin[m] = (p.cast<double>() + static_cast<double>(kStart_m) * d.cast<double>()).cast<float>();
+        tnear[m] = 0.f;
+        tfar[m] = t_exit - kStart_m;
+        index[m++] = k;
       }
-      constexpr double kStart_m = 0.02;  // off the surface the point lies on
-      if (t_exit <= kStart_m || !std::isinf(scene.castRay(p + kStart_m * d, d, t_exit - kStart_m))) continue;
-      keep[i] = 1;
-      return;
+      if (m == 0) continue;
+      const uint32_t hit = scene.occluded16(m, origin, d, tnear, tfar);
+      for (int j = 0; j < m; ++j)
+        if (!(hit >> j & 1u)) pending &= ~(1u << index[j]);
+      if (!pending) break;
     }
+    for (int k = 0; k < n; ++k) keep[i0 + k] = !(pending >> k & 1u);
   });
   PointCloud out;
   for (size_t i = 0; i < points.size(); ++i)

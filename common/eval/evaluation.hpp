@@ -60,11 +60,12 @@ PointCloud fuseViews(const MeshRaycaster& scene, const std::vector<ViewPose>& vi
 /// slivers). Deterministic.
 PointCloud sampleSurface(const TriangleMesh& mesh, const Region& region, double spacing_m);
 
-/// sampleSurface followed by voxelResample(voxel_m), without holding every sample: triangles are
-/// sampled in chunks of at most chunk_samples samples. Reports the number of samples and their
-/// mean nearest-neighbour distance (measured on the first chunk of 10^4 samples or more). Deterministic.
+/// sampleSurface followed by voxelResample(voxel_m), without holding the samples: blocks of
+/// triangles of about block_samples samples are summed into cells as they are sampled, and the
+/// blocks' cell sums merged. Reports the number of samples and their mean nearest-neighbour
+/// distance (measured on the samples of up to 8 blocks spread over the mesh). Deterministic.
 PointCloud sampleSurfaceResampled(const TriangleMesh& mesh, const Region& region, double spacing_m, double voxel_m,
-                                  size_t* samples, double* mean_spacing_m, size_t chunk_samples = 50000000);
+                                  size_t* samples, double* mean_spacing_m, size_t block_samples = 1000000);
 
 /// The mean of the points in each cell of the grid, one point per occupied cell.
 PointCloud voxelResample(const PointCloud& points, double voxel_m);

@@ -112,6 +112,40 @@ double MeshRaycaster::castRay(const Vec3& origin, const Vec3& d, double min_rang
   return static_cast<double>(rh.ray.tfar);
 }
 
+uint32_t MeshRaycaster::occluded16(int count, const Eigen::Vector3f* origin, const Eigen::Vector3f& d,
+                                   const float* tnear, const float* tfar) const {
+  RTCIntersectContext context;
+  rtcInitIntersectContext(&context);
+  // NOTE: not COHERENT. With that hint Embree 3.13's rtcOccluded16 missed hits of packets whose
+  // rays share a direction but not an origin: on the Den Haag window 3% of the surface cells were
+  // judged exposed that single rays find hidden (not reproduced on synthetic boxes, see
+  // test_raycaster). INCOHERENT agrees with single rays to 0.015% there.
+  context.flags = RTC_INTERSECT_CONTEXT_FLAG_INCOHERENT;
+  alignas(64) RTCRay16 ray;
+  alignas(64) int valid[16];
+  for (int k = 0; k < 16; ++k) {
+    const int i = std::min(k, std::max(count - 1, 0));
+    valid[k] = k < count ? -1 : 0;
+    ray.org_x[k] = origin[i].x();
+    ray.org_y[k] = origin[i].y();
+    ray.org_z[k] = origin[i].z();
+    ray.dir_x[k] = d.x();
+    ray.dir_y[k] = d.y();
+    ray.dir_z[k] = d.z();
+    ray.tnear[k] = tnear[i];
+    ray.tfar[k] = tfar[i];
+    ray.mask[k] = 0xFFFFFFFF;
+    ray.time[k] = 0.f;
+    ray.flags[k] = 0;
+  }
+  if (count <= 0) return 0;
+  rtcOccluded16(valid, scene_.get(), &context, &ray);
+  uint32_t hit = 0;
+  for (int k = 0; k < count; ++k)
+    if (ray.tfar[k] == -std::numeric_limits<float>::infinity()) hit |= 1u << k;  // Embree's mark for a hit
+  return hit;
+}
+
 void MeshRaycaster::render(const CameraIntrinsics& camera, const Eigen::Isometry3d& world_from_camera,
                            double max_range_m, DepthImage* depth,
                            std::vector<Eigen::Vector3f>* normal) const {

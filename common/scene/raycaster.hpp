@@ -80,6 +80,11 @@ class MeshRaycaster {
   /// First hit with distance in [min_range_m, max_range_m]. Thread safe.
   double castRay(const Vec3& origin, const Vec3& unit_direction, double min_range_m, double max_range_m,
                  Eigen::Vector3f* normal) const;
+  /// One packet of up to 16 rays sharing a unit direction: bit k of the result is set where ray
+  /// k (k < count) meets the mesh between tnear_m[k] and tfar_m[k] from origin_m[k]. Cheaper than
+  /// castRay for yes/no questions on coherent rays (any hit ends a ray). Thread safe.
+  uint32_t occluded16(int count, const Eigen::Vector3f* origin_m, const Eigen::Vector3f& unit_direction,
+                      const float* tnear_m, const float* tfar_m) const;
   RTCScene scene() const { return scene_.get(); }
   const TriangleMesh& mesh() const { return mesh_; }
 

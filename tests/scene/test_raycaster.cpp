@@ -1,5 +1,6 @@
 #include <catch2/catch.hpp>
 #include <cmath>
+#include <random>
 
 #include "core/parallel.hpp"
 #include "scene/raycaster.hpp"
@@ -75,4 +76,43 @@ TEST_CASE("parallel packet rendering equals single rays, whatever the thread cou
       CHECK(one.at(u, v) == Approx(z).epsilon(1e-4));
     }
   }
+}
+
+TEST_CASE("occlusion packets of rays from scattered origins agree with single rays", "[scene]") {
+  // A city block's worth of obstacles and rays from many origins in one direction: the case where
+  // Embree's COHERENT hint gave wrong answers.
+  TriangleMesh scene;
+  mesh_builder::addGround(scene, 0, 0, 200, 0);
+  for (int i = 0; i < 6; ++i)
+    for (int j = 0; j < 6; ++j)
+      mesh_builder::addBox(scene, Vec3(-30 + 10 * i, -30 + 10 * j, 0), Vec3(-24 + 10 * i, -25 + 10 * j, 3 + i + j));
+  const MeshRaycaster rc(scene);
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<float> xy(-32.f, 32.f), z(0.1f, 12.f), range(0.5f, 40.f);
+  size_t hits = 0, misses = 0, mismatches = 0;
+  for (int trial = 0; trial < 2000; ++trial) {
+    const int count = 1 + trial % 16;
+    // The 26 grid directions and origins within a few metres of each other, as the
+    // ground-truth exposure test casts them.
+    const int dir = trial % 26 + (trial % 26 >= 13);
+    const Eigen::Vector3f d = Eigen::Vector3f(dir % 3 - 1, dir / 3 % 3 - 1, dir / 9 - 1).normalized();
+    const Eigen::Vector3f centre(xy(rng), xy(rng), z(rng));
+    Eigen::Vector3f origin[16];
+    float tnear[16], tfar[16];
+    for (int k = 0; k < count; ++k) {
+      origin[k] = centre + 3.f * Eigen::Vector3f::Random();
+      tnear[k] = 0.f;
+      tfar[k] = range(rng);
+    }
+    const uint32_t occluded = rc.occluded16(count, origin, d, tnear, tfar);
+    CHECK(occluded >> count == 0u);
+    for (int k = 0; k < count; ++k) {
+      const bool single = !std::isinf(rc.castRay(origin[k].cast<double>(), d.cast<double>(), tfar[k]));
+      (single ? hits : misses)++;
+      mismatches += single != ((occluded >> k & 1u) != 0);
+    }
+  }
+  CHECK(hits > 1000);
+  CHECK(misses > 1000);
+  CHECK(mismatches <= (hits + misses) / 1000);  // rays grazing an edge may differ between kernels
 }

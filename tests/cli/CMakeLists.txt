@@ -75,6 +75,8 @@ plan3d_cli_error_test(eval_missing_plan "plan = /nonexistent/p.json: no such fil
 plan3d_cli_error_test(eval_bad_delta "eval.delta = 0: must be within" eval --plan /nonexistent/p.json --delta 0)
 plan3d_cli_error_test(eval_bad_min_views "fusion.min_views = 0" eval --plan /nonexistent/p.json --min-views 0)
 plan3d_cli_error_test(bench_bad_delta "eval.delta = -1: must be within" bench --delta -1 --out ${CLI_OUT}/bench_bad_delta)
+plan3d_cli_error_test(graph_bad_resolution_falloff "scoring.resolution_falloff_per_px = -1: must not be negative"
+  graph --resolution-falloff -1 --out ${CLI_OUT}/graph_bad_falloff.bin)
 plan3d_cli_test(bench_small "wrote .*results.md" bench ${SMALL_JOB} --budget-m 120 --methods "small circle,greedy,recursive"
   --budget-fractions 0.5,1 --local-search 20 --gt-spacing 0.02 --out ${CLI_OUT}/bench)
 plan3d_cli_error_test(bench_bad_fraction "--budget-fractions = 0.5,x: \"x\" is not a number"

@@ -136,6 +136,12 @@ void GraphArgs::add(CLI::App& cmd) {
       ->capture_default_str();
   cmd.add_option("--scoring-range", scoring_range_m, "scoring rays stop here (m)")->capture_default_str();
   cmd.add_option("--discount", discount, "xi: views that saturate a voxel")->capture_default_str();
+  cmd.add_option("--resolution-threshold", resolution_threshold_px,
+                 "beta_r_T: full information while a voxel spans this many pixels")
+      ->capture_default_str();
+  cmd.add_option("--resolution-falloff", resolution_falloff_per_px,
+                 "beta_r_F: information decay per pixel below the threshold")
+      ->capture_default_str();
   cmd.add_option("--k", k_neighbors, "neighbours per candidate")->capture_default_str();
   cmd.add_option("--alpha", alpha, "matchability threshold (Eq. 8)")->capture_default_str();
   cmd.add_option("--check-step", check_step_m, "motion check step l (m)")->capture_default_str();
@@ -164,6 +170,8 @@ GraphOptions GraphArgs::toOptions(const CameraIntrinsics& camera) const {
   o.scoring.camera = camera;
   o.scoring.max_range_m = scoring_range_m;
   o.scoring.discount = discount;
+  o.scoring.resolution_threshold_px = resolution_threshold_px;
+  o.scoring.resolution_falloff_per_px = resolution_falloff_per_px;
   o.graph.k_neighbors = k_neighbors;
   o.graph.alpha = alpha;
   o.graph.motion.check_step_m = check_step_m;

@@ -65,6 +65,8 @@ struct GraphArgs {
   std::string normals = "initial-scan";
   double scoring_range_m = InfoParams::kDefaultMaxRange_m;
   double discount = InfoParams::kDefaultDiscount;
+  double resolution_threshold_px = InfoParams::kDefaultResolutionThreshold_px;
+  double resolution_falloff_per_px = InfoParams::kDefaultResolutionFalloff_per_px;
   int k_neighbors = GraphParams::kDefaultNeighbors;
   double alpha = GraphParams::kDefaultAlpha;
   double check_step_m = MotionParams::kDefaultCheckStep_m;

@@ -22,6 +22,8 @@ constexpr int64_t kOffset = 1 << 20;
 int64_t keyOf(const Eigen::Vector3i& c) {
   return ((c.x() + kOffset) << 42) | ((c.y() + kOffset) << 21) | (c.z() + kOffset);
 }
+// Fibonacci hashing of a cell key to `bits` bits: the product's top bits mix all of the key's.
+size_t hashSlot(int64_t key, int bits) { return static_cast<uint64_t>(key) * 0x9E3779B97F4A7C15ull >> (64 - bits); }
 Eigen::Vector3i cellOf(const Eigen::Vector3f& p, double inv_cell) {
   return Eigen::Vector3i(static_cast<int>(std::floor(p.x() * inv_cell)), static_cast<int>(std::floor(p.y() * inv_cell)),
                          static_cast<int>(std::floor(p.z() * inv_cell)));
@@ -88,7 +90,7 @@ class CellIndex {
     int bits = 4;
     while (cap < 2 * keys.size()) cap *= 2, ++bits;
     mask_ = cap - 1;
-    shift_ = 64 - bits;
+    bits_ = bits;
     slots_.assign(cap, {kEmpty, 0});
     for (size_t i = 0; i < keys.size(); ++i) {
       size_t h = slot(keys[i]);
@@ -106,10 +108,9 @@ class CellIndex {
 
  private:
   static constexpr int64_t kEmpty = INT64_MIN;  // no cell key: keys are non-negative
-  // Fibonacci hashing: the product's top bits mix all of the key's.
-  size_t slot(int64_t key) const { return static_cast<uint64_t>(key) * 0x9E3779B97F4A7C15ull >> shift_; }
+  size_t slot(int64_t key) const { return hashSlot(key, bits_); }
   size_t mask_ = 0;
-  int shift_ = 60;
+  int bits_ = 4;
   std::vector<std::pair<int64_t, uint32_t>> slots_;
 };
 
@@ -164,9 +165,7 @@ PointCloud fuseViews(const MeshRaycaster& scene, const std::vector<ViewPose>& vi
   using ImageCell = std::array<Sum, kTiers>;
   // Cells are merged in shards (by a hash of the key), in parallel, each in image order.
   constexpr int kShardBits = 5;
-  auto shardOf = [](int64_t key) {
-    return static_cast<size_t>((static_cast<uint64_t>(key) * 0x9E3779B97F4A7C15ull) >> (64 - kShardBits));
-  };
+  auto shardOf = [](int64_t key) { return hashSlot(key, kShardBits); };
   // Per image and shard: its cells (key -> sums), built in parallel over images.
   std::vector<std::array<std::vector<std::pair<int64_t, ImageCell>>, (1 << kShardBits)>> per_image(views.size());
   std::atomic<size_t> raw{0};
@@ -453,7 +452,7 @@ PointCloud sampleSurfaceResampled(const TriangleMesh& mesh, const Region& region
       forEachSurfaceSample(mesh, region, bounds, ti, spacing, [&](const Eigen::Vector3f& p) {
         ++n;
         const int64_t key = keyOf(cellOf(p, inv));
-        Slot& s = table[(static_cast<uint64_t>(key) * 0x9E3779B97F4A7C15ull) >> (64 - kTableBits)];
+        Slot& s = table[hashSlot(key, kTableBits)];
         if (s.key != key) {
           flush(s);
           s.key = key;

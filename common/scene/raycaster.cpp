@@ -114,6 +114,7 @@ double MeshRaycaster::castRay(const Vec3& origin, const Vec3& d, double min_rang
 
 uint32_t MeshRaycaster::occluded16(int count, const Eigen::Vector3f* origin, const Eigen::Vector3f& d,
                                    const float* tnear, const float* tfar) const {
+  if (count <= 0) return 0;
   RTCIntersectContext context;
   rtcInitIntersectContext(&context);
   // NOTE: not COHERENT. With that hint Embree 3.13's rtcOccluded16 missed hits of packets whose
@@ -124,7 +125,7 @@ uint32_t MeshRaycaster::occluded16(int count, const Eigen::Vector3f* origin, con
   alignas(64) RTCRay16 ray;
   alignas(64) int valid[16];
   for (int k = 0; k < 16; ++k) {
-    const int i = std::min(k, std::max(count - 1, 0));
+    const int i = std::min(k, count - 1);  // idle lanes repeat the last ray
     valid[k] = k < count ? -1 : 0;
     ray.org_x[k] = origin[i].x();
     ray.org_y[k] = origin[i].y();
@@ -138,7 +139,6 @@ uint32_t MeshRaycaster::occluded16(int count, const Eigen::Vector3f* origin, con
     ray.time[k] = 0.f;
     ray.flags[k] = 0;
   }
-  if (count <= 0) return 0;
   rtcOccluded16(valid, scene_.get(), &context, &ray);
   uint32_t hit = 0;
   for (int k = 0; k < count; ++k)

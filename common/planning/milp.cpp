@@ -8,6 +8,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <functional>
 #include <unordered_map>
 
 #include "core/error.hpp"
@@ -41,6 +42,7 @@ MilpResult solveOrienteering(const PlanningProblem& p, const std::vector<uint32_
 
   // Objective terms, negated (CBC minimises). Scaled to information units.
   std::vector<double> x_reward(n, 0.0);
+  const int best_views = obj.bestViews();
   std::vector<std::pair<uint32_t, std::vector<std::pair<size_t, uint32_t>>>> saturable;
   if (rewards) {
     x_reward = *rewards;
@@ -51,7 +53,10 @@ MilpResult solveOrienteering(const PlanningProblem& p, const std::vector<uint32_
     for (auto& [id, seen] : by_voxel) {
       uint64_t sum = 0;
       for (const auto& [i, q] : seen) sum += q;
-      if (sum <= obj.capUnits(id)) {
+      // Linear where the cap is never reached: totals within it, or (best views) no more views
+      // than count.
+      const bool linear = best_views > 0 ? seen.size() <= static_cast<size_t>(best_views) : sum <= obj.capUnits(id);
+      if (linear) {
         for (const auto& [i, q] : seen) x_reward[i] += obj.unitsToInformation(q);  // never saturates: linear
       } else {
         saturable.emplace_back(id, std::move(seen));
@@ -72,9 +77,15 @@ MilpResult solveOrienteering(const PlanningProblem& p, const std::vector<uint32_
     }
   }
   for (size_t i = 1; i < n; ++i) u[i] = addCol(1.0, static_cast<double>(n - 1), 0.0, false);
+  // Totals: y_v, the voxel's capped coverage. Best views: w_iv, view i counts for voxel v.
   std::vector<int> y;
-  for (const auto& [id, seen] : saturable) {
-    y.push_back(addCol(0.0, obj.unitsToInformation(obj.capUnits(id)), -1.0, false));
+  std::vector<std::vector<int>> w(best_views > 0 ? saturable.size() : 0);
+  for (size_t k = 0; k < saturable.size(); ++k) {
+    if (best_views > 0) {
+      for (const auto& [i, q] : saturable[k].second) w[k].push_back(addCol(0.0, 1.0, -obj.unitsToInformation(q), false));
+    } else {
+      y.push_back(addCol(0.0, obj.unitsToInformation(obj.capUnits(saturable[k].first)), -1.0, false));
+    }
   }
 
   // Flow: out(i) = x_i = in(i); the start's out = in <= 1.
@@ -129,8 +140,15 @@ MilpResult solveOrienteering(const PlanningProblem& p, const std::vector<uint32_
       }
     addRow(cols, vals, -COIN_DBL_MAX, p.budget_m);
   }
+  // Best views: w_iv <= x_i and sum_i w_iv <= xi (the LP of a uniform matroid is integral: for
+  // binary x the best w takes the voxel's xi best visited views).
+  for (size_t k = 0; k < w.size(); ++k) {
+    const auto& seen = saturable[k].second;
+    for (size_t j = 0; j < seen.size(); ++j) addRow({w[k][j], x[seen[j].first]}, {1.0, -1.0}, -COIN_DBL_MAX, 0.0);
+    addRow(w[k], std::vector<double>(w[k].size(), 1.0), -COIN_DBL_MAX, static_cast<double>(best_views));
+  }
   // Coverage: y_v <= sum_i q_iv x_i.
-  for (size_t k = 0; k < saturable.size(); ++k) {
+  for (size_t k = 0; k < y.size(); ++k) {
     std::vector<int> cols{y[k]};
     std::vector<double> vals{1.0};
     for (const auto& [i, q] : saturable[k].second) {
@@ -187,12 +205,23 @@ MilpResult solveOrienteering(const PlanningProblem& p, const std::vector<uint32_
       sol[x[0]] = 1.0;
       for (size_t i = 1; i < n; ++i)
         if (sol[x[i]] == 0.0) sol[u[i]] = static_cast<double>(n - 1);
-      for (size_t k = 0; k < saturable.size(); ++k) {
+      double value = 0;
+      for (size_t k = 0; k < w.size(); ++k) {
+        std::vector<std::pair<uint32_t, size_t>> visited;  // (q, index in seen)
+        const auto& seen = saturable[k].second;
+        for (size_t j = 0; j < seen.size(); ++j)
+          if (sol[x[seen[j].first]] > 0.5) visited.emplace_back(seen[j].second, j);
+        std::sort(visited.begin(), visited.end(), std::greater<>());
+        for (size_t j = 0; j < visited.size() && j < static_cast<size_t>(best_views); ++j) {
+          sol[w[k][visited[j].second]] = 1.0;
+          value -= obj.unitsToInformation(visited[j].first);
+        }
+      }
+      for (size_t k = 0; k < y.size(); ++k) {
         double cover = 0;
         for (const auto& [i, q] : saturable[k].second) cover += sol[x[i]] * obj.unitsToInformation(q);
         sol[y[k]] = std::min(cover, obj.unitsToInformation(obj.capUnits(saturable[k].first)));
       }
-      double value = 0;
       for (size_t i = 0; i < n; ++i) value -= x_reward[i] * sol[x[i]];
       for (size_t k = 0; k < y.size(); ++k) value -= sol[y[k]];
       cbc.setBestSolution(sol.data(), static_cast<int>(sol.size()), value, true);

@@ -8,6 +8,8 @@
 ///   budget: sum d_ij z_ij + view_cost * sum_{i != start} x_i <= B
 ///   exact objective (Eq. 2, 4):  max sum_v y_v,  y_v <= cap_v,  y_v <= sum_i q_iv x_i
 ///     (a voxel that can never saturate contributes linearly and needs no y_v)
+///   exact objective, best views: max sum_v sum_i q_iv w_iv,  w_iv <= x_i,  sum_i w_iv <= xi
+///     (integral for binary x: the voxel's xi best visited views)
 ///   additive objective:          max sum_i r_i x_i
 
 #include "planning/problem.hpp"

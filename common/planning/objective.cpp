@@ -9,7 +9,8 @@
 namespace plan3d {
 
 void ObjectiveParams::check() const {
-  if (cap != "paper" && cap != "uncertainty") throw InputError("objective", cap, "must be paper or uncertainty");
+  if (cap != "paper" && cap != "uncertainty" && cap != "best-views")
+    throw InputError("objective", cap, "must be paper, uncertainty or best-views");
   requirePositive(uncertainty_scale, "objective.uncertainty_scale");
 }
 
@@ -27,6 +28,11 @@ Objective::Objective(const ViewpointGraph& graph, const ObjectiveParams& params)
     }
   }
   unit_ = 255.0 * static_cast<double>(discount);
+  if (params.cap == "best-views") {
+    best_views_ = static_cast<int>(std::lround(discount));
+    if (std::abs(discount - static_cast<float>(best_views_)) > 1e-4f || best_views_ < 1 || best_views_ > 4)
+      throw InputError("discount", toText(discount), "must be 1, 2, 3 or 4 with --objective best-views");
+  }
   caps_.resize(graph.voxel_centers_m.size());
   for (size_t i = 0; i < caps_.size(); ++i) {
     double cap = 1.0;
@@ -36,9 +42,44 @@ Objective::Objective(const ViewpointGraph& graph, const ObjectiveParams& params)
   }
 }
 
+namespace {
+
+// Inserts q into the k best factors packed in `packed` (best in the lowest byte).
+uint32_t insertBest(uint32_t packed, uint32_t q, int k) {
+  uint32_t out = 0;
+  int n = 0;
+  bool placed = false;
+  for (int i = 0; i < k && n < k; ++i) {
+    const uint32_t b = (packed >> (8 * i)) & 0xFF;
+    if (!placed && q > b) {
+      out |= q << (8 * n++);
+      placed = true;
+      if (n == k) break;
+    }
+    out |= b << (8 * n++);
+  }
+  return out;
+}
+
+}  // namespace
+
+uint32_t Objective::voxelUnits(uint32_t total) const {
+  if (best_views_ == 0) return total;
+  return (total & 0xFF) + ((total >> 8) & 0xFF) + ((total >> 16) & 0xFF) + (total >> 24);
+}
+
 uint64_t Objective::gainUnits(uint32_t v, const Coverage& c) const {
   ++evaluations_;
   uint64_t g = 0;
+  if (best_views_ > 0) {
+    // The new factor replaces the k-th best where it is better (the cap is the k best at 255).
+    const int shift = 8 * (best_views_ - 1);
+    graph_.observations[v].forEachVoxelQ([&](uint32_t id, uint32_t q) {
+      const uint32_t kth = (c[id] >> shift) & 0xFF;
+      if (q > kth) g += q - kth;
+    });
+    return g;
+  }
   graph_.observations[v].forEachVoxelQ([&](uint32_t id, uint32_t q) {
     const uint32_t t = c[id], cap = caps_[id];
     if (t < cap) g += std::min(cap, t + q) - t;
@@ -47,6 +88,10 @@ uint64_t Objective::gainUnits(uint32_t v, const Coverage& c) const {
 }
 
 void Objective::add(uint32_t v, Coverage& c) const {
+  if (best_views_ > 0) {
+    graph_.observations[v].forEachVoxelQ([&](uint32_t id, uint32_t q) { c[id] = insertBest(c[id], q, best_views_); });
+    return;
+  }
   graph_.observations[v].forEachVoxelQ([&](uint32_t id, uint32_t q) {
     // Saturating: totals beyond the cap never matter, and this keeps them from overflowing.
     c[id] = std::min<uint32_t>(c[id] + q, 1u << 30);
@@ -55,8 +100,28 @@ void Objective::add(uint32_t v, Coverage& c) const {
 
 double Objective::value(const Coverage& c) const {
   uint64_t sum = 0;
-  for (size_t i = 0; i < c.size(); ++i) sum += std::min(c[i], caps_[i]);
+  for (size_t i = 0; i < c.size(); ++i) sum += std::min(voxelUnits(c[i]), caps_[i]);
   return unitsToInformation(sum);
+}
+
+uint64_t Objective::removalLossUnits(const uint32_t* views, size_t n, const Coverage& all) const {
+  uint64_t loss = 0;
+  if (best_views_ > 0) {
+    const int shift = 8 * (best_views_ - 1);
+    for (size_t k = 0; k < n; ++k)
+      graph_.observations[views[k]].forEachVoxelQ([&](uint32_t id, uint32_t q) {
+        if (q >= ((all[id] >> shift) & 0xFF)) loss += q;
+      });
+    return loss;
+  }
+  Coverage without = all;
+  for (size_t k = 0; k < n; ++k)
+    graph_.observations[views[k]].forEachVoxelQ([&](uint32_t id, uint32_t q) {
+      const uint32_t cap = caps_[id], t = without[id], after = t - std::min(t, q);
+      loss += std::min(cap, t) - std::min(cap, after);
+      without[id] = after;
+    });
+  return loss;
 }
 
 double Objective::evaluate(const std::vector<uint32_t>& views) const {

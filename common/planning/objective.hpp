@@ -5,6 +5,12 @@
 ///   gain(v | VP) = I(VP + v) - I(VP)                                (Eq. 5-6)
 /// Monotone and submodular.
 ///
+/// "best-views" (ours, an option): VI(voxel, VP) = the mean of the voxel's xi best factors
+/// vi_i * vi_r over the path's views (= Eq. 4 while at most xi views see it). Quantity no longer
+/// stands in for quality: thirty distant views of a wall (factor 0.1 each) give it 0.1, not 1, as
+/// multi-view stereo gives it a noisy point, not a precise one. The sum of the k largest weights
+/// of a set is a weighted matroid rank: monotone and submodular, so lazy evaluation holds.
+///
 /// NOTE: totals are kept in integer units of 1 / (255 * discount) (the quantisation of the stored
 /// observations), so gains are exact: lazy and plain evaluation agree bit for bit, and a gain
 /// never grows as the path grows (the premise of lazy evaluation) even by a rounding error.
@@ -21,12 +27,15 @@ namespace plan3d {
 struct ObjectiveParams {
   /// "paper": every voxel saturates at 1. "uncertainty": a voxel the initial scan observed n
   /// times saturates at 1 / (1 + n / uncertainty_scale): what was seen often matters less.
-  std::string cap = "paper";
+  /// "best-views" (the default): a voxel is worth the mean of its xi best view factors (xi an
+  /// integer, 1-4). docs/RESULTS.md compares the two: best views reconstruct better for every method.
+  std::string cap = "best-views";
   double uncertainty_scale = 5.0;
   void check() const;
 };
 
-/// Per-voxel totals of a set of views, in integer units.
+/// Per voxel, in integer units: the total of a set of views; with "best-views" the xi best
+/// factors q (1-255), one byte each, best in the lowest byte.
 using Coverage = std::vector<uint32_t>;
 
 /// Thread safe (const); counts its gain evaluations.
@@ -42,6 +51,10 @@ class Objective {
   double gain(uint32_t v, const Coverage& coverage) const { return unitsToInformation(gainUnits(v, coverage)); }
   void add(uint32_t v, Coverage& coverage) const;
   double value(const Coverage& coverage) const;
+  /// What removing views[0, n) from the set whose coverage is `all` loses, in units: exact for
+  /// totals; with "best-views" an estimate (a factor counts where it is among the best). For
+  /// ranking local-search moves, not for their acceptance.
+  uint64_t removalLossUnits(const uint32_t* views, size_t n, const Coverage& all) const;
   /// I(VP) of a set of views (duplicates count once).
   double evaluate(const std::vector<uint32_t>& views) const;
   /// Number of ROI voxels with any information in `coverage`.
@@ -49,6 +62,8 @@ class Objective {
   /// The largest possible objective: every observable voxel saturated.
   double maximum() const;
   double unitsToInformation(uint64_t units) const { return static_cast<double>(units) / unit_; }
+  /// "best-views": xi, the views a voxel's value is the mean of; 0 for totals (Eq. 4).
+  int bestViews() const { return best_views_; }
   /// A voxel's saturation level, in units.
   uint32_t capUnits(uint32_t voxel) const { return caps_[voxel]; }
 
@@ -57,7 +72,10 @@ class Objective {
   const ViewpointGraph& graph() const { return graph_; }
 
  private:
+  uint32_t voxelUnits(uint32_t total) const;  // a voxel's value (before its cap), in units
+
   const ViewpointGraph& graph_;
+  int best_views_ = 0;          // "best-views": xi; 0: totals
   std::vector<uint32_t> caps_;  // per voxel, in units
   double unit_;                 // units per unit of information: 255 * discount
   mutable std::atomic<size_t> evaluations_{0};

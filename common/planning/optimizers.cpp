@@ -478,15 +478,7 @@ void removeReinsert(const PlanningProblem& problem, ViewpointPath* path, size_t 
     std::vector<Move> moves;
     for (size_t len : kSegmentLengths) {
       for (size_t i = 1; i + len < v.size(); ++i) {
-        Coverage without = all;
-        uint64_t loss = 0;
-        for (size_t k = i; k < i + len; ++k) {
-          obj.graph().observations[v[k]].forEachVoxelQ([&](uint32_t id, uint32_t q) {
-            const uint32_t cap = obj.capUnits(id), t = without[id], after = t - std::min(t, q);
-            loss += std::min(cap, t) - std::min(cap, after);
-            without[id] = after;
-          });
-        }
+        const uint64_t loss = obj.removalLossUnits(v.data() + i, len, all);
         double saved = problem.travel.between(v[i - 1], v[i]) + problem.travel.between(v[i + len - 1], v[i + len]) -
                        problem.travel.between(v[i - 1], v[i + len]);
         for (size_t k = i; k + 1 < i + len; ++k) saved += problem.travel.between(v[k], v[k + 1]);

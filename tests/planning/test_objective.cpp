@@ -6,9 +6,17 @@
 
 using namespace plan3d;
 
+namespace {
+ObjectiveParams model(const std::string& cap) {
+  ObjectiveParams p;
+  p.cap = cap;
+  return p;
+}
+}  // namespace
+
 TEST_CASE("objective: each voxel saturates at 1 (Eq. 4), summed over voxels (Eq. 2)", "[planning]") {
   const ViewpointGraph& g = test::house().graph;
-  const Objective obj(g);
+  const Objective obj(g, model("paper"));
   // One view alone: the sum of its vi, each voxel capped at 1.
   const uint32_t v = 5;
   double expected = 0;
@@ -27,8 +35,10 @@ TEST_CASE("objective: each voxel saturates at 1 (Eq. 4), summed over voxels (Eq.
 }
 
 TEST_CASE("objective is monotone and submodular on random sets", "[planning]") {
+  const std::string cap = GENERATE(as<std::string>{}, "paper", "best-views");
+  INFO(cap);
   const ViewpointGraph& g = test::house().graph;
-  const Objective obj(g);
+  const Objective obj(g, model(cap));
   std::mt19937 rng(11);
   std::uniform_int_distribution<uint32_t> pick(0, static_cast<uint32_t>(g.nodeCount() - 1));
   for (int trial = 0; trial < 50; ++trial) {
@@ -49,7 +59,7 @@ TEST_CASE("the uncertainty objective caps voxels by how often the scan saw them"
   const ViewpointGraph& g = test::house().graph;
   ObjectiveParams p;
   p.cap = "uncertainty";
-  const Objective weighted(g, p), paper(g);
+  const Objective weighted(g, p), paper(g, model("paper"));
   CHECK(weighted.maximum() < paper.maximum());
   for (uint32_t id = 0; id < g.voxel_centers_m.size(); id += 97) {
     const double expected = 1.0 / (1.0 + g.voxel_observations[id] / p.uncertainty_scale);
@@ -57,4 +67,57 @@ TEST_CASE("the uncertainty objective caps voxels by how often the scan saw them"
   }
   p.cap = "fancy";
   CHECK_THROWS_WITH(p.check(), Catch::Contains("objective = fancy"));
+}
+
+TEST_CASE("best views: a voxel is worth the mean of its xi best factors, however many views see it", "[planning]") {
+  const ViewpointGraph& g = test::house().graph;
+  const Objective best(g), paper(g, model("paper"));  // best views is the default
+  REQUIRE(best.bestViews() == 3);
+  REQUIRE(paper.bestViews() == 0);
+  std::mt19937 rng(5);
+  std::uniform_int_distribution<uint32_t> pick(0, static_cast<uint32_t>(g.nodeCount() - 1));
+  for (int trial = 0; trial < 10; ++trial) {
+    std::vector<uint32_t> views;
+    for (int k = 0; k < 2 + 4 * trial; ++k) views.push_back(pick(rng));
+    std::sort(views.begin(), views.end());
+    views.erase(std::unique(views.begin(), views.end()), views.end());
+    // Brute force: every voxel's factors, the three best summed (q / 255 / 3 each).
+    std::vector<std::vector<uint32_t>> factors(g.voxel_centers_m.size());
+    for (uint32_t v : views) g.observations[v].forEachVoxelQ([&](uint32_t id, uint32_t q) { factors[id].push_back(q); });
+    uint64_t units = 0, paper_units = 0;
+    size_t crowded = 0;  // voxels seen by more than three of the views
+    for (auto& f : factors) {
+      std::sort(f.rbegin(), f.rend());
+      uint64_t sum = 0;
+      for (size_t k = 0; k < f.size(); ++k) {
+        if (k < 3) units += f[k];
+        sum += f[k];
+      }
+      paper_units += std::min<uint64_t>(sum, 765);
+      crowded += f.size() > 3;
+    }
+    INFO("views " << views.size());
+    CHECK(best.evaluate(views) == Approx(static_cast<double>(units) / 765).epsilon(1e-12));
+    CHECK(paper.evaluate(views) == Approx(static_cast<double>(paper_units) / 765).epsilon(1e-12));
+    // The two agree while no voxel has more than three views; past that best views is lower.
+    if (crowded == 0) CHECK(best.evaluate(views) == paper.evaluate(views));
+    else CHECK(best.evaluate(views) < paper.evaluate(views));
+    // Gains in any order sum to the value (insertion into the packed best three is exact).
+    Coverage c = best.emptyCoverage();
+    uint64_t gained = 0;
+    for (auto it = views.rbegin(); it != views.rend(); ++it) {
+      gained += best.gainUnits(*it, c);
+      best.add(*it, c);
+    }
+    CHECK(gained == units);
+    CHECK(best.value(c) == best.evaluate(views));
+  }
+}
+
+TEST_CASE("best views needs a whole number of views per voxel: any other discount is named", "[planning]") {
+  ViewpointGraph g;
+  g.voxel_centers_m = {Eigen::Vector3f(0, 0, 0)};
+  g.observations.emplace_back(std::vector<std::pair<uint32_t, float>>{{0, 0.5f}}, std::vector<uint32_t>{}, 2.5);
+  CHECK_THROWS_WITH(Objective(g), Catch::Contains("discount = 2.5"));
+  CHECK_NOTHROW(Objective(g, model("paper")));
 }

@@ -11,12 +11,18 @@ using namespace plan3d;
 
 namespace {
 
+ObjectiveParams model(const std::string& cap) {
+  ObjectiveParams p;
+  p.cap = cap;
+  return p;
+}
+
 struct Problem {
   Objective objective;
   TravelDistances travel;
   PlanningProblem problem;
-  explicit Problem(double budget_m, double view_cost_m = 0)
-      : objective(test::house().graph), travel(test::house().graph),
+  explicit Problem(double budget_m, double view_cost_m = 0, const std::string& cap = "best-views")
+      : objective(test::house().graph, model(cap)), travel(test::house().graph),
         problem{objective, travel, 0, 0, budget_m, view_cost_m, {}} {
     problem.start = problem.end = bestStartView(objective);
   }
@@ -96,8 +102,10 @@ TEST_CASE("greedy tour equals a full-rescan cheapest insertion tour", "[planning
 }
 
 TEST_CASE("lazy and plain evaluation return identical paths, with fewer evaluations", "[planning]") {
+  const std::string cap = GENERATE(as<std::string>{}, "paper", "best-views");
   for (double budget : {40.0, 120.0}) {
-    Problem pr(budget);
+    Problem pr(budget, 0, cap);
+    INFO(cap);
     const ViewpointPath lazy = recursiveGreedy(pr.problem, {true});
     const ViewpointPath plain = recursiveGreedy(pr.problem, {false});
     INFO("budget " << budget);
@@ -163,12 +171,18 @@ TEST_CASE("recursive greedy beats next best view and cost-benefit from flight-sc
 }
 
 TEST_CASE("recursive greedy reaches at least 90% of the exact optimum on small random instances", "[planning]") {
+  // Both objectives: the MILP models best views with a uniform-matroid selection per voxel.
+  const std::string cap = GENERATE(as<std::string>{}, "paper", "best-views");
+  INFO(cap);
   const ViewpointGraph& g = test::house().graph;
   std::mt19937 rng(2024);
   double sum = 0, worst = 1;
   int solved = 0;
-  for (int instance = 0; instance < 20; ++instance) {
-    Problem pr(0);
+  // Best views' MILP holds a column per (voxel, view) of crowded voxels: 20x slower to prove, so
+  // fewer instances (the same random sequence, its first ones).
+  const int instances = cap == "paper" ? 20 : 5;
+  for (int instance = 0; instance < instances; ++instance) {
+    Problem pr(0, 0, cap);
     // 15-25 candidates near the start, a budget for a handful of them.
     const uint32_t start = pr.problem.start;
     const auto d = pr.travel.from(start);

@@ -30,6 +30,7 @@ struct Args {
   /// The chart's MILP runs get less time: three more 120 s runs were most of a bench's time.
   double chart_milp_time_s = 30;
   int local_search_moves = 1000;
+  std::string objective = "best-views";
 };
 
 struct Variant {
@@ -47,6 +48,7 @@ std::vector<Variant> variants(const Box3& roi, double ground, const Args& a) {
     o.budget = {Budget::Kind::kDistance, a.budget_m};
     o.milp.time_limit_s = a.milp_time_s;
     o.local_search_moves = a.local_search_moves;
+    o.objective.cap = a.objective;
     o.assembly.alpha = a.graph.alpha;
     return o;
   };
@@ -236,6 +238,9 @@ void addBenchCommand(CLI::App& app) {
                   "MILP time limit of the chart's smaller budgets (s; the table's run has --milp-time)")
       ->capture_default_str();
   cmd->add_option("--local-search", args->local_search_moves, "local search moves for ours")->capture_default_str();
+  cmd->add_option("--objective", args->objective,
+                  "best-views (a voxel is worth the mean of its xi best views) | paper (Eq. 4: min(1, sum)) | uncertainty")
+      ->capture_default_str();
   cmd->add_option("--map", args->map_file, "reuse a saved map (.ot)");
   cmd->add_option("--graph", args->graph_file, "reuse a saved graph");
   cmd->add_option("--out", args->out, "output folder")->capture_default_str();

@@ -30,7 +30,7 @@ struct Args {
   bool plain = false;
   bool no_improve = false;
   int local_search_moves = 1000;
-  std::string objective = "paper";
+  std::string objective = "best-views";
   int pattern_views = 20;
   std::optional<double> pattern_radius_m, pattern_altitude_m, pattern_extent_m;
   double milp_time_s = 60;
@@ -136,7 +136,9 @@ void addPlanCommand(CLI::App& app) {
   cmd->add_flag("--no-improve", args->no_improve, "skip 2-opt, budget filling and local search (ablation)");
   cmd->add_option("--local-search", args->local_search_moves, "local search moves for recursive (0: none)")
       ->capture_default_str();
-  cmd->add_option("--objective", args->objective, "paper | uncertainty (voxel caps from observation counts)")
+  cmd->add_option("--objective", args->objective,
+                  "best-views (a voxel is worth the mean of its xi best views) | paper (Eq. 4: min(1, sum)) | "
+                  "uncertainty (Eq. 4, caps from observation counts)")
       ->capture_default_str();
   cmd->add_option("--pattern-views", args->pattern_views, "views of a circle/meander/hemisphere")->capture_default_str();
   cmd->add_option("--pattern-radius", args->pattern_radius_m, "circle/hemisphere radius (m)");

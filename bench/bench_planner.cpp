@@ -4,6 +4,7 @@
 //
 //   build/bin/bench_planner [--scene S] [--graph FILE] [--candidates N] [--budgets 300,600,...]
 //                           [--out DIR] [--speed-budget B] [--methods m1,m2,...]
+//                           [--objective best-views|paper|uncertainty]
 #include <cstdio>
 #include <fstream>
 #include <map>
@@ -31,12 +32,13 @@ std::vector<std::string> split(const std::string& s) {
 
 }  // namespace
 
-int main(int argc, char** argv) {
+int run(int argc, char** argv) {
   PrepareOptions prep;
   std::string out_dir = "out/bench_planner";
   std::vector<double> budgets = {300, 600, 900, 1500, 3000};
   std::vector<std::string> methods = {"recursive", "greedy", "cost-benefit", "greedy-tour", "milp", "hemisphere", "circle", "meander"};
   double speed_budget = 900;
+  ObjectiveParams objective_params;
   for (int i = 1; i + 1 < argc; i += 2) {
     const std::string a = argv[i], v = argv[i + 1];
     if (a == "--scene") prep.site.scene = v;
@@ -45,21 +47,24 @@ int main(int argc, char** argv) {
     if (a == "--out") out_dir = v;
     if (a == "--speed-budget") speed_budget = std::stod(v);
     if (a == "--methods") methods = split(v);
+    if (a == "--objective") objective_params.cap = v;
     if (a == "--budgets") {
       budgets.clear();
       for (const auto& b : split(v)) budgets.push_back(std::stod(b));
     }
   }
+  objective_params.check();  // before the graph is built: a bad name fails at once
   Stopwatch total;
   const PreparedJob p = prepareJob(prep);
   const ViewpointGraph& g = p.graph;
   std::setvbuf(stdout, nullptr, _IOLBF, 0);  // progress lines as they come, also into a file
-  std::printf("scene %s: %zu candidates, %zu edges, %zu ROI surface voxels (graph %s)\n", p.job.scene.name.c_str(),
-              g.nodeCount(), g.edges.size(), g.voxel_centers_m.size(), p.graph_loaded ? "loaded" : "built");
+  std::printf("scene %s: %zu candidates, %zu edges, %zu ROI surface voxels (graph %s), objective %s\n",
+              p.job.scene.name.c_str(), g.nodeCount(), g.edges.size(), g.voxel_centers_m.size(),
+              p.graph_loaded ? "loaded" : "built", objective_params.cap.c_str());
 
   // 1. Lazy vs plain, the optimiser alone (no improvement), same problem.
   {
-    const Objective objective(g);
+    const Objective objective(g, objective_params);
     const TravelDistances travel(g);
     PlanningProblem problem{objective, travel, 0, 0, speed_budget, 0.0, {}};
     problem.start = problem.end = bestStartView(objective);
@@ -96,6 +101,7 @@ int main(int argc, char** argv) {
     s.name = m;
     for (double b : budgets) {
       PlanJobOptions o;
+      o.objective = objective_params;
       o.method = m;
       o.budget = {Budget::Kind::kDistance, b};
       o.milp.time_limit_s = 60;
@@ -137,4 +143,13 @@ int main(int argc, char** argv) {
   lineChart(base + ".png", "objective vs budget: " + p.job.scene.name, "budget (m)", "objective", ordered);
   std::printf("\n%s\nwrote %s.{csv,md,png} (%.0f s total)\n", md.c_str(), base.c_str(), total.seconds());
   return 0;
+}
+
+int main(int argc, char** argv) {
+  try {
+    return run(argc, argv);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "bench_planner: %s\n", e.what());
+    return 2;
+  }
 }

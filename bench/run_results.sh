@@ -13,7 +13,8 @@ name() { local n=${1##*/}; n=${n%.obj}; echo "${n/builtin:/}"; }
 what=${1:-all}
 if [ "$what" = planner ] || [ "$what" = all ]; then
   for s in "${scenes[@]}"; do
-    build/bin/bench_planner --scene "$s" --budgets 300,600,900,1500,3000 \
+    # docs/PLANNER.md's tables were measured with the paper's objective (Eq. 4).
+    build/bin/bench_planner --scene "$s" --budgets 300,600,900,1500,3000 --objective paper \
       --methods recursive,greedy,cost-benefit,greedy-tour --out docs/results/planner | tee "docs/results/planner/$(name "$s").txt"
   done
 fi
@@ -21,7 +22,7 @@ if [ "$what" = eval ] || [ "$what" = all ]; then
   for s in "${scenes[@]}"; do
     # The house is small: at 900 m every method covers it; 300 m separates them.
     budget=900; [ "$s" = builtin:house ] && budget=300
-    build/bin/plan3d bench --scene "$s" --budget-m "$budget" --out "docs/results/bench/$(name "$s")" |
+    build/bin/plan3d bench --scene "$s" --budget-m "$budget" --chart-milp-time 10 --out "docs/results/bench/$(name "$s")" |
       tee "docs/results/bench/$(name "$s").txt"
   done
 fi

@@ -18,6 +18,7 @@ Json planToJson(const Plan& plan, const std::vector<std::string>& check_errors) 
   j["flight_time_s"] = plan.flight_time_s;
   j["total_time_s"] = plan.total_time_s;
   j["objective"] = plan.objective;
+  j["objective_model"] = plan.objective_model;
   j["captures"] = plan.captures();
   j["roi_voxels"] = {{"nonfree", plan.roi_voxels},
                      {"surface", plan.surface_voxels},
@@ -49,21 +50,35 @@ Json planToJson(const Plan& plan, const std::vector<std::string>& check_errors) 
   return j;
 }
 
+namespace {
+
+// A string member, or `fallback` where it is absent; any other type is an error naming it.
+std::string stringMember(const Json& j, const char* key, const std::string& fallback, const std::string& field) {
+  const auto it = j.find(key);
+  if (it == j.end()) return fallback;
+  if (!it->is_string()) throw InputError(field + "." + key, it->dump(), "must be a string");
+  return it->get_ref<const std::string&>();
+}
+
+}  // namespace
+
 Plan planFromJson(const Json& j, const std::string& field) {
   if (!j.is_object()) throw InputError(field, "not an object", "a plan file is a JSON object");
-  if (j.value("schema", "") != "plan3d.plan")
-    throw InputError(field + ".schema", j.value("schema", "missing"), "must be \"plan3d.plan\"");
+  if (const std::string schema = stringMember(j, "schema", "missing", field); schema != "plan3d.plan")
+    throw InputError(field + ".schema", schema, "must be \"plan3d.plan\"");
   if (!j.contains("version") || !j["version"].is_number_integer() || j["version"].get<int>() > kPlanSchemaVersion)
     throw InputError(field + ".version", j.contains("version") ? j["version"].dump() : "missing",
                      "must be an integer <= " + toText(kPlanSchemaVersion));
   Plan plan;
-  plan.method = j.value("method", "");
+  plan.method = stringMember(j, "method", "", field);
   if (j.contains("budget") && j["budget"].is_object()) {
-    plan.budget.kind = j["budget"].value("kind", "distance") == "time" ? Budget::Kind::kTime : Budget::Kind::kDistance;
+    plan.budget.kind = stringMember(j["budget"], "kind", "distance", field + ".budget") == "time" ? Budget::Kind::kTime : Budget::Kind::kDistance;
     plan.budget.value = j["budget"].value("value", 0.0);
   }
   plan.length_m = j.value("length_m", 0.0);
   plan.objective = j.value("objective", 0.0);
+  // Plans written before best views became the default have no model: theirs was the paper's.
+  plan.objective_model = stringMember(j, "objective_model", "paper", field);
   if (!j.contains("viewpoints") || !j["viewpoints"].is_array())
     throw InputError(field + ".viewpoints", "missing", "must be an array");
   const Json& views = j["viewpoints"];

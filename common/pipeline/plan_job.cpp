@@ -226,15 +226,20 @@ PlanJobResult planJob(const Job& job, const ViewpointGraph& base_graph, const Fr
       improveOurs(&path);
       // At tight budgets the recursion's first middle (the best view anywhere in reach) can cost
       // half the budget, where cost-benefit creeps outward from the start (Rotterdam at 300 m:
-      // 12% behind). Ours also improves the cost-benefit path the same way and keeps the better:
-      // never below either. The plan says which path it grew from (PlanJobResult::seed).
-      ViewpointPath alt = nextBestView(problem, {true, o.lazy}, ctl);
-      if (alt.views.size() >= 2) {
+      // 12% behind); with best views the greedy insertion tour, improved, is ahead on the street
+      // and Munich at 900 m (58,729 -> 60,658 and 20,316 -> 20,599). Ours improves those paths
+      // the same way and keeps the best: never below any of them. The plan says which it grew from.
+      const std::pair<const char*, GreedyParams> alternatives[] = {{"cost-benefit", {true, o.lazy}},
+                                                                   {"greedy-tour", {false, o.lazy}}};
+      for (const auto& [name, params] : alternatives) {
+        ViewpointPath alt = std::string(name) == "cost-benefit" ? nextBestView(problem, params, ctl)
+                                                                : greedyTour(problem, params, ctl);
+        if (alt.views.size() < 2) continue;
         improveOurs(&alt);
         if (alt.objective > path.objective) {
           alt.evaluations += path.evaluations;
           path = alt;
-          seed = "cost-benefit";
+          seed = name;
         }
       }
     } else {
@@ -248,6 +253,7 @@ PlanJobResult planJob(const Job& job, const ViewpointGraph& base_graph, const Fr
   PlanJobResult result;
   result.plan = assemblePlan(problem, path, o.budget, o.assembly);
   result.plan.planning_s = watch.seconds();
+  result.plan.objective_model = o.objective.cap;
   result.graph_nodes = graph.nodeCount();
   result.seed = seed;
   if (home) {

@@ -61,6 +61,8 @@ plan3d_cli_error_test(plan_unknown_method "method = teleport: unknown"
   plan --method teleport --out ${CLI_OUT}/teleport/plan.json)
 plan3d_cli_error_test(plan_two_budgets "give either --budget-m or --budget-s"
   plan --budget-m 100 --budget-s 100 --out ${CLI_OUT}/two/plan.json)
+plan3d_cli_error_test(plan_bad_objective "objective = fancy: must be paper, uncertainty or best-views"
+  plan --objective fancy --out ${CLI_OUT}/bad_objective/plan.json)
 plan3d_cli_error_test(plan_bad_home "--home = 1,2: expected x,y,z" plan --home 1,2 --out ${CLI_OUT}/home/plan.json)
 plan3d_cli_error_test(plan_missing_graph "graph file = /nonexistent/g.bin: no such file"
   plan ${SMALL_JOB} --graph /nonexistent/g.bin --out ${CLI_OUT}/nograph/plan.json)
@@ -77,6 +79,8 @@ plan3d_cli_error_test(eval_bad_min_views "fusion.min_views = 0" eval --plan /non
 plan3d_cli_error_test(bench_bad_delta "eval.delta = -1: must be within" bench --delta -1 --out ${CLI_OUT}/bench_bad_delta)
 plan3d_cli_error_test(graph_bad_resolution_falloff "scoring.resolution_falloff_per_px = -1: must not be negative"
   graph --resolution-falloff -1 --out ${CLI_OUT}/graph_bad_falloff.bin)
+plan3d_cli_error_test(bench_bad_objective "objective = fancy: must be paper, uncertainty or best-views"
+  bench --objective fancy --out ${CLI_OUT}/bench_bad_objective)
 plan3d_cli_test(bench_small "wrote .*results.md" bench ${SMALL_JOB} --budget-m 120 --methods "small circle,greedy,recursive"
   --budget-fractions 0.5,1 --local-search 20 --gt-spacing 0.02 --out ${CLI_OUT}/bench)
 plan3d_cli_error_test(bench_bad_fraction "--budget-fractions = 0.5,x: \"x\" is not a number"

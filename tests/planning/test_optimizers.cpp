@@ -178,9 +178,9 @@ TEST_CASE("recursive greedy reaches at least 90% of the exact optimum on small r
   std::mt19937 rng(2024);
   double sum = 0, worst = 1;
   int solved = 0;
-  // Best views' MILP holds a column per (voxel, view) of crowded voxels: 20x slower to prove, so
-  // fewer instances (the same random sequence, its first ones).
-  const int instances = cap == "paper" ? 20 : 5;
+  // Best views' MILP holds a column per (voxel, view) of crowded voxels: far slower to prove, so
+  // fewer and smaller instances (12-16 candidates).
+  const int instances = cap == "paper" ? 20 : 8;
   for (int instance = 0; instance < instances; ++instance) {
     Problem pr(0, 0, cap);
     // 15-25 candidates near the start, a budget for a handful of them.
@@ -190,7 +190,8 @@ TEST_CASE("recursive greedy reaches at least 90% of the exact optimum on small r
     for (uint32_t v = 0; v < g.nodeCount(); ++v)
       if (v != start && std::isfinite((*d)[v]) && (*d)[v] < 25) near.push_back(v);
     std::shuffle(near.begin(), near.end(), rng);
-    const size_t n = 15 + rng() % 11;
+    const size_t draw = rng();
+    const size_t n = cap == "paper" ? 15 + draw % 11 : 12 + draw % 5;
     REQUIRE(near.size() >= n);
     pr.problem.allowed.assign(g.nodeCount(), 0);
     for (size_t i = 0; i < n; ++i) pr.problem.allowed[near[i]] = 1;

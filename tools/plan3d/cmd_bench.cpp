@@ -102,6 +102,11 @@ void run(const Args& a) {
   requirePositive(a.budget_m, "--budget-m");
   requirePositive(a.milp_time_s, "--milp-time");
   requirePositive(a.chart_milp_time_s, "--chart-milp-time");
+  {
+    ObjectiveParams objective;  // checked before minutes of map and graph
+    objective.cap = a.objective;
+    objective.check();
+  }
   std::vector<double> fractions;
   {
     std::stringstream s(a.fractions);

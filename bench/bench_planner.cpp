@@ -47,7 +47,7 @@ int run(int argc, char** argv) {
     if (a == "--out") out_dir = v;
     if (a == "--speed-budget") speed_budget = std::stod(v);
     if (a == "--methods") methods = split(v);
-    if (a == "--objective") objective_params.cap = v;
+    if (a == "--objective") objective_params.model = v;
     if (a == "--budgets") {
       budgets.clear();
       for (const auto& b : split(v)) budgets.push_back(std::stod(b));
@@ -60,7 +60,7 @@ int run(int argc, char** argv) {
   std::setvbuf(stdout, nullptr, _IOLBF, 0);  // progress lines as they come, also into a file
   std::printf("scene %s: %zu candidates, %zu edges, %zu ROI surface voxels (graph %s), objective %s\n",
               p.job.scene.name.c_str(), g.nodeCount(), g.edges.size(), g.voxel_centers_m.size(),
-              p.graph_loaded ? "loaded" : "built", objective_params.cap.c_str());
+              p.graph_loaded ? "loaded" : "built", objective_params.model.c_str());
 
   // 1. Lazy vs plain, the optimiser alone (no improvement), same problem.
   {

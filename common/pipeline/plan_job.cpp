@@ -229,11 +229,9 @@ PlanJobResult planJob(const Job& job, const ViewpointGraph& base_graph, const Fr
       // 12% behind); with best views the greedy insertion tour, improved, is ahead on the street
       // and Munich at 900 m (58,729 -> 60,658 and 20,316 -> 20,599). Ours improves those paths
       // the same way and keeps the best: never below any of them. The plan says which it grew from.
-      const std::pair<const char*, GreedyParams> alternatives[] = {{"cost-benefit", {true, o.lazy}},
-                                                                   {"greedy-tour", {false, o.lazy}}};
-      for (const auto& [name, params] : alternatives) {
-        ViewpointPath alt = std::string(name) == "cost-benefit" ? nextBestView(problem, params, ctl)
-                                                                : greedyTour(problem, params, ctl);
+      for (const char* name : {"cost-benefit", "greedy-tour"}) {
+        ViewpointPath alt = name == std::string("cost-benefit") ? nextBestView(problem, {true, o.lazy}, ctl)
+                                                                : greedyTour(problem, {false, o.lazy}, ctl);
         if (alt.views.size() < 2) continue;
         improveOurs(&alt);
         if (alt.objective > path.objective) {
@@ -253,7 +251,7 @@ PlanJobResult planJob(const Job& job, const ViewpointGraph& base_graph, const Fr
   PlanJobResult result;
   result.plan = assemblePlan(problem, path, o.budget, o.assembly);
   result.plan.planning_s = watch.seconds();
-  result.plan.objective_model = o.objective.cap;
+  result.plan.objective_model = o.objective.model;
   result.graph_nodes = graph.nodeCount();
   result.seed = seed;
   if (home) {

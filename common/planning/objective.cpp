@@ -9,8 +9,8 @@
 namespace plan3d {
 
 void ObjectiveParams::check() const {
-  if (cap != "paper" && cap != "uncertainty" && cap != "best-views")
-    throw InputError("objective", cap, "must be paper, uncertainty or best-views");
+  if (model != "paper" && model != "uncertainty" && model != "best-views")
+    throw InputError("objective", model, "must be paper, uncertainty or best-views");
   requirePositive(uncertainty_scale, "objective.uncertainty_scale");
 }
 
@@ -28,7 +28,7 @@ Objective::Objective(const ViewpointGraph& graph, const ObjectiveParams& params)
     }
   }
   unit_ = 255.0 * static_cast<double>(discount);
-  if (params.cap == "best-views") {
+  if (params.model == "best-views") {
     best_views_ = static_cast<int>(std::lround(discount));
     if (std::abs(discount - static_cast<float>(best_views_)) > 1e-4f || best_views_ < 1 || best_views_ > 4)
       throw InputError("discount", toText(discount), "must be 1, 2, 3 or 4 with --objective best-views");
@@ -36,7 +36,7 @@ Objective::Objective(const ViewpointGraph& graph, const ObjectiveParams& params)
   caps_.resize(graph.voxel_centers_m.size());
   for (size_t i = 0; i < caps_.size(); ++i) {
     double cap = 1.0;
-    if (params.cap == "uncertainty" && i < graph.voxel_observations.size())
+    if (params.model == "uncertainty" && i < graph.voxel_observations.size())
       cap = 1.0 / (1.0 + graph.voxel_observations[i] / params.uncertainty_scale);
     caps_[i] = static_cast<uint32_t>(std::lround(cap * unit_));
   }

@@ -5,7 +5,7 @@
 ///   gain(v | VP) = I(VP + v) - I(VP)                                (Eq. 5-6)
 /// Monotone and submodular.
 ///
-/// "best-views" (ours, an option): VI(voxel, VP) = the mean of the voxel's xi best factors
+/// "best-views" (ours, the default): VI(voxel, VP) = the mean of the voxel's xi best factors
 /// vi_i * vi_r over the path's views (= Eq. 4 while at most xi views see it). Quantity no longer
 /// stands in for quality: thirty distant views of a wall (factor 0.1 each) give it 0.1, not 1, as
 /// multi-view stereo gives it a noisy point, not a precise one. The sum of the k largest weights
@@ -28,8 +28,9 @@ struct ObjectiveParams {
   /// "paper": every voxel saturates at 1. "uncertainty": a voxel the initial scan observed n
   /// times saturates at 1 / (1 + n / uncertainty_scale): what was seen often matters less.
   /// "best-views" (the default): a voxel is worth the mean of its xi best view factors (xi an
-  /// integer, 1-4). docs/RESULTS.md compares the two: best views reconstruct better for every method.
-  std::string cap = "best-views";
+  /// integer, 1-4). docs/RESULTS.md compares it with "paper": ours reconstructs better with it on
+  /// every scene measured.
+  std::string model = "best-views";
   double uncertainty_scale = 5.0;
   void check() const;
 };

@@ -29,7 +29,7 @@ struct Plan {
   double flight_time_s = 0;  ///< pure pursuit, without view time
   double total_time_s = 0;   ///< flight time + view time (what a time budget counts)
   double objective = 0;      ///< I(VP) of the capture views
-  std::string objective_model = "best-views";  ///< which I: ObjectiveParams::cap
+  std::string objective_model = ObjectiveParams{}.model;  ///< which I (ObjectiveParams::model)
   size_t roi_voxels_observed = 0;  ///< surface voxels with any information
   size_t roi_voxels = 0;           ///< non-free ROI voxels (occupied or unknown)
   size_t surface_voxels = 0;       ///< of those, the ones a view can see

@@ -9,7 +9,7 @@ using namespace plan3d;
 namespace {
 ObjectiveParams model(const std::string& cap) {
   ObjectiveParams p;
-  p.cap = cap;
+  p.model = cap;
   return p;
 }
 }  // namespace
@@ -58,14 +58,14 @@ TEST_CASE("objective is monotone and submodular on random sets", "[planning]") {
 TEST_CASE("the uncertainty objective caps voxels by how often the scan saw them", "[planning]") {
   const ViewpointGraph& g = test::house().graph;
   ObjectiveParams p;
-  p.cap = "uncertainty";
+  p.model = "uncertainty";
   const Objective weighted(g, p), paper(g, model("paper"));
   CHECK(weighted.maximum() < paper.maximum());
   for (uint32_t id = 0; id < g.voxel_centers_m.size(); id += 97) {
     const double expected = 1.0 / (1.0 + g.voxel_observations[id] / p.uncertainty_scale);
     CHECK(weighted.unitsToInformation(weighted.capUnits(id)) == Approx(expected).margin(1.0 / 765));
   }
-  p.cap = "fancy";
+  p.model = "fancy";
   CHECK_THROWS_WITH(p.check(), Catch::Contains("objective = fancy"));
 }
 

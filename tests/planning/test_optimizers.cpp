@@ -13,7 +13,7 @@ namespace {
 
 ObjectiveParams model(const std::string& cap) {
   ObjectiveParams p;
-  p.cap = cap;
+  p.model = cap;
   return p;
 }
 

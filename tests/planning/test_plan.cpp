@@ -1,5 +1,6 @@
 #include <catch2/catch.hpp>
 #include <cmath>
+#include <set>
 
 #include "core/error.hpp"
 #include "io/plan_json.hpp"
@@ -120,4 +121,29 @@ TEST_CASE("plan.json round trip keeps viewpoints, types and segments", "[plannin
   bad = j;
   bad["schema"] = "other";
   CHECK_THROWS_WITH(planFromJson(bad), Catch::Contains("plan.schema"));
+  // The objective's model: kept, read as the paper's where absent (older plans), a string.
+  CHECK(j["objective_model"] == "best-views");
+  CHECK(back.objective_model == "best-views");
+  bad = j;
+  bad.erase("objective_model");
+  CHECK(planFromJson(bad).objective_model == "paper");
+  bad["objective_model"] = 3;
+  CHECK_THROWS_WITH(planFromJson(bad), Catch::Contains("plan.objective_model = 3: must be a string"));
+}
+
+TEST_CASE("ours is never below the cost-benefit and greedy-tour paths it also grows from", "[planning]") {
+  std::set<std::string> seeds;
+  // On the house these budgets grow ours from each of the three paths in turn.
+  for (double budget : {40.0, 60.0, 150.0}) {
+    const PlanJobResult ours = plan("recursive", {Budget::Kind::kDistance, budget}, 50);
+    seeds.insert(ours.seed);
+    for (const char* other : {"cost-benefit", "greedy-tour"}) {
+      const PlanJobResult r = plan(other, {Budget::Kind::kDistance, budget}, 50);
+      INFO("budget " << budget << ": ours " << ours.plan.objective << " (grown from " << ours.seed << "), " << other
+                     << " " << r.plan.objective);
+      CHECK(ours.plan.objective >= r.plan.objective - 1e-6);
+    }
+  }
+  // Each alternative is taken where it is better, not only computed.
+  CHECK(seeds == std::set<std::string>{"recursive", "cost-benefit", "greedy-tour"});
 }

@@ -30,7 +30,7 @@ struct Args {
   /// The chart's MILP runs get less time: three more 120 s runs were most of a bench's time.
   double chart_milp_time_s = 30;
   int local_search_moves = 1000;
-  std::string objective = "best-views";
+  std::string objective = ObjectiveParams{}.model;
 };
 
 struct Variant {
@@ -48,7 +48,7 @@ std::vector<Variant> variants(const Box3& roi, double ground, const Args& a) {
     o.budget = {Budget::Kind::kDistance, a.budget_m};
     o.milp.time_limit_s = a.milp_time_s;
     o.local_search_moves = a.local_search_moves;
-    o.objective.cap = a.objective;
+    o.objective.model = a.objective;
     o.assembly.alpha = a.graph.alpha;
     return o;
   };
@@ -104,7 +104,7 @@ void run(const Args& a) {
   requirePositive(a.chart_milp_time_s, "--chart-milp-time");
   {
     ObjectiveParams objective;  // checked before minutes of map and graph
-    objective.cap = a.objective;
+    objective.model = a.objective;
     objective.check();
   }
   std::vector<double> fractions;

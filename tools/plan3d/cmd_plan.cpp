@@ -30,7 +30,7 @@ struct Args {
   bool plain = false;
   bool no_improve = false;
   int local_search_moves = 1000;
-  std::string objective = "best-views";
+  std::string objective = ObjectiveParams{}.model;
   int pattern_views = 20;
   std::optional<double> pattern_radius_m, pattern_altitude_m, pattern_extent_m;
   double milp_time_s = 60;
@@ -63,7 +63,7 @@ PlanJobOptions toOptions(const Args& a) {
   o.lazy = !a.plain;
   o.improve = !a.no_improve;
   o.local_search_moves = a.local_search_moves;
-  o.objective.cap = a.objective;
+  o.objective.model = a.objective;
   o.pattern_views = a.pattern_views;
   o.pattern_radius_m = a.pattern_radius_m;
   o.pattern_altitude_m = a.pattern_altitude_m;

@@ -37,7 +37,7 @@ include(cmake/Plan3dOptions.cmake)
 include(cmake/Plan3dDependencies.cmake)
 
 if(PLAN3D_BUILD_DDS)
-  add_subdirectory(idl)  # before common/: common/dds links the generated types
+  add_subdirectory(idl)  # before services/: services/dds links the generated types
 endif()
 add_subdirectory(common)
 if(PLAN3D_BUILD_DDS)

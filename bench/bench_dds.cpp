@@ -26,8 +26,8 @@
 
 #include "bench/shared_scene.hpp"
 #include "core/timer.hpp"
-#include "dds/convert.hpp"
-#include "dds/service.hpp"
+#include "services/dds/convert.hpp"
+#include "services/dds/service.hpp"
 #include "pipeline/job.hpp"
 #include "services/mapping.hpp"
 #include "services/planner.hpp"
@@ -72,15 +72,13 @@ double percentile(std::vector<double> v, double q) {
   return v[std::min(v.size() - 1, static_cast<size_t>(q * (v.size() - 1) + 0.5))];
 }
 
-services::CallArgs smallPlan() {
-  services::CallArgs a;
-  a.budget = 150;
-  a.max_candidates = 300;
-  a.initial_views = 10;
-  a.width = 120;
-  a.height = 90;
-  a.focal_px = 69;
-  a.seed = 3;
+services::PlanRequestOptions smallPlan() {
+  services::PlanRequestOptions a;
+  a.plan.budget.value = 150;
+  a.prepare.graph.candidates.max_count = 300;
+  a.prepare.scan.views = 10;
+  a.prepare.scan.camera = {120, 90, 69};
+  a.prepare.graph.candidates.seed = 3;
   return a;
 }
 
@@ -92,7 +90,7 @@ RoundTrips measureRoundTrips(const dds::Participant& p, int requests, int plans)
   dds::ServiceClient<Request, Response> client(p, dds::topics::kPlanService);
   if (!client.waitForService(30s)) throw std::runtime_error("no planning service within 30 s");
   RoundTrips out;
-  auto once = [&](const services::CallArgs& a, bool expect_ok) {
+  auto once = [&](const services::PlanRequestOptions& a, bool expect_ok) {
     dds::Owned<Request> req;
     services::toRequest(a, req);
     Stopwatch w;
@@ -107,8 +105,8 @@ RoundTrips measureRoundTrips(const dds::Participant& p, int requests, int plans)
     if (ok != expect_ok) throw std::runtime_error("unexpected reply status");
     return std::make_pair(w.seconds(), compute_s);
   };
-  services::CallArgs bad = smallPlan();
-  bad.budget = -1;
+  services::PlanRequestOptions bad = smallPlan();
+  bad.plan.budget.value = -1;
   once(bad, false);  // warm-up: the first reply to a new client waits for its reader to match
   for (int i = 0; i < requests; ++i) out.refused_ms.push_back(1000 * once(bad, false).first);
   for (int i = 0; i < plans; ++i) {

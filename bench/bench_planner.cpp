@@ -16,6 +16,7 @@
 #include "core/files.hpp"
 #include "io/plot.hpp"
 #include "pipeline/plan_job.hpp"
+#include "planning/optimizers.hpp"
 #include "pipeline/prepare.hpp"
 
 using namespace plan3d;
@@ -55,12 +56,12 @@ int run(int argc, char** argv) {
   }
   objective_params.check();  // before the graph is built: a bad name fails at once
   Stopwatch total;
-  const PreparedJob p = prepareJob(prep);
-  const ViewpointGraph& g = p.graph;
+  Preparation p(prep);
+  const ViewpointGraph& g = p.graph();
   std::setvbuf(stdout, nullptr, _IOLBF, 0);  // progress lines as they come, also into a file
   std::printf("scene %s: %zu candidates, %zu edges, %zu ROI surface voxels (graph %s), objective %s\n",
-              p.job.scene.name.c_str(), g.nodeCount(), g.edges.size(), g.voxel_centers_m.size(),
-              p.graph_loaded ? "loaded" : "built", objective_params.model.c_str());
+              p.job().scene.name.c_str(), g.nodeCount(), g.edges.size(), g.voxel_centers_m.size(),
+              p.graphLoaded() ? "loaded" : "built", objective_params.model.c_str());
 
   // 1. Lazy vs plain, the optimiser alone (no improvement), same problem.
   {
@@ -104,8 +105,7 @@ int run(int argc, char** argv) {
       o.objective = objective_params;
       o.method = m;
       o.budget = {Budget::Kind::kDistance, b};
-      o.milp.time_limit_s = 60;
-      const PlanJobResult r = planJob(p.job, g, *p.space, *p.scoring, p.graph_options, o);
+      const PlanJobResult r = planJob(p, o);
       s.x.push_back(b);
       s.y.push_back(r.plan.objective);
       table[m].push_back(r.plan.objective);
@@ -134,13 +134,13 @@ int run(int argc, char** argv) {
   }
   std::vector<Series> ordered;
   for (const std::string& m : methods) ordered.push_back(series[m]);
-  std::string name = p.job.scene.name;
+  std::string name = p.job().scene.name;
   for (char& c : name)
     if (c == '/' || c == ':' || c == '.') c = '_';
   const std::string base = out_dir + "/" + name;
   writeFileAtomic(base + ".csv", [&](std::ostream& o) { o << csv_text; });
   writeFileAtomic(base + ".md", [&](std::ostream& o) { o << md; });
-  lineChart(base + ".png", "objective vs budget: " + p.job.scene.name, "budget (m)", "objective", ordered);
+  lineChart(base + ".png", "objective vs budget: " + p.job().scene.name, "budget (m)", "objective", ordered);
   std::printf("\n%s\nwrote %s.{csv,md,png} (%.0f s total)\n", md.c_str(), base.c_str(), total.seconds());
   return 0;
 }

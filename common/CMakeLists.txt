@@ -4,6 +4,3 @@ foreach(module core scene mapping viewpoints scoring motion planning eval io pip
     add_subdirectory(${module})
   endif()
 endforeach()
-if(PLAN3D_BUILD_DDS AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/dds/CMakeLists.txt)
-  add_subdirectory(dds)
-endif()

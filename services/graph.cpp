@@ -4,7 +4,7 @@
 
 #include "core/error.hpp"
 #include "core/timer.hpp"
-#include "dds/convert.hpp"
+#include "services/dds/convert.hpp"
 
 namespace plan3d::services {
 
@@ -13,7 +13,7 @@ using namespace std::chrono_literals;
 GraphService::GraphService(const dds::Participant& p, StatusPublisher& status, const GraphServiceOptions& o)
     : status_(status),
       options_(o),
-      job_(loadJob(o.site)),
+      job_(loadJob(o.site)),  // a bad site fails here, at start
       octomap_topic_(p, dds::topics::kOctomap),
       graph_topic_(p, dds::topics::kGraph),
       markers_topic_(p, dds::topics::kCandidateMarkers),
@@ -23,7 +23,8 @@ GraphService::GraphService(const dds::Participant& p, StatusPublisher& status, c
   options_.graph.check();
 }
 
-void GraphService::build(const OccupancyMap& map) {
+void GraphService::build(std::unique_ptr<OccupancyMap> live) {
+  const OccupancyMap& map = *live;
   if (map.tree().size() == 0) return;  // nothing observed yet: wait for data
   // Enough change since the last build? Compare the ROI's voxel states.
   const VoxelGrid roi_grid = VoxelGrid::fromMap(map, job_.roi.bounds());
@@ -38,13 +39,17 @@ void GraphService::build(const OccupancyMap& map) {
     if (changed < options_.rebuild_fraction * static_cast<double>(states.size())) return;
   }
   Stopwatch w;
-  FreeSpace space(map, job_, options_.graph.candidates.drone, options_.graph.graph.motion.check_step_m);
-  InitialScan none;  // a live map: no initial scan, so map normals unless a mesh file is set
-  GraphOptions go = options_.graph;
-  if (go.normals == "initial-scan") go.normals = "map";
-  const ScoringContext scoring(job_, none, space, go);
-  GraphBuildStats stats;
-  const ViewpointGraph g = buildCandidateGraph(job_, none, map, space, scoring, go, &stats);
+  PrepareOptions po;
+  po.site = options_.site;
+  po.graph = options_.graph;
+  po.scan.camera = options_.camera;
+  // A live map: no initial scan, so map normals unless a mesh file is set.
+  if (po.graph.normals == "initial-scan") po.graph.normals = "map";
+  Preparation prep(po);
+  prep.useScan(InitialScan{"live map", {}, {}, {}});
+  prep.useMap(std::move(live));
+  const ViewpointGraph& g = prep.graph();
+  const GraphBuildStats& stats = prep.stats();
   dds::Owned<plan3d_msgs_msg_dds__CandidateGraph_> msg;
   dds::toMsg(g, stats.scoring.seconds, stats.motions_s, &*msg);
   graphs_.write(*msg);
@@ -73,7 +78,7 @@ void GraphService::run(const std::atomic<bool>& stop) {
     if (latest) {
       status_.setLoad(1.0);
       try {
-        build(*latest);
+        build(std::move(latest));
       } catch (const std::exception& e) {
         status_.error(e.what());
         log("graph", std::string("graph failed: ") + e.what());

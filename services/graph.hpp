@@ -6,8 +6,8 @@
 #include <atomic>
 #include <memory>
 
-#include "dds/types.hpp"
-#include "pipeline/graph_build.hpp"
+#include "services/dds/types.hpp"
+#include "pipeline/prepare.hpp"
 #include "services/status.hpp"
 
 namespace plan3d::services {
@@ -15,8 +15,17 @@ namespace plan3d::services {
 struct GraphServiceOptions {
   SiteOptions site;
   GraphOptions graph;
+  CameraSettings camera;  ///< the flight camera: one scoring ray per pixel
   /// Rebuild when this share of the ROI's voxels changed state since the last build.
   double rebuild_fraction = 0.01;
+  template <class V>
+  void fields(V&& v) {
+    v(Field{"site", "", "the site"}, site);
+    v(Field{"graph", "", "candidate graph"}, graph);
+    v(Field{"camera", "", "camera"}, camera);
+    v(Field{"rebuild_fraction", "rebuild-fraction", "rebuild when this share of the ROI's voxels changed"},
+      rebuild_fraction);
+  }
 };
 
 class GraphService {
@@ -26,7 +35,7 @@ class GraphService {
   size_t builds() const { return builds_; }
 
  private:
-  void build(const OccupancyMap& map);
+  void build(std::unique_ptr<OccupancyMap> map);
 
   StatusPublisher& status_;
   GraphServiceOptions options_;

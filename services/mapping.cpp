@@ -4,7 +4,7 @@
 #include <cstring>
 
 #include "core/error.hpp"
-#include "dds/convert.hpp"
+#include "services/dds/convert.hpp"
 #include "io/colmap.hpp"
 
 namespace plan3d::services {

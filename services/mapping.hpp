@@ -9,7 +9,7 @@
 #include <map>
 #include <string>
 
-#include "dds/types.hpp"
+#include "services/dds/types.hpp"
 #include "mapping/occupancy_map.hpp"
 #include "mapping/voxel_changes.hpp"
 #include "services/status.hpp"
@@ -24,6 +24,14 @@ struct MappingOptions {
   /// The whole map (latched, for late joiners and RViz) at most this often while data arrives,
   /// and once more when it stops: on a city block it is megabytes, an update kilobytes.
   double map_period_s = 5.0;
+  template <class V>
+  void fields(V&& v) {
+    v(Field{"map", "", "sensor model"}, map);
+    v(Field{"map_file", "map", "start from this map (.ot)"}, map_file);
+    v(Field{"colmap_workspace", "colmap-workspace", "integrate this COLMAP workspace first"}, colmap_workspace);
+    v(Field{"publish_period_s", "publish-period", "occupancy updates at most this often (s)"}, publish_period_s);
+    v(Field{"map_period_s", "map-period", "the whole map at most this often while data arrives (s)"}, map_period_s);
+  }
 };
 
 class MappingService {

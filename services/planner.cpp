@@ -2,7 +2,8 @@
 
 #include "core/error.hpp"
 #include "core/timer.hpp"
-#include "dds/convert.hpp"
+#include "io/options_json.hpp"
+#include "services/dds/convert.hpp"
 
 namespace plan3d::services {
 
@@ -44,7 +45,7 @@ PlannerService::~PlannerService() {
 
 void PlannerService::reply(uint64_t guid, int64_t seq, dds_instance_handle_t requester, bool ok,
                            const std::string& error, const Plan* plan, const std::vector<std::string>* check_errors,
-                           double compute_s) {
+                           double compute_s, const std::string& options_json) {
   dds::Owned<Response> r;
   r->guid_ = guid;
   r->seq_ = seq;
@@ -52,7 +53,7 @@ void PlannerService::reply(uint64_t guid, int64_t seq, dds_instance_handle_t req
   r->error_ = dds::dupString(error);
   r->compute_s_ = compute_s;
   if (plan) {
-    dds::toMsg(*plan, *check_errors, &r->plan_);
+    dds::toMsg(*plan, *check_errors, &r->plan_, options_json);
   } else {
     dds::toMsg(Plan(), {}, &r->plan_);
   }
@@ -116,7 +117,7 @@ void PlannerService::run(const std::atomic<bool>& stop) {
   }
 }
 
-void PlannerService::reap(std::unique_ptr<PreparedJob> done) {
+void PlannerService::reap(std::unique_ptr<Preparation> done) {
   if (reaper_.joinable()) reaper_.join();
   reaper_ = std::thread([d = std::move(done)]() mutable { d.reset(); });
 }
@@ -137,11 +138,10 @@ void PlannerService::planningThread() {
     auto service_s = [&] { return std::chrono::duration<double>(std::chrono::steady_clock::now() - job->received).count(); };
     status_.setLoad(1.0);
     try {
-      PrepareOptions prep = job->options.prepare;
-      if (coordinator_) prep.make_scorer = [this](const PreparedJob& p) { return coordinator_->scorerFor(p); };
+      auto prepared = std::make_unique<Preparation>(job->options.prepare);
+      if (coordinator_) prepared->make_scorer = [this](Preparation& p) { return coordinator_->scorerFor(p); };
       progress(*job, "map and graph", 0.0, 0, 0);
-      auto prepared = std::make_unique<PreparedJob>(prepareJob(prep));
-      const PreparedJob& p = *prepared;
+      prepared->graph();
       progress(*job, "plan", 0.5, 0, 0);
       PlannerControl control;
       control.cancel = &job->cancel;
@@ -151,11 +151,12 @@ void PlannerService::planningThread() {
       control.progress = [&](const PlannerProgress& pr) {
         if (++reports % 16 == 0) progress(*job, "plan", 0.75, pr.views, pr.objective);
       };
-      const PlanJobResult r = planJob(p.job, p.graph, *p.space, *p.scoring, p.graph_options, job->options.plan, control);
+      const PlanJobResult r = planJob(*prepared, job->options.plan, control);
+      const std::string options_json = optionsToJson(job->options).dump();
       progress(*job, "done", 1.0, r.plan.captures(), r.plan.objective);
-      reply(job->guid, job->seq, job->requester, true, "", &r.plan, &r.check_errors, service_s());
+      reply(job->guid, job->seq, job->requester, true, "", &r.plan, &r.check_errors, service_s(), options_json);
       dds::Owned<plan3d_msgs_msg_dds__Plan_> plan_msg;
-      dds::toMsg(r.plan, r.check_errors, &*plan_msg);
+      dds::toMsg(r.plan, r.check_errors, &*plan_msg, options_json);
       plans_.write(*plan_msg);
       dds::Owned<nav_msgs_msg_dds__Path_> path;
       dds::toPath(r.plan, &*path);

@@ -10,8 +10,8 @@
 #include <mutex>
 #include <thread>
 
-#include "dds/service.hpp"
-#include "dds/types.hpp"
+#include "services/dds/service.hpp"
+#include "services/dds/types.hpp"
 #include "services/requests.hpp"
 #include "services/scoring.hpp"
 #include "services/status.hpp"
@@ -38,10 +38,11 @@ class PlannerService {
     std::atomic<bool> cancel{false};
   };
   void reply(uint64_t guid, int64_t seq, dds_instance_handle_t requester, bool ok, const std::string& error,
-             const Plan* plan, const std::vector<std::string>* check_errors, double compute_s);
+             const Plan* plan, const std::vector<std::string>* check_errors, double compute_s,
+             const std::string& options_json = "");
   void progress(const Job& job, const std::string& stage, double fraction, size_t views, double objective);
   void planningThread();
-  void reap(std::unique_ptr<PreparedJob> done);
+  void reap(std::unique_ptr<Preparation> done);
 
   const dds::Participant& participant_;
   StatusPublisher& status_;

@@ -3,15 +3,83 @@
 #include <cmath>
 
 #include "core/error.hpp"
-#include "dds/convert.hpp"
+#include "io/options_json.hpp"
+#include "services/dds/convert.hpp"
 
 namespace plan3d::services {
+namespace {
+
+// Settings of the options JSON that a request must not carry: files on the service's machine,
+// and what the typed fields say (one source for each).
+void refuseKeys(const Json& options) {
+  struct Refused {
+    const char* path[3];
+    const char* reason;
+  };
+  static const Refused refused[] = {
+      {{"prepare", "map_file", nullptr}, "files are the service's own"},
+      {{"prepare", "graph_file", nullptr}, "files are the service's own"},
+      {{"prepare", "site", "site_file"}, "files are the service's own"},
+      {{"prepare", "scan", "colmap_workspace"}, "files are the service's own"},
+      {{"prepare", "site", "scene"}, "set through request.scene"},
+      {{"prepare", "site", "roi"}, "set through request.roi"},
+      {{"prepare", "site", "no_fly"}, "set through request.no_fly"},
+      {{"prepare", "site", "flight_bounds"}, "set through request.flight_min/flight_max"},
+      {{"prepare", "site", "min_altitude_m"}, "set through request.min_altitude_m"},
+      {{"plan", "method", nullptr}, "set through request.method"},
+      {{"plan", "budget", nullptr}, "set through request.budget_kind and request.budget"},
+      {{"plan", "home_m", nullptr}, "set through request.start"},
+      {{"plan", "time_limit_s", nullptr}, "set through request.deadline_s"},
+  };
+  for (const Refused& r : refused) {
+    const Json* at = &options;
+    std::string field = "request.options";
+    bool present = true;
+    for (const char* key : r.path) {
+      if (!key) break;
+      if (!at->is_object() || !at->contains(key)) {
+        present = false;
+        break;
+      }
+      at = &(*at)[key];
+      field += std::string(".") + key;
+    }
+    if (present) throw InputError(field, at->dump().substr(0, 80), std::string("not accepted in a request: ") + r.reason);
+  }
+}
+
+// The work a request may ask for (the service is shared).
+void checkLimits(const PlanRequestOptions& o) {
+  const GraphOptions& g = o.prepare.graph;
+  if (g.candidates.max_count > 100000)
+    throw InputError("request.options.prepare.graph.candidates.max_count", toText(g.candidates.max_count),
+                     "at most 100000");
+  if (g.normals != "initial-scan" && g.normals != "scene" && g.normals != "map")
+    throw InputError("request.options.prepare.graph.normals", g.normals,
+                     "must be initial-scan, scene or map (mesh files are the service's own)");
+  if (o.prepare.scan.views > 10000)
+    throw InputError("request.options.prepare.scan.views", toText(o.prepare.scan.views), "at most 10000");
+  const CameraSettings& c = o.prepare.scan.camera;
+  if (c.width_px > 4096 || c.height_px > 4096)
+    throw InputError("request.options.prepare.scan.camera", toText(c.width_px) + "x" + toText(c.height_px),
+                     "width and height must both be at most 4096");
+}
+
+}  // namespace
 
 PlanRequestOptions fromRequest(const plan3d_msgs_srv_dds__Plan_Request_& r) {
   PlanRequestOptions o;
+  const std::string options_text = dds::str(r.options_);
+  if (options_text.size() > 1 << 20)
+    throw InputError("request.options", toText(options_text.size()) + " bytes", "at most 1 MiB");
+  if (!options_text.empty()) {
+    const Json options = parseJson(options_text, "request.options");
+    refuseKeys(options);
+    optionsFromJson(options, o, "request.options");
+  }
   SiteOptions& site = o.prepare.site;
   site.scene = dds::str(r.scene_);
-  if (site.scene.empty()) site.scene = "builtin:house";
+  if (site.scene.empty()) site.scene = SiteOptions{}.scene;
   // Large strings are surely not scene names: refuse before touching the file system.
   if (site.scene.size() > 4096) throw InputError("request.scene", toText(site.scene.size()) + " characters", "too long");
   if (r.has_roi_) site.roi = dds::fromMsg(r.roi_, "request.roi");
@@ -28,13 +96,13 @@ PlanRequestOptions fromRequest(const plan3d_msgs_srv_dds__Plan_Request_& r) {
   if (r.min_altitude_m_ >= 0) site.min_altitude_m = r.min_altitude_m_;
 
   const std::string kind = dds::str(r.budget_kind_);
-  if (kind != "" && kind != "distance" && kind != "time")
-    throw InputError("request.budget_kind", kind, "must be distance or time");
-  o.plan.budget = {kind == "time" ? Budget::Kind::kTime : Budget::Kind::kDistance, r.budget_};
+  if (!kind.empty()) o.plan.budget.kind = enumFromName<Budget::Kind>(kind, "request.budget_kind");
   if (!std::isfinite(r.budget_)) throw InputError("request.budget", toText(r.budget_), "must be a finite number");
   if (!(r.budget_ > 0)) throw InputError("request.budget", toText(r.budget_), "must be greater than 0");
   if (r.budget_ > 1e6) throw InputError("request.budget", toText(r.budget_), "at most 1e6 (m or s)");
-  o.plan.method = dds::str(r.method_).empty() ? "recursive" : dds::str(r.method_);
+  o.plan.budget.value = r.budget_;
+  if (!dds::str(r.method_).empty()) o.plan.method = dds::str(r.method_);
+  findPlanMethod(o.plan.method, "request.method");
   if (r.has_start_) {
     const Vec3 s = dds::fromMsg(r.start_);
     if (!s.allFinite()) throw InputError("request.start", "non-finite", "must be finite");
@@ -44,55 +112,41 @@ PlanRequestOptions fromRequest(const plan3d_msgs_srv_dds__Plan_Request_& r) {
   requireNonNegative(r.deadline_s_, "request.deadline_s");
   o.deadline_s = r.deadline_s_;
   o.plan.time_limit_s = r.deadline_s_;
-
-  if (r.max_candidates_ > 100000)
-    throw InputError("request.max_candidates", toText(r.max_candidates_), "at most 100000");
-  if (r.max_candidates_ > 0) o.prepare.graph.candidates.max_count = static_cast<int>(r.max_candidates_);
-  if (r.seed_ > 0) {
-    o.prepare.graph.candidates.seed = r.seed_;
-    o.prepare.graph.graph.seed = r.seed_;
-  }
-  if (r.initial_views_ > 10000) throw InputError("request.initial_views", toText(r.initial_views_), "at most 10000");
-  if (r.initial_views_ > 0) o.prepare.scan.views = static_cast<int>(r.initial_views_);
-  if (r.width_ || r.height_ || r.focal_px_ != 0) {
-    if (r.width_ == 0 || r.height_ == 0 || r.width_ > 4096 || r.height_ > 4096)
-      throw InputError("request.width", toText(r.width_) + "x" + toText(r.height_),
-                       "width and height must both be within [1, 4096]");
-    requirePositive(r.focal_px_, "request.focal_px");
-    o.prepare.scan.camera = CameraIntrinsics::make(static_cast<int>(r.width_), static_cast<int>(r.height_), r.focal_px_);
-  }
-  o.prepare.graph.scoring.camera = o.prepare.scan.camera;
-  o.prepare.scan.check();
-  o.prepare.graph.check();
+  checkLimits(o);
+  o.prepare.check();
   o.plan.check();
   return o;
 }
 
-void toRequest(const CallArgs& a, dds::Owned<plan3d_msgs_srv_dds__Plan_Request_>& out) {
-  out->scene_ = dds::dupString(a.scene);
-  out->has_roi_ = a.roi.has_value();
-  if (a.roi) dds::toMsg(Region::fromBox(*a.roi), &out->roi_);
+void toRequest(const PlanRequestOptions& o, dds::Owned<plan3d_msgs_srv_dds__Plan_Request_>& out) {
+  const SiteOptions& site = o.prepare.site;
+  out->scene_ = dds::dupString(site.scene);
+  out->has_roi_ = site.roi.has_value();
+  if (site.roi) dds::toMsg(*site.roi, &out->roi_);
   dds::allocSequence<dds_sequence_plan3d_msgs_msg_dds__Region_, plan3d_msgs_msg_dds__Region_>(out->no_fly_,
-                                                                                               a.no_fly.size());
-  for (size_t i = 0; i < a.no_fly.size(); ++i) dds::toMsg(Region::fromBox(a.no_fly[i]), &out->no_fly_._buffer[i]);
-  out->has_flight_box_ = a.flight_box.has_value();
-  if (a.flight_box) {
-    dds::toMsg(a.flight_box->min_m, &out->flight_min_);
-    dds::toMsg(a.flight_box->max_m, &out->flight_max_);
+                                                                                               site.no_fly.size());
+  for (size_t i = 0; i < site.no_fly.size(); ++i) dds::toMsg(site.no_fly[i], &out->no_fly_._buffer[i]);
+  out->has_flight_box_ = site.flight_bounds.has_value();
+  if (site.flight_bounds) {
+    dds::toMsg(site.flight_bounds->min_m, &out->flight_min_);
+    dds::toMsg(site.flight_bounds->max_m, &out->flight_max_);
   }
-  out->min_altitude_m_ = a.min_altitude_m;
-  out->budget_kind_ = dds::dupString(a.budget_kind);
-  out->budget_ = a.budget;
-  out->method_ = dds::dupString(a.method);
-  out->has_start_ = a.start.has_value();
-  if (a.start) dds::toMsg(*a.start, &out->start_);
-  out->deadline_s_ = a.deadline_s;
-  out->max_candidates_ = a.max_candidates;
-  out->seed_ = a.seed;
-  out->initial_views_ = a.initial_views;
-  out->width_ = a.width;
-  out->height_ = a.height;
-  out->focal_px_ = a.focal_px;
+  out->min_altitude_m_ = site.min_altitude_m.value_or(-1.0);
+  out->budget_kind_ = dds::dupString(enumName(o.plan.budget.kind));
+  out->budget_ = o.plan.budget.value;
+  out->method_ = dds::dupString(o.plan.method);
+  out->has_start_ = o.plan.home_m.has_value();
+  if (o.plan.home_m) dds::toMsg(*o.plan.home_m, &out->start_);
+  out->deadline_s_ = o.deadline_s;
+  // Everything else as its JSON form, less what the typed fields carry.
+  Json options = optionsToJson(o);
+  options["prepare"].erase("map_file");
+  options["prepare"].erase("graph_file");
+  Json& s = options["prepare"]["site"];
+  for (const char* key : {"site_file", "scene", "roi", "no_fly", "flight_bounds", "min_altitude_m"}) s.erase(key);
+  options["prepare"]["scan"].erase("colmap_workspace");
+  for (const char* key : {"method", "budget", "home_m", "time_limit_s"}) options["plan"].erase(key);
+  out->options_ = dds::dupString(options.dump());
 }
 
 }  // namespace plan3d::services

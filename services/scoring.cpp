@@ -8,7 +8,7 @@
 
 #include "core/error.hpp"
 #include "core/timer.hpp"
-#include "dds/convert.hpp"
+#include "services/dds/convert.hpp"
 #include "scoring/scorer.hpp"
 
 namespace plan3d::services {
@@ -17,12 +17,13 @@ using namespace std::chrono_literals;
 
 // ---------------------------------------------------------------------------------- worker
 
+// What a job's views are scored with: the same ScoringContext as the pipeline's, on the same
+// surface of the same grid.
 struct ScoringWorker::Context {
   std::unique_ptr<OccupancyMap> map;
   VoxelGrid grid;
   std::unique_ptr<ObservableSurface> surface;
-  std::unique_ptr<MeshRaycaster> mesh;
-  std::unique_ptr<RaycastScorer> scorer;
+  std::unique_ptr<ScoringContext> scoring;
 };
 
 ScoringWorker::ScoringWorker(const dds::Participant& p, StatusPublisher& status, size_t exit_after_tasks)
@@ -48,13 +49,9 @@ void ScoringWorker::handleJob(const plan3d_msgs_msg_dds__ScoringJob_& job) {
   bounds.check("scoring_job.bounds");
   c->grid = VoxelGrid::fromMap(*c->map, bounds);
   c->surface = std::make_unique<ObservableSurface>(c->grid, roi);
-  if (job.use_mesh_) c->mesh = std::make_unique<MeshRaycaster>(dds::meshFromMsg(job));
-  InfoParams ip;
-  ip.camera = CameraIntrinsics::make(static_cast<int>(job.width_), static_cast<int>(job.height_), job.focal_px_);
-  ip.max_range_m = job.max_range_m_;
-  ip.discount = job.discount_;
-  ip.coarse_factor = static_cast<int>(job.coarse_factor_);
-  c->scorer = std::make_unique<RaycastScorer>(*c->surface, ip, c->mesh.get());
+  NormalsMesh normals;
+  if (job.use_mesh_) normals.mesh = std::make_unique<MeshRaycaster>(dds::meshFromMsg(job));
+  c->scoring = std::make_unique<ScoringContext>(*c->surface, std::move(normals), dds::infoParamsFromMsg(job));
   // Keep the newest jobs only.
   while (contexts_.size() >= 2) contexts_.erase(contexts_.begin());
   contexts_[job.job_] = std::move(c);
@@ -91,7 +88,7 @@ void ScoringWorker::run(const std::atomic<bool>& stop) {
         continue;
       }
       status_.setLoad(1.0);
-      const std::vector<ViewObservations> obs = ctx->second->scorer->scoreAll(it->views);
+      const std::vector<ViewObservations> obs = ctx->second->scoring->scorer->scoreAll(it->views);
       dds::Owned<plan3d_msgs_msg_dds__ScoringResult_> r;
       r->job_ = it->job;
       r->task_ = it->task;
@@ -169,11 +166,11 @@ ScoringCoordinator::ScoringCoordinator(const dds::Participant& p, const StatusMo
       results_(p, result_topic_, dds::Qos(dds::Profile::kWorkQueue)),
       next_job_((static_cast<uint64_t>(getpid()) << 32) + 1) {}
 
-ScoringContext::ScoreFunction ScoringCoordinator::scorerFor(const PreparedJob& job) {
+ScoringContext::ScoreFunction ScoringCoordinator::scorerFor(Preparation& job) {
   return [this, &job](const std::vector<ViewPose>& views, ScoringStats* stats) { return score(job, views, stats); };
 }
 
-std::vector<ViewObservations> ScoringCoordinator::score(const PreparedJob& job, const std::vector<ViewPose>& views,
+std::vector<ViewObservations> ScoringCoordinator::score(Preparation& job, const std::vector<ViewPose>& views,
                                                         ScoringStats* stats) {
   constexpr auto kFresh = 3s;  // a worker silent for 3 s (status comes every second) is gone
   // Wait once, for the first job: later jobs go on with whoever is alive (a lost worker is not waited for).
@@ -182,27 +179,22 @@ std::vector<ViewObservations> ScoringCoordinator::score(const PreparedJob& job, 
     log("planner", "scoring: fewer than " + toText(wait_workers_) + " workers after " +
                        toText(wait_timeout_.count() / 1000.0) + " s; going on with those alive");
   std::vector<std::string> workers = monitor_.alive("scoring", kFresh);
-  const RaycastScorer& local = *job.scoring->scorer;
+  const ScoringContext& context = job.scoring();
+  const RaycastScorer& local = *context.scorer;
   if (workers.empty()) return local.scoreAll(views, stats);
   Stopwatch watch;
   const uint64_t job_id = next_job_++;
   {
     dds::Owned<plan3d_msgs_msg_dds__ScoringJob_> j;
     j->job_ = job_id;
-    dds::toMsg(*job.map, &j->map_);
-    dds::toMsg(job.job.roi, &j->roi_);
-    const Box3 b = planningBounds(job.job);  // the grid the workers must rebuild, exactly
+    dds::toMsg(job.map(), &j->map_);
+    dds::toMsg(job.job().roi, &j->roi_);
+    const Box3 b = planningBounds(job.job());  // the grid the workers must rebuild, exactly
     dds::toMsg(b.min_m, &j->bounds_min_);
     dds::toMsg(b.max_m, &j->bounds_max_);
-    j->use_mesh_ = job.scoring->mesh != nullptr;
-    if (job.scoring->mesh) dds::toMsg(job.scoring->mesh->mesh(), &*j);
-    const InfoParams& ip = local.params();
-    j->width_ = static_cast<uint32_t>(ip.camera.width_px);
-    j->height_ = static_cast<uint32_t>(ip.camera.height_px);
-    j->focal_px_ = ip.camera.fx_px;
-    j->max_range_m_ = ip.max_range_m;
-    j->discount_ = ip.discount;
-    j->coarse_factor_ = static_cast<uint32_t>(ip.coarse_factor);
+    j->use_mesh_ = context.mesh != nullptr;
+    if (context.mesh) dds::toMsg(context.mesh->mesh(), &*j);
+    dds::toMsg(context.params, &*j);
     jobs_.write(*j);
   }
   // Tasks reach only matched readers: wait for the workers' task readers.

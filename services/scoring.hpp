@@ -14,7 +14,7 @@
 #include <thread>
 #include <vector>
 
-#include "dds/types.hpp"
+#include "services/dds/types.hpp"
 #include "pipeline/prepare.hpp"
 #include "services/status.hpp"
 
@@ -82,12 +82,12 @@ class ScoringCoordinator {
   ScoringCoordinator(const dds::Participant& p, const StatusMonitor& monitor, size_t wait_workers = 0,
                      std::chrono::milliseconds wait_timeout = std::chrono::seconds(30));
   /// A scoring function for the job: remote workers if any are alive, else the local scorer.
-  ScoringContext::ScoreFunction scorerFor(const PreparedJob& job);
+  ScoringContext::ScoreFunction scorerFor(Preparation& job);
   /// Views per task.
   static constexpr size_t kTaskViews = 32;
 
  private:
-  std::vector<ViewObservations> score(const PreparedJob& job, const std::vector<ViewPose>& views, ScoringStats* stats);
+  std::vector<ViewObservations> score(Preparation& job, const std::vector<ViewPose>& views, ScoringStats* stats);
   const StatusMonitor& monitor_;
   size_t wait_workers_;
   std::chrono::milliseconds wait_timeout_;

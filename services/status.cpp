@@ -8,7 +8,7 @@
 #include <ctime>
 #include <random>
 
-#include "dds/convert.hpp"
+#include "services/dds/convert.hpp"
 
 namespace plan3d::services {
 

@@ -8,7 +8,7 @@
 #include <string>
 #include <thread>
 
-#include "dds/types.hpp"
+#include "services/dds/types.hpp"
 
 namespace plan3d::services {
 

@@ -28,11 +28,16 @@ plan3d_add_test(test_scoring SOURCES scoring/test_information.cpp scoring/test_s
 plan3d_add_test(test_motion SOURCES motion/test_graph.cpp DEPS plan3d::pipeline)
 plan3d_add_test(test_planning SOURCES planning/test_objective.cpp planning/test_optimizers.cpp
   planning/test_plan.cpp DEPS plan3d::pipeline)
-target_include_directories(test_planning PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+# The shared builtin:house fixture (house_fixture.hpp).
+foreach(t test_viewpoints test_scoring test_motion test_planning)
+  target_include_directories(${t} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+endforeach()
 plan3d_add_test(test_eval SOURCES eval/test_eval.cpp DEPS plan3d::eval)
-plan3d_add_test(test_dds SOURCES dds/test_wire.cpp dds/test_services.cpp DEPS plan3d::dds plan3d::services
-  ENV ${PLAN3D_LOOPBACK_DDS})
-target_compile_definitions(test_dds PRIVATE PLAN3D_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+plan3d_add_test(test_dds SOURCES dds/test_wire.cpp dds/test_services.cpp dds/test_defaults.cpp
+  DEPS plan3d::dds plan3d::services ENV ${PLAN3D_LOOPBACK_DDS})
+target_compile_definitions(test_dds PRIVATE PLAN3D_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+  PLAN3D_BINARY_DIR="${CMAKE_BINARY_DIR}")
+add_dependencies(test_dds plan3d)  # test_defaults runs the CLI
 # The services as real processes, on loopback only.
 add_executable(test_dds_processes dds/test_processes.cpp)
 target_link_libraries(test_dds_processes PRIVATE plan3d_test_main plan3d::io plan3d::warnings)

@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "core/fields.hpp"
 #include "core/geometry.hpp"
 
 namespace plan3d {
@@ -42,6 +43,20 @@ struct CameraIntrinsics {
   size_t pixelCount() const { return static_cast<size_t>(width_px) * height_px; }
   /// Throws InputError naming `field` unless sizes are positive (and sane) and focal lengths > 0.
   void check(const std::string& field) const;
+};
+
+/// The flight camera as a user sets it: its size and focal length, the principal point at the centre.
+struct CameraSettings {
+  int width_px = CameraIntrinsics::kDefaultWidthPx;
+  int height_px = CameraIntrinsics::kDefaultHeightPx;
+  double focal_px = CameraIntrinsics::kDefaultFocalPx;
+  CameraIntrinsics intrinsics() const { return CameraIntrinsics::make(width_px, height_px, focal_px); }
+  template <class V>
+  void fields(V&& v) {
+    v(Field{"width_px", "width", "camera width (px)"}, width_px);
+    v(Field{"height_px", "height", "camera height (px)"}, height_px);
+    v(Field{"focal_px", "focal", "camera focal length (px)"}, focal_px);
+  }
 };
 
 /// The pose of the drone camera: position (world, m), yaw and pitch (rad); roll is always 0.

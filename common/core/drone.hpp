@@ -4,27 +4,31 @@
 #include <string>
 
 #include "core/error.hpp"
+#include "core/fields.hpp"
 #include "core/geometry.hpp"
 
 namespace plan3d {
 
 struct DroneModel {
   // A mid-size quadcopter (about 0.8 x 0.8 x 0.4 m with its propellers) ...
-  static constexpr double kDefaultHalfWidth_m = 0.4;
-  static constexpr double kDefaultHalfHeight_m = 0.2;
+  double width_m = 0.8;   ///< square footprint, propellers included
+  double height_m = 0.4;
   // ... kept this far from anything that is not known free space.
-  static constexpr double kDefaultMargin_m = 0.3;
+  double margin_m = 0.3;
 
-  Vec3 half_extent_m{kDefaultHalfWidth_m, kDefaultHalfWidth_m, kDefaultHalfHeight_m};
-  double margin_m = kDefaultMargin_m;
-
+  Vec3 halfExtent() const { return Vec3(width_m / 2, width_m / 2, height_m / 2); }
   /// Half extents of the box that must stay in known free space.
-  Vec3 collisionHalfExtent() const { return half_extent_m + Vec3::Constant(margin_m); }
+  Vec3 collisionHalfExtent() const { return halfExtent() + Vec3::Constant(margin_m); }
   void check(const std::string& field) const {
-    requirePositive(half_extent_m.x(), field + ".half_extent.x");
-    requirePositive(half_extent_m.y(), field + ".half_extent.y");
-    requirePositive(half_extent_m.z(), field + ".half_extent.z");
-    requireNonNegative(margin_m, field + ".margin");
+    requirePositive(width_m, field + ".width_m");
+    requirePositive(height_m, field + ".height_m");
+    requireNonNegative(margin_m, field + ".margin_m");
+  }
+  template <class V>
+  void fields(V&& v) {
+    v(Field{"width_m", "drone-width", "drone width incl. propellers (m)"}, width_m);
+    v(Field{"height_m", "drone-height", "drone height (m)"}, height_m);
+    v(Field{"margin_m", "margin", "safety margin around the drone (m)"}, margin_m);
   }
 };
 

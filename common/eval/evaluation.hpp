@@ -36,6 +36,22 @@ struct FusionParams {
   double noisy_reach_m = 0.3;
   uint64_t seed = 1;
   void check() const;
+  template <class V>
+  void fields(V&& v) {
+    v(Field{"max_distance_m", "max-distance", "fusion: drop depth beyond (m)"}, max_distance_m);
+    v(Field{"max_incidence_deg", "max-incidence", "fusion: drop more grazing measurements (deg)"}, max_incidence_deg);
+    v(Field{"agree_radius_m", "", "fusion: agreement cell (m)"}, agree_radius_m);
+    v(Field{"min_views", "min-views", "fusion: images that must agree on a point"}, min_views);
+    v(Field{"pixel_stride", "", "use every n-th pixel"}, pixel_stride);
+    v(Field{"noise_per_m2", "depth-noise", "stereo depth noise: sigma = this * depth^2 (0: exact depth)"},
+      noise_per_m2);
+    v(Field{"precise_sigma_m", "precise-sigma",
+            "fusion: measurements with expected error up to this are precise and take over from noisier ones "
+            "nearby (m; 0: one tier)"},
+      precise_sigma_m);
+    v(Field{"noisy_reach_m", "", "fusion: reach of a precise point over noisy ones (m)"}, noisy_reach_m);
+    v(Field{"seed", "noise-seed", "seed of the depth noise (another seed: another draw of the same noise)"}, seed);
+  }
 };
 
 struct EvalParams {
@@ -43,8 +59,15 @@ struct EvalParams {
   double delta_m = 0.1;       ///< distance threshold of precision and recall
   double gt_spacing_m = 0.01; ///< ground-truth sample spacing (well under the grid)
   FusionParams fusion;
-  CameraIntrinsics camera;
+  CameraIntrinsics camera;  ///< the flight camera (set by the caller, not a field)
   void check() const;
+  template <class V>
+  void fields(V&& v) {
+    v(Field{"voxel_m", "voxel", "resampling grid (m)"}, voxel_m);
+    v(Field{"delta_m", "delta", "precision/recall distance threshold (m)"}, delta_m);
+    v(Field{"gt_spacing_m", "gt-spacing", "ground-truth sampling step (m)"}, gt_spacing_m);
+    v(Field{"fusion", "", "fusion"}, fusion);
+  }
 };
 
 /// Depth images at the views, back-projected (within the distance and incidence limits) and

@@ -10,6 +10,7 @@ Json planToJson(const Plan& plan, const std::vector<std::string>& check_errors) 
   j["schema"] = "plan3d.plan";
   j["version"] = kPlanSchemaVersion;
   j["method"] = plan.method;
+  j["seed"] = plan.seed;
   j["status"] = toString(plan.status);
   j["budget"] = {{"kind", plan.budget.kind == Budget::Kind::kDistance ? "distance" : "time"},
                  {"value", plan.budget.value},
@@ -71,6 +72,7 @@ Plan planFromJson(const Json& j, const std::string& field) {
                      "must be an integer <= " + toText(kPlanSchemaVersion));
   Plan plan;
   plan.method = stringMember(j, "method", "", field);
+  plan.seed = stringMember(j, "seed", plan.method, field);
   if (j.contains("budget") && j["budget"].is_object()) {
     plan.budget.kind = stringMember(j["budget"], "kind", "distance", field + ".budget") == "time" ? Budget::Kind::kTime : Budget::Kind::kDistance;
     plan.budget.value = j["budget"].value("value", 0.0);

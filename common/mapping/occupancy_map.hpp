@@ -42,6 +42,16 @@ struct MapParams {
 
   /// Throws InputError naming the field unless the values make a valid sensor model.
   void check() const;
+  template <class V>
+  void fields(V&& v) {
+    v(Field{"resolution_m", "resolution", "map voxel size (m)"}, resolution_m);
+    v(Field{"prob_hit", "", "beam model: hit probability"}, prob_hit);
+    v(Field{"prob_miss", "", "beam model: miss probability"}, prob_miss);
+    v(Field{"clamp_min", "", "occupancy clamped from below"}, clamp_min);
+    v(Field{"clamp_max", "", "occupancy clamped from above"}, clamp_max);
+    v(Field{"free_below", "", "a voxel below this occupancy is free"}, free_below);
+    v(Field{"max_range_m", "max-range", "depth beyond this only clears space up to it (m)"}, max_range_m);
+  }
 };
 
 /// A voxel is unknown (never observed), free (probability below free_below) or occupied

@@ -26,8 +26,15 @@ struct GraphParams {
   /// Matchable neighbours are sought among the search_factor * K nearest candidates.
   int search_factor = 3;
   MotionParams motion;
-  uint64_t seed = 1;
+  uint64_t seed = 1;  ///< RRT*; the pipeline sets it from CandidateParams::seed (one --seed)
   void check() const;
+  template <class V>
+  void fields(V&& v) {
+    v(Field{"k_neighbors", "k", "neighbours per candidate"}, k_neighbors);
+    v(Field{"alpha", "alpha", "matchability threshold (Eq. 8)"}, alpha);
+    v(Field{"search_factor", "", "matchable neighbours among this many times K nearest"}, search_factor);
+    v(Field{"motion", "", "motions"}, motion);
+  }
 };
 
 /// Eq. 8: |obs(a) ∩ obs(b)| >= alpha * (|obs(a)| + |obs(b)|) / 2, on the coarse visible cells.

@@ -24,6 +24,13 @@ struct MotionParams {
   /// a detour much longer than that is no neighbour motion.
   double rrt_box_growth = 0.75;
   void check() const;
+  template <class V>
+  void fields(V&& v) {
+    v(Field{"check_step_m", "check-step", "motion check step l (m)"}, check_step_m);
+    v(Field{"rrt_iterations", "rrt-iterations", "RRT* iterations per motion"}, rrt_iterations);
+    v(Field{"rrt_time_limit_s", "", "RRT* wall-clock guard per motion (s)"}, rrt_time_limit_s);
+    v(Field{"rrt_box_growth", "", "RRT* sampling box growth"}, rrt_box_growth);
+  }
 };
 
 /// Checks positions and straight segments against a PositionValidator. Thread safe.

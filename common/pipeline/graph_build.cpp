@@ -19,35 +19,37 @@ FreeSpace::FreeSpace(const OccupancyMap& map, const Job& job, const DroneModel& 
   checker = std::make_unique<MotionChecker>(*validator, check_step_m);
 }
 
-ScoringContext::ScoringContext(const Job& job, const InitialScan& scan, const FreeSpace& space,
-                               const GraphOptions& options) {
-  options.check();
-  Stopwatch w;
-  surface = std::make_unique<ObservableSurface>(space.grid, job.roi);
-  seconds = w.seconds();
+NormalsMesh makeNormalsMesh(const GraphOptions& options, const Scene& scene,
+                            const std::function<const InitialScan&()>& scan) {
+  NormalsMesh n;
   if (options.normals == "initial-scan") {
-    mesh = std::make_unique<MeshRaycaster>(meshFromDepth(scan.images));
-    normals = "mesh from the initial scan's depth maps (" + toText(mesh->mesh().triangleCount()) + " triangles)";
+    n.mesh = std::make_unique<MeshRaycaster>(meshFromDepth(scan().images));
+    n.source = "mesh from the initial scan's depth maps (" + toText(n.mesh->mesh().triangleCount()) + " triangles)";
   } else if (options.normals == "scene") {
-    mesh = std::make_unique<MeshRaycaster>(job.scene.mesh);
-    normals = "ground-truth scene mesh";
+    n.mesh = std::make_unique<MeshRaycaster>(scene.mesh);
+    n.source = "ground-truth scene mesh";
   } else if (options.normals == "map") {
-    normals = "occupancy map (no mesh)";
+    n.source = "occupancy map (no mesh)";
   } else {
-    mesh = std::make_unique<MeshRaycaster>(loadMesh(options.normals, options.normals_mesh_options));
-    normals = "mesh " + options.normals;
+    n.mesh = std::make_unique<MeshRaycaster>(loadMesh(options.normals, options.normals_mesh_options));
+    n.source = "mesh " + options.normals;
   }
-  scorer = std::make_unique<RaycastScorer>(*surface, options.scoring, mesh.get());
+  return n;
 }
 
-ViewpointGraph buildCandidateGraph(const Job& job, const InitialScan& scan, const OccupancyMap& map,
+ScoringContext::ScoringContext(const ObservableSurface& s, NormalsMesh n, const InfoParams& p)
+    : surface(s), mesh(std::move(n.mesh)), params(p), normals(std::move(n.source)) {
+  params.check();
+  scorer = std::make_unique<RaycastScorer>(surface, params, mesh.get());
+}
+
+ViewpointGraph buildCandidateGraph(const Job& job, const std::vector<ViewPose>& seeds, const OccupancyMap& map,
                                    const FreeSpace& space, const ScoringContext& scoring, const GraphOptions& options,
                                    GraphBuildStats* out,
                                    const std::function<void(const std::string&, size_t, size_t)>& progress) {
   options.check();
   GraphBuildStats stats;
-  const ObservableSurface& surface = *scoring.surface;
-  stats.surface_s = scoring.seconds;
+  const ObservableSurface& surface = scoring.surface;
   stats.surface_voxels = surface.size();
   stats.surface_rects = surface.rectCount();
   stats.surface_faces = surface.faceCount();
@@ -55,7 +57,7 @@ ViewpointGraph buildCandidateGraph(const Job& job, const InitialScan& scan, cons
 
   Stopwatch w;
   const CandidateSet candidates =
-      generateCandidates(*space.validator, job.roi, options.seeds.empty() ? scan.views : options.seeds, options.candidates);
+      generateCandidates(*space.validator, job.roi, options.seeds.empty() ? seeds : options.seeds, options.candidates);
   stats.candidates_s = w.seconds();
   stats.seeds_used = candidates.seeds_used;
   stats.seeds_dropped = candidates.seeds_dropped;

@@ -25,6 +25,14 @@ struct GraphOptions {
   MeshLoadOptions normals_mesh_options;
   std::vector<ViewPose> seeds;  ///< user seeds; empty: the initial scan's views
   void check() const;
+  template <class V>
+  void fields(V&& v) {
+    v(Field{"candidates", "", "candidates"}, candidates);
+    v(Field{"scoring", "", "scoring"}, scoring);
+    v(Field{"graph", "", "motions"}, graph);
+    v(Field{"normals", "normals", "initial-scan | scene | map | MESH_FILE (incidence normals)"}, normals);
+    v(Field{"seeds", "seeds", "seed viewpoints; default: the initial scan's views"}, seeds);
+  }
 };
 
 struct GraphBuildStats {
@@ -46,23 +54,33 @@ struct FreeSpace {
   FreeSpace(const OccupancyMap& map, const Job& job, const DroneModel& drone, double check_step_m);
 };
 
-/// What scores views: the map's observable surface, the normals mesh, the scorer. Kept after
-/// the graph is built, to score more views (patterns, requests).
+/// The mesh whose normals give the incidence factors, and what it came from (for the output).
+struct NormalsMesh {
+  std::unique_ptr<MeshRaycaster> mesh;  ///< null: normals from the occupancy map
+  std::string source;
+};
+/// The normals of GraphOptions::normals; `scan` is asked for only with "initial-scan".
+NormalsMesh makeNormalsMesh(const GraphOptions& options, const Scene& scene,
+                            const std::function<const InitialScan&()>& scan);
+
+/// What scores views: the map's observable surface, the normals mesh and the scorer with its
+/// information parameters. The pipeline and a DDS scoring worker build the same one, so they
+/// score alike. Kept after the graph is built, to score more views (patterns, requests).
 struct ScoringContext {
   using ScoreFunction = std::function<std::vector<ViewObservations>(const std::vector<ViewPose>&, ScoringStats*)>;
-  std::unique_ptr<ObservableSurface> surface;
+  const ObservableSurface& surface;
   std::unique_ptr<MeshRaycaster> mesh;
   std::unique_ptr<RaycastScorer> scorer;
+  InfoParams params;
   /// If set, scores the candidates instead of `scorer` (the DDS services share the work among
   /// scoring workers this way); it must give what scorer->scoreAll would.
   ScoreFunction remote;
   std::string normals;  ///< what the incidence factors come from, for the output
-  double seconds = 0;   ///< building the surface
-  ScoringContext(const Job& job, const InitialScan& scan, const FreeSpace& space, const GraphOptions& options);
+  ScoringContext(const ObservableSurface& surface, NormalsMesh normals, const InfoParams& params);
 };
 
-/// progress(stage, done, total): "scoring" and "motions" stages.
-ViewpointGraph buildCandidateGraph(const Job& job, const InitialScan& scan, const OccupancyMap& map,
+/// progress(stage, done, total): "scoring" and "motions" stages. `seeds`: where growth starts.
+ViewpointGraph buildCandidateGraph(const Job& job, const std::vector<ViewPose>& seeds, const OccupancyMap& map,
                                    const FreeSpace& space, const ScoringContext& scoring, const GraphOptions& options,
                                    GraphBuildStats* stats,
                                    const std::function<void(const std::string&, size_t, size_t)>& progress = {});

@@ -40,7 +40,7 @@ void ScanOptions::check() const {
   if (radius_m) requirePositive(*radius_m, "radius");
   if (altitude_m) requirePositive(*altitude_m, "altitude");
   if (extent_m) requirePositive(*extent_m, "extent");
-  camera.check("camera");
+  camera.intrinsics().check("camera");
 }
 
 ViewPose viewPoseOf(const Eigen::Isometry3d& world_from_camera) {
@@ -81,7 +81,7 @@ InitialScan runInitialScan(const Job& job, const ScanOptions& options) {
   }
   scan.source = "simulated " + pattern;
   const MeshRaycaster raycaster(job.scene.mesh);
-  scan.images = simulateCapture(raycaster, options.camera, scan.views);
+  scan.images = simulateCapture(raycaster, options.camera.intrinsics(), scan.views);
   return scan;
 }
 

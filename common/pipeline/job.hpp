@@ -9,6 +9,7 @@
 #include "core/camera.hpp"
 #include "core/geometry.hpp"
 #include "mapping/occupancy_map.hpp"
+#include "scene/capture.hpp"
 #include "scene/scene.hpp"
 
 namespace plan3d {
@@ -21,6 +22,17 @@ struct SiteOptions {
   std::vector<Region> no_fly;           ///< added to the site file's zones
   std::optional<Box3> flight_bounds;
   std::optional<double> min_altitude_m;
+  template <class V>
+  void fields(V&& v) {
+    v(Field{"scene", "scene", "builtin:house|courtyard|street or a mesh file (OBJ, PLY, glTF ...)"}, scene);
+    v(Field{"mesh", "", "mesh file loading"}, mesh);
+    v(Field{"site_file", "site", "site JSON: roi, no_fly zones, flight_space (docs/FORMATS.md)"}, site_file);
+    v(Field{"roi", "roi", "region of interest (m); default: the scene's buildings"}, roi);
+    v(Field{"no_fly", "no-fly", "no-fly zone (m)"}, no_fly);
+    v(Field{"flight_bounds", "flight-box", "allowed flight box (m)"}, flight_bounds);
+    v(Field{"min_altitude_m", "min-altitude", "minimum altitude above ground (m); default: the site's"},
+      min_altitude_m);
+  }
 };
 
 struct Job {
@@ -37,14 +49,26 @@ struct ScanOptions {
   /// from a circle around a large block the far side is out of range).
   std::string pattern = "auto";
   static constexpr double kCircleMaxExtent_m = 80.0;
-  int views = 20;                  ///< Plan3D Sec. 5: 20 initial views
+  int views = CirclePattern::kDefaultViews;
   std::optional<double> radius_m;  ///< circle
   std::optional<double> altitude_m;
   std::optional<double> extent_m;  ///< meander: side of the square it covers
-  CameraIntrinsics camera;
+  CameraSettings camera;           ///< the flight camera (the planned flight's too)
   std::string colmap_workspace;    ///< read a real scan instead of simulating one
   std::string depth_type = "geometric";
   void check() const;
+  template <class V>
+  void fields(V&& v) {
+    v(Field{"pattern", "pattern", "initial overhead pattern: circle|meander|auto (circle up to 80 m)"}, pattern);
+    v(Field{"views", "views", "views of the initial pattern"}, views);
+    v(Field{"radius_m", "radius", "circle radius (m); default scales with the ROI"}, radius_m);
+    v(Field{"altitude_m", "altitude", "pattern altitude above ground (m); default clears the roof"}, altitude_m);
+    v(Field{"extent_m", "extent", "meander: side of the covered square (m)"}, extent_m);
+    v(Field{"camera", "", "camera"}, camera);
+    v(Field{"colmap_workspace", "colmap", "read the initial scan from a COLMAP dense workspace instead"},
+      colmap_workspace);
+    v(Field{"depth_type", "depth-type", "COLMAP depth maps: geometric|photometric"}, depth_type);
+  }
 };
 
 struct InitialScan {

@@ -21,6 +21,11 @@ struct MilpParams {
   /// Roberts-style baseline: the candidates kept (best marginal gains in greedy order).
   int reduced_candidates = 60;
   void check() const;
+  template <class V>
+  void fields(V&& v) {
+    v(Field{"time_limit_s", "milp-time", "MILP time limit (s)"}, time_limit_s);
+    v(Field{"reduced_candidates", "milp-candidates", "Roberts-style MILP: candidates kept"}, reduced_candidates);
+  }
 };
 
 /// The true optimum of the submodular objective (for small instances: the problem's allowed set,

@@ -33,6 +33,14 @@ struct ObjectiveParams {
   std::string model = "best-views";
   double uncertainty_scale = 5.0;
   void check() const;
+  template <class V>
+  void fields(V&& v) {
+    v(Field{"model", "objective",
+            "best-views (a voxel is worth the mean of its xi best views) | paper (Eq. 4: min(1, sum)) | "
+            "uncertainty (Eq. 4, caps from observation counts)"},
+      model);
+    v(Field{"uncertainty_scale", "", "uncertainty: observations that halve a voxel's cap"}, uncertainty_scale);
+  }
 };
 
 /// Per voxel, in integer units: the total of a set of views; with "best-views" the xi best

@@ -23,6 +23,9 @@ const char* toString(PlanViewpoint::Type t);
 
 struct Plan {
   std::string method;
+  /// The path the method's improvement kept (ours: "recursive", "cost-benefit" or
+  /// "greedy-tour"); other methods: the method.
+  std::string seed;
   PlanStatus status = PlanStatus::kComplete;
   Budget budget;
   double length_m = 0;
@@ -42,8 +45,15 @@ struct Plan {
 
 struct PlanOptions {
   TrajectoryParams trajectory;
-  double alpha = 0.4;          ///< matchability for the matching views (Eq. 8)
+  /// Matchability for the matching views (Eq. 8): the graph's (planJob sets it from GraphParams).
+  double alpha = GraphParams::kDefaultAlpha;
   bool matching_views = true;  ///< insert matching views where consecutive captures do not match
+  template <class V>
+  void fields(V&& v) {
+    v(Field{"trajectory", "", "flight-time model"}, trajectory);
+    v(Field{"matching_views", "no-matching-views", "insert matching views where captures do not match"},
+      matching_views);
+  }
 };
 
 /// Turns a viewpoint path into a plan: shortest-path motions between consecutive views, matching

@@ -4,6 +4,7 @@
 #include <string>
 #include <vector>
 
+#include "core/fields.hpp"
 #include "core/geometry.hpp"
 #include "scene/mesh.hpp"
 
@@ -20,6 +21,24 @@ struct MeshLoadOptions {
   Ground ground = Ground::kAuto;
 
   void check() const;
+  template <class V>
+  void fields(V&& v) {
+    v(Field{"up_axis", "up-axis", "up axis of the mesh file (y-up becomes z-up)"}, up_axis);
+    v(Field{"scale", "scale", "scale applied to the mesh file's coordinates"}, scale);
+    v(Field{"ground", "ground", "add a ground plane at the lowest z"}, ground);
+  }
+};
+
+template <>
+struct EnumNames<MeshLoadOptions::UpAxis> {
+  static constexpr std::array<std::pair<MeshLoadOptions::UpAxis, const char*>, 2> values{
+      {{MeshLoadOptions::UpAxis::kZ, "z"}, {MeshLoadOptions::UpAxis::kY, "y"}}};
+};
+template <>
+struct EnumNames<MeshLoadOptions::Ground> {
+  static constexpr std::array<std::pair<MeshLoadOptions::Ground, const char*>, 3> values{
+      {{MeshLoadOptions::Ground::kAuto, "auto"}, {MeshLoadOptions::Ground::kAlways, "always"},
+       {MeshLoadOptions::Ground::kNever, "never"}}};
 };
 
 /// Loads a triangle mesh with assimp (OBJ, PLY, glTF, STL, ...), applying up axis and scale.

@@ -44,9 +44,27 @@ struct InfoParams {
   double crease_factor = kDefaultCreaseFactor;
   double max_range_m = kDefaultMaxRange_m;
   int coarse_factor = kDefaultCoarseFactor;
-  CameraIntrinsics camera;  ///< one ray per pixel
+  CameraIntrinsics camera;  ///< one ray per pixel: the flight camera (set by the pipeline, not a field)
 
   void check() const;
+  template <class V>
+  void fields(V&& v) {
+    v(Field{"incidence_threshold_deg", "incidence-threshold", "beta_i_T: full information up to this incidence (deg)"},
+      incidence_threshold_deg);
+    v(Field{"incidence_falloff_per_deg", "incidence-falloff", "beta_i_F: information decay per degree past it"},
+      incidence_falloff_per_deg);
+    v(Field{"resolution_threshold_px", "resolution-threshold",
+            "beta_r_T: full information while a voxel spans this many pixels"},
+      resolution_threshold_px);
+    v(Field{"resolution_falloff_per_px", "resolution-falloff", "beta_r_F: information decay per pixel below it"},
+      resolution_falloff_per_px);
+    v(Field{"discount", "discount", "xi: views that saturate a voxel"}, discount);
+    v(Field{"crease_distance_m", "crease-distance", "crease rule: mesh and voxel this far apart (m)"},
+      crease_distance_m);
+    v(Field{"crease_factor", "crease-factor", "crease rule: the incidence factor there"}, crease_factor);
+    v(Field{"max_range_m", "scoring-range", "scoring rays stop here (m)"}, max_range_m);
+    v(Field{"coarse_factor", "", "matchability cells: voxels per side"}, coarse_factor);
+  }
 
   /// vi_i for an incidence angle (deg) between the viewing ray and the surface normal.
   double incidenceFactor(double gamma_deg) const {

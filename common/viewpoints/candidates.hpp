@@ -30,10 +30,25 @@ struct CandidateParams {
   /// Orientation noise: std = this times the angular radius (half the angular range) of the ROI
   /// box seen from the view.
   double orientation_std_scale = 1.0;
-  uint64_t seed = 1;
+  uint64_t seed = 1;  ///< also seeds the graph's RRT* (GraphParams::seed)
   DroneModel drone;
 
   void check() const;
+  template <class V>
+  void fields(V&& v) {
+    v(Field{"max_count", "candidates", "most candidate viewpoints to grow"}, max_count);
+    v(Field{"min_count", "min-candidates", "top up with random free positions below this"}, min_count);
+    v(Field{"base_step_m", "base-step", "candidate step at the ROI (m)"}, base_step_m);
+    v(Field{"step_growth", "step-growth", "step growth per metre from the ROI"}, step_growth);
+    v(Field{"min_separation", "", "closer than this fraction of the step to a candidate: dropped"}, min_separation);
+    v(Field{"random_attempts", "", "random positions tried when below min_count"}, random_attempts);
+    v(Field{"seed_walk_m", "", "a seed walks this far towards the ROI into free space (m)"}, seed_walk_m);
+    v(Field{"orientation_std_scale", "orientation-noise",
+            "orientation std, in units of the ROI's angular radius seen from the view"},
+      orientation_std_scale);
+    v(Field{"seed", "seed", "random seed (candidates, orientations, RRT*)"}, seed);
+    v(Field{"drone", "", "the drone's box"}, drone);
+  }
 };
 
 /// Where the drone may be: its box (with margin) in known free space of the grid, inside the

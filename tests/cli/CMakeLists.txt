@@ -59,11 +59,11 @@ plan3d_cli_error_test(plan_nan_budget "budget_m = nan: must be a finite number"
   plan --budget-m nan --out ${CLI_OUT}/nan/plan.json)
 plan3d_cli_error_test(plan_unknown_method "method = teleport: unknown"
   plan --method teleport --out ${CLI_OUT}/teleport/plan.json)
-plan3d_cli_error_test(plan_two_budgets "give either --budget-m or --budget-s"
+plan3d_cli_error_test(plan_two_budgets "--budget-m excludes --budget-s"
   plan --budget-m 100 --budget-s 100 --out ${CLI_OUT}/two/plan.json)
 plan3d_cli_error_test(plan_bad_objective "objective = fancy: must be paper, uncertainty or best-views"
   plan --objective fancy --out ${CLI_OUT}/bad_objective/plan.json)
-plan3d_cli_error_test(plan_bad_home "--home = 1,2: expected x,y,z" plan --home 1,2 --out ${CLI_OUT}/home/plan.json)
+plan3d_cli_error_test(plan_bad_home "--home = 1,2: expected 3 numbers \\(x,y,z\\), got 2" plan --home 1,2 --out ${CLI_OUT}/home/plan.json)
 plan3d_cli_error_test(plan_missing_graph "graph file = /nonexistent/g.bin: no such file"
   plan ${SMALL_JOB} --graph /nonexistent/g.bin --out ${CLI_OUT}/nograph/plan.json)
 

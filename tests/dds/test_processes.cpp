@@ -163,6 +163,20 @@ TEST_CASE("a plan requested from the planner process equals plan3d plan's", "[dd
   const Json called = readJson(d / "called.json"), local = readJson(d / "local.json");
   requireSamePlan(called, local);
   CHECK(called.at("method") == "recursive");
+  // The service planned with the settings plan3d plan used, and says so.
+  CHECK(called.at("options") == local.at("options"));
+  CHECK(called.at("seed") == local.at("seed"));
+
+  // A take-off position (--home x,y,z) reaches the service, and gives the local plan.
+  const Json& at = called.at("viewpoints")[1].at("position");
+  char home[128];
+  std::snprintf(home, sizeof(home), "%.17g,%.17g,%.17g", at[0].get<double>(), at[1].get<double>(), at[2].get<double>());
+  run(with({"call", "plan"}, with(kCallJob, {"--home", home, "--out", (d / "called_home.json").string()})),
+      d / "call_home.log");
+  run(with({"plan"}, with(kPlanJob, {"--home", home, "--out", (d / "local_home.json").string()})), d / "plan_home.log");
+  const Json called_home = readJson(d / "called_home.json");
+  requireSamePlan(called_home, readJson(d / "local_home.json"));
+  CHECK(called_home.at("viewpoints")[0].at("type") == "home");
 
   // The planner latched its plan: a client that joins now still gets it.
   run({"echo", "plan", "--timeout", "30", "--json", (d / "echo.json").string()}, d / "echo.log");

@@ -7,11 +7,13 @@
 #include <map>
 #include <thread>
 
-#include "dds/convert.hpp"
-#include "dds/service.hpp"
-#include "dds/types.hpp"
+#include "services/dds/convert.hpp"
+#include "services/dds/service.hpp"
+#include "services/dds/types.hpp"
 #include "mapping/voxel_changes.hpp"
+#include "io/options_json.hpp"
 #include "pipeline/job.hpp"
+#include "scoring/scorer.hpp"
 #include "services/mapping.hpp"
 #include "services/planner.hpp"
 #include "services/requests.hpp"
@@ -41,16 +43,14 @@ class Running {
 };
 
 /// A small, quick request on builtin:house (low-resolution camera, few candidates).
-services::CallArgs smallRequest() {
-  services::CallArgs a;
-  a.scene = "builtin:house";
-  a.budget = 150;
-  a.max_candidates = 300;
-  a.initial_views = 10;
-  a.width = 120;
-  a.height = 90;
-  a.focal_px = 69;
-  a.seed = 3;
+services::PlanRequestOptions smallRequest() {
+  services::PlanRequestOptions a;
+  a.prepare.site.scene = "builtin:house";
+  a.plan.budget.value = 150;
+  a.prepare.graph.candidates.max_count = 300;
+  a.prepare.scan.views = 10;
+  a.prepare.scan.camera = {120, 90, 69};
+  a.prepare.graph.candidates.seed = 3;
   return a;
 }
 
@@ -58,6 +58,8 @@ struct Reply {
   bool ok = false;
   std::string error;
   Plan plan;
+  std::vector<std::string> check_errors;
+  Json options;
 };
 
 Reply call(dds::ServiceClient<Request, Response>& client, dds::Owned<Request>& req, std::chrono::seconds timeout) {
@@ -66,13 +68,45 @@ Reply call(dds::ServiceClient<Request, Response>& client, dds::Owned<Request>& r
   const bool got = client.waitForReply(seq, timeout, [&](const Response& r) {
     out.ok = r.ok_;
     out.error = dds::str(r.error_);
-    if (r.ok_) out.plan = dds::fromMsg(r.plan_);
+    if (r.ok_) {
+      out.plan = dds::fromMsg(r.plan_, &out.check_errors);
+      out.options = parseJson(dds::str(r.plan_.options_), "options");
+    }
   });
   REQUIRE(got);
   return out;
 }
 
 }  // namespace
+
+TEST_CASE("a plan request carries every setting: defaults and changed ones round-trip exactly", "[dds][services]") {
+  // Defaults: what the request's fields and options say is what the option structs say.
+  services::PlanRequestOptions defaults;
+  dds::Owned<Request> req;
+  services::toRequest(defaults, req);
+  CHECK(optionsToJson(services::fromRequest(*req)) == optionsToJson(defaults));
+  // Every setting changed: each arrives as set (doubles bit for bit through the JSON form).
+  services::PlanRequestOptions changed = smallRequest();
+  changed.prepare.graph.scoring.crease_factor = 0.125;
+  changed.prepare.graph.scoring.incidence_threshold_deg = 1.0 / 3.0;
+  changed.prepare.graph.graph.motion.rrt_iterations = 77;
+  changed.prepare.resolution_m = 0.4;
+  changed.prepare.site.roi = Region::fromBox(Box3(Vec3(-9, -7, 0), Vec3(9, 7, 8)));
+  changed.prepare.site.min_altitude_m = 3.5;
+  changed.plan.home_m = Vec3(0.1, -20.25, 12);
+  changed.plan.method = "greedy-tour";
+  changed.plan.budget = {Budget::Kind::kTime, 321.5};
+  changed.plan.optimiser.lazy = false;
+  changed.plan.assembly.trajectory.cruise_speed_m_s = 4.75;
+  changed.plan.pattern.radius_m = 31;
+  changed.deadline_s = 12;
+  changed.plan.time_limit_s = 12;  // the deadline is the planner's time limit too
+  dds::Owned<Request> req2;
+  services::toRequest(changed, req2);
+  const services::PlanRequestOptions back = services::fromRequest(*req2);
+  CHECK(optionsToJson(back) == optionsToJson(changed));
+  CHECK(back.deadline_s == 12);
+}
 
 TEST_CASE("a latched topic reaches a participant that joins after the write", "[dds][services]") {
   constexpr dds_domainid_t kDomain = 42;
@@ -121,33 +155,53 @@ TEST_CASE("malformed plan requests get an error reply naming the field, and the 
 
   struct Bad {
     const char* what;
-    std::function<void(services::CallArgs&)> change;
-    std::function<void(Request&)> raw;  // for what CallArgs cannot express
+    std::function<void(services::PlanRequestOptions&)> change;
+    std::function<void(Request&)> raw;  // for what the options cannot express
     const char* field;
   };
   const double nan = std::numeric_limits<double>::quiet_NaN();
   const std::vector<Bad> bad = {
-      {"NaN budget", [&](auto& a) { a.budget = nan; }, {}, "request.budget"},
-      {"negative budget", [](auto& a) { a.budget = -5; }, {}, "request.budget"},
-      {"zero budget", [](auto& a) { a.budget = 0; }, {}, "request.budget"},
-      {"huge budget", [](auto& a) { a.budget = 1e300; }, {}, "request.budget"},
-      {"infinite budget", [](auto& a) { a.budget = std::numeric_limits<double>::infinity(); }, {}, "request.budget"},
-      {"empty ROI", [](auto& a) { a.roi = Box3(Vec3(1, 1, 1), Vec3(1, 1, 1)); }, {}, "request.roi"},
-      {"inverted ROI", [](auto& a) { a.roi = Box3(Vec3(5, 5, 5), Vec3(-5, -5, 0)); }, {}, "request.roi"},
-      {"NaN ROI", [&](auto& a) { a.roi = Box3(Vec3(nan, 0, 0), Vec3(5, 5, 5)); }, {}, "request.roi"},
-      {"unknown method", [](auto& a) { a.method = "teleport"; }, {}, "method"},
-      {"unknown budget kind", [](auto& a) { a.budget_kind = "fuel"; }, {}, "request.budget_kind"},
-      {"huge candidate count", [](auto& a) { a.max_candidates = 4000000000u; }, {}, "request.max_candidates"},
-      {"huge image", [](auto& a) { a.width = 100000; }, {}, "request.width"},
-      {"huge view count", [](auto& a) { a.initial_views = 50000000; }, {}, "request.initial_views"},
-      {"NaN focal length", [&](auto& a) { a.focal_px = nan; }, {}, "request.focal_px"},
-      {"NaN start", [&](auto& a) { a.start = Vec3(nan, 0, 0); }, {}, "request.start"},
+      {"NaN budget", [&](auto& a) { a.plan.budget.value = nan; }, {}, "request.budget"},
+      {"negative budget", [](auto& a) { a.plan.budget.value = -5; }, {}, "request.budget"},
+      {"zero budget", [](auto& a) { a.plan.budget.value = 0; }, {}, "request.budget"},
+      {"huge budget", [](auto& a) { a.plan.budget.value = 1e300; }, {}, "request.budget"},
+      {"infinite budget", [](auto& a) { a.plan.budget.value = std::numeric_limits<double>::infinity(); }, {},
+       "request.budget"},
+      {"empty ROI", [](auto& a) { a.prepare.site.roi = Region::fromBox(Box3(Vec3(1, 1, 1), Vec3(1, 1, 1))); }, {},
+       "request.roi"},
+      {"inverted ROI", [](auto& a) { a.prepare.site.roi = Region::fromBox(Box3(Vec3(5, 5, 5), Vec3(-5, -5, 0))); },
+       {}, "request.roi"},
+      {"NaN ROI", [&](auto& a) { a.prepare.site.roi = Region::fromBox(Box3(Vec3(nan, 0, 0), Vec3(5, 5, 5))); }, {},
+       "request.roi"},
+      {"unknown method", [](auto& a) { a.plan.method = "teleport"; }, {}, "request.method = teleport"},
+      {"unknown budget kind", {}, [](Request& r) { r.budget_kind_ = dds::dupString("fuel"); }, "request.budget_kind"},
+      {"huge candidate count", [](auto& a) { a.prepare.graph.candidates.max_count = 2000000000; }, {},
+       "request.options.prepare.graph.candidates.max_count"},
+      {"huge image", [](auto& a) { a.prepare.scan.camera.width_px = 100000; }, {}, "request.options.prepare.scan.camera"},
+      {"huge view count", [](auto& a) { a.prepare.scan.views = 50000000; }, {}, "request.options.prepare.scan.views"},
+      {"NaN focal length", [&](auto& a) { a.prepare.scan.camera.focal_px = nan; }, {},
+       "request.options.prepare.scan.camera.focal_px"},
+      {"NaN start", [&](auto& a) { a.plan.home_m = Vec3(nan, 0, 0); }, {}, "request.start"},
       {"negative deadline", [](auto& a) { a.deadline_s = -1; }, {}, "request.deadline_s"},
-      {"NaN minimum altitude", [&](auto& a) { a.min_altitude_m = nan; }, {}, "request.min_altitude_m"},
-      {"unknown scene", [](auto& a) { a.scene = "builtin:castle"; }, {}, "scene"},
-      {"huge scene name", [](auto& a) { a.scene = std::string(100000, 'x'); }, {}, "request.scene"},
+      {"NaN minimum altitude", [&](auto& a) { a.prepare.site.min_altitude_m = nan; }, {}, "request.min_altitude_m"},
+      {"unknown scene", [](auto& a) { a.prepare.site.scene = "builtin:castle"; }, {}, "scene"},
+      {"huge scene name", [](auto& a) { a.prepare.site.scene = std::string(100000, 'x'); }, {}, "request.scene"},
+      {"options not JSON", {}, [](Request& r) { r.options_ = dds::dupString("{\"plan\": "); }, "request.options"},
+      {"unknown setting", {}, [](Request& r) { r.options_ = dds::dupString(R"({"plan": {"warp": 9}})"); },
+       "request.options.plan.warp"},
+      {"a setting of the wrong type", {},
+       [](Request& r) { r.options_ = dds::dupString(R"({"plan": {"optimiser": {"lazy": "yes"}}})"); },
+       "request.options.plan.optimiser.lazy"},
+      {"a map file of the service's", {},
+       [](Request& r) { r.options_ = dds::dupString(R"({"prepare": {"map_file": "/etc/passwd"}})"); },
+       "request.options.prepare.map_file"},
+      {"a normals mesh file", [](auto& a) { a.prepare.graph.normals = "/etc/passwd"; }, {},
+       "request.options.prepare.graph.normals"},
+      {"the budget twice", {}, [](Request& r) { r.options_ = dds::dupString(R"({"plan": {"budget": {"value": 5}}})"); },
+       "request.options.plan.budget"},
       {"too many no-fly zones",
-       [](auto& a) { a.no_fly.assign(5000, Box3(Vec3(0, 0, 0), Vec3(1, 1, 1))); }, {}, "request.no_fly"},
+       [](auto& a) { a.prepare.site.no_fly.assign(5000, Region::fromBox(Box3(Vec3(0, 0, 0), Vec3(1, 1, 1)))); }, {},
+       "request.no_fly"},
       {"NaN in a no-fly footprint", {},
        [&](Request& r) {
          dds::allocSequence<dds_sequence_plan3d_msgs_msg_dds__Region_, plan3d_msgs_msg_dds__Region_>(r.no_fly_, 1);
@@ -163,7 +217,7 @@ TEST_CASE("malformed plan requests get an error reply naming the field, and the 
   };
   for (const Bad& b : bad) {
     INFO(b.what);
-    services::CallArgs a = smallRequest();
+    services::PlanRequestOptions a = smallRequest();
     if (b.change) b.change(a);
     dds::Owned<Request> req;
     services::toRequest(a, req);
@@ -178,7 +232,7 @@ TEST_CASE("malformed plan requests get an error reply naming the field, and the 
     const dds::Topic<plan3d_msgs_msg_dds__Cancel_> cancel_topic(client_side, dds::topics::kCancel);
     const dds::Writer<plan3d_msgs_msg_dds__Cancel_> cancels(client_side, cancel_topic, dds::Qos());
     REQUIRE(cancels.waitForMatch(1, 10s));
-    services::CallArgs a = smallRequest();
+    services::PlanRequestOptions a = smallRequest();
     dds::Owned<Request> req;
     services::toRequest(a, req);
     const int64_t seq = client.send(*req);
@@ -191,27 +245,43 @@ TEST_CASE("malformed plan requests get an error reply naming the field, and the 
     }));
     CHECK(r.ok);
     CHECK(r.plan.status == PlanStatus::kCancelled);
-    CHECK(r.plan.length_m <= a.budget + 1e-6);
+    CHECK(r.plan.length_m <= a.plan.budget.value + 1e-6);
   }
 
   // Still serving: a good request gets a plan within its budget that passed the recheck.
-  services::CallArgs a = smallRequest();
+  services::PlanRequestOptions a = smallRequest();
   dds::Owned<Request> req;
   services::toRequest(a, req);
   const Reply good = call(client, req, 300s);
   REQUIRE(good.ok);
   CHECK(good.plan.captures() > 0);
-  CHECK(good.plan.length_m <= a.budget + 1e-6);
+  CHECK(good.plan.length_m <= a.plan.budget.value + 1e-6);
+  // The reply carries what plan.json has: the seed path, the model, the counts and the options.
+  CHECK((good.plan.seed == "recursive" || good.plan.seed == "cost-benefit" || good.plan.seed == "greedy-tour"));
+  CHECK(good.plan.objective_model == ObjectiveParams{}.model);
+  CHECK(good.plan.roi_voxels > 0);
+  CHECK(good.plan.evaluations > 0);
+  CHECK(good.check_errors.empty());
+  CHECK(good.options["prepare"]["graph"]["candidates"]["max_count"] == 300);
 }
 
 TEST_CASE("two scoring workers give the same observations as the local scorer", "[dds][services]") {
   constexpr dds_domainid_t kDomain = 44;
   PrepareOptions o;
   o.scan.views = 10;
-  o.scan.camera = CameraIntrinsics::make(160, 120, 92);
-  o.graph.scoring.camera = CameraIntrinsics::make(160, 120, 92);
-  o.build_graph = false;
-  const PreparedJob job = prepareJob(o);
+  o.scan.camera = {160, 120, 92};
+  // Every information parameter away from its default: the workers must score as the planner does.
+  InfoParams& ip = o.graph.scoring;
+  ip.incidence_threshold_deg = 30;
+  ip.incidence_falloff_per_deg = 1.0 / 20;
+  ip.resolution_threshold_px = 5;
+  ip.resolution_falloff_per_px = 0.25;
+  ip.discount = 2;
+  ip.crease_distance_m = 0.4;
+  ip.crease_factor = 0.3;
+  ip.max_range_m = 45;
+  ip.coarse_factor = 2;
+  Preparation job(o);
 
   std::vector<ViewPose> views;
   for (int i = 0; i < 150; ++i) {  // 5 tasks of 32 views
@@ -222,7 +292,11 @@ TEST_CASE("two scoring workers give the same observations as the local scorer", 
     v.pitch_rad = -0.3;
     views.push_back(v);
   }
-  const std::vector<ViewObservations> local = job.scoring->scorer->scoreAll(views);
+  const std::vector<ViewObservations> local = job.scoring().scorer->scoreAll(views);
+  InfoParams default_params;
+  default_params.camera = job.scoring().params.camera;
+  const std::vector<ViewObservations> defaults =
+      RaycastScorer(job.surface(), default_params, job.scoring().mesh.get()).scoreAll(views);
 
   const dds::Participant coordinator_side(kDomain);
   services::StatusMonitor monitor(coordinator_side);
@@ -236,12 +310,14 @@ TEST_CASE("two scoring workers give the same observations as the local scorer", 
   const std::vector<ViewObservations> remote = coordinator.scorerFor(job)(views, &stats);
   REQUIRE(monitor.alive("scoring", 3s).size() == 2);
   REQUIRE(remote.size() == local.size());
-  size_t observed = 0;
+  size_t observed = 0, differs = 0;
   for (size_t i = 0; i < views.size(); ++i) {
     INFO("view " << i);
     REQUIRE(remote[i] == local[i]);
     observed += local[i].voxelCount();
+    differs += !(local[i] == defaults[i]);
   }
+  CHECK(differs > 100);  // the parameters matter: a worker that ignored them would be caught
   CHECK(observed > 1000);  // the views do see the house
   CHECK(stats.views == views.size());
 }
@@ -251,7 +327,7 @@ TEST_CASE("the mapping service's incremental updates rebuild its map exactly", "
   const Job job = loadJob(SiteOptions());
   ScanOptions so;
   so.views = 6;
-  so.camera = CameraIntrinsics::make(80, 60, 46);
+  so.camera = {80, 60, 46};
   const InitialScan scan = runInitialScan(job, so);
 
   const dds::Participant service_side(kDomain);

@@ -18,8 +18,8 @@
 #include <string>
 #include <vector>
 
-#include "dds/convert.hpp"
-#include "dds/types.hpp"
+#include "services/dds/convert.hpp"
+#include "services/dds/types.hpp"
 
 using namespace plan3d;
 using namespace plan3d::dds;
@@ -201,12 +201,8 @@ TEST_CASE("the plan service request has the rmw_cyclonedds request layout (guid,
   r->has_start_ = true;
   r->start_ = {-30, 0, 10};
   r->deadline_s_ = 120;
-  r->max_candidates_ = 3000;
-  r->seed_ = 7;
-  r->initial_views_ = 20;
-  r->width_ = 600;
-  r->height_ = 450;
-  r->focal_px_ = 345;
+  const std::string options = R"({"prepare":{"graph":{"candidates":{"max_count":3000}}}})";
+  r->options_ = dupString(options);
 
   CdrBytes e;
   e.put<uint64_t>(0x0123456789abcdefULL).put<int64_t>(42);  // the 16-byte request header
@@ -216,7 +212,7 @@ TEST_CASE("the plan service request has the rmw_cyclonedds request layout (guid,
   e.put<uint8_t>(0).point(0, 0, 0).point(0, 0, 0);
   e.put(2.5).str("distance").put(900.0).str("recursive");
   e.put<uint8_t>(1).point(-30, 0, 10).put(120.0);
-  e.put<uint32_t>(3000).put<uint64_t>(7).put<uint32_t>(20).put<uint32_t>(600).put<uint32_t>(450).put(345.0);
+  e.str(options);
   // The first 16 payload bytes are exactly the guid and seq, little endian.
   const std::vector<uint8_t> head(e.bytes().begin() + 4, e.bytes().begin() + 20);
   CHECK(head == std::vector<uint8_t>{0xef, 0xcd, 0xab, 0x89, 0x67, 0x45, 0x23, 0x01, 42, 0, 0, 0, 0, 0, 0, 0});
@@ -226,7 +222,7 @@ TEST_CASE("the plan service request has the rmw_cyclonedds request layout (guid,
   CHECK(decoded->guid_ == 0x0123456789abcdefULL);
   CHECK(decoded->seq_ == 42);
   CHECK(std::string(decoded->method_) == "recursive");
-  CHECK(decoded->focal_px_ == 345.0);
+  CHECK(std::string(decoded->options_) == options);
 }
 
 TEST_CASE("topic and type names follow ROS 2's mapping", "[dds][wire]") {

@@ -5,40 +5,10 @@
 
 #include "core/error.hpp"
 #include "io/graph_file.hpp"
+#include "house_fixture.hpp"
 #include "pipeline/graph_build.hpp"
 
 using namespace plan3d;
-
-namespace {
-
-struct HouseGraph {
-  Job job;
-  InitialScan scan;
-  std::unique_ptr<OccupancyMap> map;
-  std::unique_ptr<FreeSpace> space;
-  std::unique_ptr<ScoringContext> scoring;
-  GraphOptions options;
-  ViewpointGraph graph;
-  GraphBuildStats stats;
-  HouseGraph() : job(loadJob(SiteOptions())) {
-    ScanOptions so;
-    so.camera = CameraIntrinsics::make(200, 150, 115);
-    scan = runInitialScan(job, so);
-    map = std::make_unique<OccupancyMap>(buildMap(scan, mapParamsFor(job, scan, MapParams(), true)));
-    options.candidates.max_count = 600;
-    options.scoring.camera = CameraIntrinsics::make(120, 90, 69);
-    space = std::make_unique<FreeSpace>(*map, job, options.candidates.drone, options.graph.motion.check_step_m);
-    scoring = std::make_unique<ScoringContext>(job, scan, *space, options);
-    graph = buildCandidateGraph(job, scan, *map, *space, *scoring, options, &stats);
-  }
-};
-
-const HouseGraph& house() {
-  static const HouseGraph h;
-  return h;
-}
-
-}  // namespace
 
 TEST_CASE("matchability is Eq. 8 on the coarse sets, and symmetric", "[motion]") {
   const std::vector<uint32_t> a = {1, 2, 3, 4, 5, 6, 7, 8, 9, 10};
@@ -50,30 +20,30 @@ TEST_CASE("matchability is Eq. 8 on the coarse sets, and symmetric", "[motion]")
   CHECK_FALSE(matchable(c, a, 0.4));
   CHECK_FALSE(matchable(a, b, 0.6));
   CHECK_FALSE(matchable(std::vector<uint32_t>{}, a, 0.0));
-  const HouseGraph& h = house();
-  for (const GraphEdge& e : h.graph.edges) {
-    CHECK(matchable(h.graph.observations[e.a], h.graph.observations[e.b], h.options.graph.alpha));
-    CHECK(matchable(h.graph.observations[e.b], h.graph.observations[e.a], h.options.graph.alpha));
+  const test::House& h = test::house(600);
+  for (const GraphEdge& e : h.graph().edges) {
+    CHECK(matchable(h.graph().observations[e.a], h.graph().observations[e.b], h.options().graph.alpha));
+    CHECK(matchable(h.graph().observations[e.b], h.graph().observations[e.a], h.options().graph.alpha));
   }
 }
 
 TEST_CASE("every edge's motion is collision-free when rechecked at a finer step", "[motion]") {
-  const HouseGraph& h = house();
-  REQUIRE(h.graph.edges.size() > 300);
-  const MotionChecker fine(*h.space->validator, h.options.graph.motion.check_step_m / 4);
+  const test::House& h = test::house(600);
+  REQUIRE(h.graph().edges.size() > 300);
+  const MotionChecker fine(*h.space().validator, h.options().graph.motion.check_step_m / 4);
   size_t rrt = 0;
-  for (uint32_t i = 0; i < h.graph.edges.size(); ++i) {
-    const GraphEdge& e = h.graph.edges[i];
-    const std::vector<Vec3> m = h.graph.motion(i, e.a);
-    CHECK(m.front() == h.graph.views[e.a].position_m);
-    CHECK(m.back() == h.graph.views[e.b].position_m);
+  for (uint32_t i = 0; i < h.graph().edges.size(); ++i) {
+    const GraphEdge& e = h.graph().edges[i];
+    const std::vector<Vec3> m = h.graph().motion(i, e.a);
+    CHECK(m.front() == h.graph().views[e.a].position_m);
+    CHECK(m.back() == h.graph().views[e.b].position_m);
     CHECK(fine.pathValid(m));
     CHECK(polylineLength(m) == Approx(e.length_m).epsilon(1e-5));
     CHECK(e.length_m >= (m.front() - m.back()).norm() - 1e-4);
     rrt += e.path != GraphEdge::kStraight;
   }
-  CHECK(h.stats.motions.rrt == rrt);
-  CHECK(h.graph.largestComponentSize() > h.graph.nodeCount() / 2);
+  CHECK(h.stats().motions.rrt == rrt);
+  CHECK(h.graph().largestComponentSize() > h.graph().nodeCount() / 2);
 }
 
 TEST_CASE("RRT* finds a way around an obstacle, deterministically for a seed", "[motion]") {
@@ -109,69 +79,69 @@ TEST_CASE("RRT* finds a way around an obstacle, deterministically for a seed", "
 }
 
 TEST_CASE("travel distances are shortest paths over the motions", "[motion]") {
-  const HouseGraph& h = house();
-  const TravelDistances travel(h.graph, 16);
+  const test::House& h = test::house(600);
+  const TravelDistances travel(h.graph(), 16);
   uint32_t s = 0;
-  while (h.graph.componentSize(h.graph.componentOf(s)) != h.graph.largestComponentSize()) ++s;
+  while (h.graph().componentSize(h.graph().componentOf(s)) != h.graph().largestComponentSize()) ++s;
   const auto d = travel.from(s);
   CHECK((*d)[s] == 0.0f);
   size_t reachable = 0;
-  for (uint32_t v = 0; v < h.graph.nodeCount(); ++v) {
-    const bool same = h.graph.componentOf(v) == h.graph.componentOf(s);
+  for (uint32_t v = 0; v < h.graph().nodeCount(); ++v) {
+    const bool same = h.graph().componentOf(v) == h.graph().componentOf(s);
     CHECK(std::isfinite((*d)[v]) == same);
     if (!same) continue;
     ++reachable;
     // Triangle inequality over every edge: no edge offers a shortcut.
-    for (auto it = h.graph.neighborsBegin(v); it != h.graph.neighborsEnd(v); ++it)
-      CHECK((*d)[it->node] <= (*d)[v] + h.graph.edges[it->edge].length_m + 1e-3f);
+    for (auto it = h.graph().neighborsBegin(v); it != h.graph().neighborsEnd(v); ++it)
+      CHECK((*d)[it->node] <= (*d)[v] + h.graph().edges[it->edge].length_m + 1e-3f);
   }
-  CHECK(reachable == h.graph.largestComponentSize());
+  CHECK(reachable == h.graph().largestComponentSize());
   // The path's polyline has the path's length and starts and ends at the two views.
   uint32_t far = s;
-  for (uint32_t v = 0; v < h.graph.nodeCount(); ++v)
+  for (uint32_t v = 0; v < h.graph().nodeCount(); ++v)
     if (std::isfinite((*d)[v]) && (*d)[v] > (*d)[far]) far = v;
   const std::vector<Vec3> line = travel.polyline(s, far);
   CHECK(polylineLength(line) == Approx((*d)[far]).epsilon(1e-4));
-  CHECK(line.front() == h.graph.views[s].position_m);
-  CHECK(line.back() == h.graph.views[far].position_m);
+  CHECK(line.front() == h.graph().views[s].position_m);
+  CHECK(line.back() == h.graph().views[far].position_m);
   CHECK(travel.between(far, s) == Approx((*d)[far]).epsilon(1e-5));
 }
 
 TEST_CASE("graph building is deterministic for a seed", "[motion]") {
-  const HouseGraph& h = house();
+  const test::House& h = test::house(600);
   GraphBuildStats stats;
-  const ViewpointGraph again = buildCandidateGraph(h.job, h.scan, *h.map, *h.space, *h.scoring, h.options, &stats);
-  REQUIRE(again.edges.size() == h.graph.edges.size());
+  const ViewpointGraph again = buildCandidateGraph(h.job(), h.scan().views, h.map(), h.space(), h.scoring(), h.options(), &stats);
+  REQUIRE(again.edges.size() == h.graph().edges.size());
   for (size_t i = 0; i < again.edges.size(); ++i) {
-    CHECK(again.edges[i].a == h.graph.edges[i].a);
-    CHECK(again.edges[i].b == h.graph.edges[i].b);
-    CHECK(again.edges[i].length_m == h.graph.edges[i].length_m);
+    CHECK(again.edges[i].a == h.graph().edges[i].a);
+    CHECK(again.edges[i].b == h.graph().edges[i].b);
+    CHECK(again.edges[i].length_m == h.graph().edges[i].length_m);
   }
-  for (size_t i = 0; i < again.nodeCount(); ++i) CHECK(again.observations[i] == h.graph.observations[i]);
+  for (size_t i = 0; i < again.nodeCount(); ++i) CHECK(again.observations[i] == h.graph().observations[i]);
 }
 
 TEST_CASE("the graph file saves and loads back identically; corrupt files are clear errors", "[motion]") {
-  const HouseGraph& h = house();
+  const test::House& h = test::house(600);
   const std::string path = (std::filesystem::temp_directory_path() / "plan3d_test_graph.bin").string();
-  saveGraph(h.graph, path);
+  saveGraph(h.graph(), path);
   const ViewpointGraph g = loadGraph(path);
-  REQUIRE(g.nodeCount() == h.graph.nodeCount());
+  REQUIRE(g.nodeCount() == h.graph().nodeCount());
   for (size_t i = 0; i < g.nodeCount(); ++i) {
-    CHECK(g.views[i].position_m == h.graph.views[i].position_m);
-    CHECK(g.views[i].yaw_rad == h.graph.views[i].yaw_rad);
-    CHECK(g.observations[i] == h.graph.observations[i]);
+    CHECK(g.views[i].position_m == h.graph().views[i].position_m);
+    CHECK(g.views[i].yaw_rad == h.graph().views[i].yaw_rad);
+    CHECK(g.observations[i] == h.graph().observations[i]);
   }
-  REQUIRE(g.edges.size() == h.graph.edges.size());
+  REQUIRE(g.edges.size() == h.graph().edges.size());
   for (size_t i = 0; i < g.edges.size(); ++i) {
-    CHECK(g.edges[i].a == h.graph.edges[i].a);
-    CHECK(g.edges[i].path == h.graph.edges[i].path);
-    CHECK(g.edges[i].length_m == h.graph.edges[i].length_m);
+    CHECK(g.edges[i].a == h.graph().edges[i].a);
+    CHECK(g.edges[i].path == h.graph().edges[i].path);
+    CHECK(g.edges[i].length_m == h.graph().edges[i].length_m);
   }
-  CHECK(g.rrt_paths == h.graph.rrt_paths);
-  CHECK(g.voxel_centers_m == h.graph.voxel_centers_m);
-  CHECK(g.voxel_observations == h.graph.voxel_observations);
-  CHECK(g.roi_nonfree_voxels == h.graph.roi_nonfree_voxels);
-  CHECK(g.componentCount() == h.graph.componentCount());
+  CHECK(g.rrt_paths == h.graph().rrt_paths);
+  CHECK(g.voxel_centers_m == h.graph().voxel_centers_m);
+  CHECK(g.voxel_observations == h.graph().voxel_observations);
+  CHECK(g.roi_nonfree_voxels == h.graph().roi_nonfree_voxels);
+  CHECK(g.componentCount() == h.graph().componentCount());
 
   // Flip one byte in the middle: the checksum catches it.
   std::string bytes;

@@ -1,7 +1,7 @@
 #include <catch2/catch.hpp>
 #include <random>
 
-#include "planning/fixture.hpp"
+#include "house_fixture.hpp"
 #include "planning/objective.hpp"
 
 using namespace plan3d;
@@ -15,7 +15,7 @@ ObjectiveParams model(const std::string& cap) {
 }  // namespace
 
 TEST_CASE("objective: each voxel saturates at 1 (Eq. 4), summed over voxels (Eq. 2)", "[planning]") {
-  const ViewpointGraph& g = test::house().graph;
+  const ViewpointGraph& g = test::house().graph();
   const Objective obj(g, model("paper"));
   // One view alone: the sum of its vi, each voxel capped at 1.
   const uint32_t v = 5;
@@ -37,7 +37,7 @@ TEST_CASE("objective: each voxel saturates at 1 (Eq. 4), summed over voxels (Eq.
 TEST_CASE("objective is monotone and submodular on random sets", "[planning]") {
   const std::string cap = GENERATE(as<std::string>{}, "paper", "best-views");
   INFO(cap);
-  const ViewpointGraph& g = test::house().graph;
+  const ViewpointGraph& g = test::house().graph();
   const Objective obj(g, model(cap));
   std::mt19937 rng(11);
   std::uniform_int_distribution<uint32_t> pick(0, static_cast<uint32_t>(g.nodeCount() - 1));
@@ -56,7 +56,7 @@ TEST_CASE("objective is monotone and submodular on random sets", "[planning]") {
 }
 
 TEST_CASE("the uncertainty objective caps voxels by how often the scan saw them", "[planning]") {
-  const ViewpointGraph& g = test::house().graph;
+  const ViewpointGraph& g = test::house().graph();
   ObjectiveParams p;
   p.model = "uncertainty";
   const Objective weighted(g, p), paper(g, model("paper"));
@@ -70,7 +70,7 @@ TEST_CASE("the uncertainty objective caps voxels by how often the scan saw them"
 }
 
 TEST_CASE("best views: a voxel is worth the mean of its xi best factors, however many views see it", "[planning]") {
-  const ViewpointGraph& g = test::house().graph;
+  const ViewpointGraph& g = test::house().graph();
   const Objective best(g), paper(g, model("paper"));  // best views is the default
   REQUIRE(best.bestViews() == 3);
   REQUIRE(paper.bestViews() == 0);

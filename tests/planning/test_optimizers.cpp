@@ -3,7 +3,7 @@
 #include <limits>
 #include <random>
 
-#include "planning/fixture.hpp"
+#include "house_fixture.hpp"
 #include "planning/milp.hpp"
 #include "planning/optimizers.hpp"
 
@@ -22,7 +22,7 @@ struct Problem {
   TravelDistances travel;
   PlanningProblem problem;
   explicit Problem(double budget_m, double view_cost_m = 0, const std::string& cap = "best-views")
-      : objective(test::house().graph, model(cap)), travel(test::house().graph),
+      : objective(test::house().graph(), model(cap)), travel(test::house().graph()),
         problem{objective, travel, 0, 0, budget_m, view_cost_m, {}} {
     problem.start = problem.end = bestStartView(objective);
   }
@@ -174,7 +174,7 @@ TEST_CASE("recursive greedy reaches at least 90% of the exact optimum on small r
   // Both objectives: the MILP models best views with a uniform-matroid selection per voxel.
   const std::string cap = GENERATE(as<std::string>{}, "paper", "best-views");
   INFO(cap);
-  const ViewpointGraph& g = test::house().graph;
+  const ViewpointGraph& g = test::house().graph();
   std::mt19937 rng(2024);
   double sum = 0, worst = 1;
   int solved = 0;

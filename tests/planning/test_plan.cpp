@@ -5,20 +5,20 @@
 #include "core/error.hpp"
 #include "io/plan_json.hpp"
 #include "pipeline/plan_job.hpp"
-#include "planning/fixture.hpp"
+#include "house_fixture.hpp"
 
 using namespace plan3d;
 
 namespace {
 PlanJobResult plan(const std::string& method, Budget budget, int local_search = 200) {
-  const test::HouseGraph& h = test::house();
+  const test::House& h = test::house();
   PlanJobOptions o;
   o.method = method;
   o.budget = budget;
-  o.local_search_moves = local_search;
-  o.milp.time_limit_s = 10;
-  o.milp.reduced_candidates = 25;
-  return planJob(h.job, h.graph, *h.space, *h.scoring, h.options, o);
+  o.optimiser.local_search_moves = local_search;
+  o.optimiser.milp.time_limit_s = 10;
+  o.optimiser.milp.reduced_candidates = 25;
+  return planJob(h.prep, o);
 }
 }  // namespace
 
@@ -38,8 +38,9 @@ TEST_CASE("the trajectory model: cruise between viewpoints, slow near them, 3 s 
 }
 
 TEST_CASE("every method gives a plan within budget that passes its recheck", "[planning]") {
-  for (const std::string& m : planMethods()) {
-    if (m == "exact") continue;  // small graphs only
+  for (const PlanMethod& method : planMethods()) {
+    const std::string m = method.name;
+    if (method.kind == PlanMethod::Kind::kExact) continue;  // small graphs only
     for (Budget b : {Budget{Budget::Kind::kDistance, 120.0}, Budget{Budget::Kind::kTime, 300.0}}) {
       INFO(m << " budget " << b.value << " " << b.unit());
       const PlanJobResult r = plan(m, b, 50);
@@ -55,36 +56,36 @@ TEST_CASE("every method gives a plan within budget that passes its recheck", "[p
 }
 
 TEST_CASE("plans are deterministic, rechecked at a finer step, and consecutive views match", "[planning]") {
-  const test::HouseGraph& h = test::house();
+  const test::House& h = test::house();
   const PlanJobResult a = plan("recursive", {Budget::Kind::kDistance, 150.0});
   const PlanJobResult b = plan("recursive", {Budget::Kind::kDistance, 150.0});
   REQUIRE(a.plan.viewpoints.size() == b.plan.viewpoints.size());
   for (size_t i = 0; i < a.plan.viewpoints.size(); ++i) CHECK(a.plan.viewpoints[i].node == b.plan.viewpoints[i].node);
-  const MotionChecker finer(*h.space->validator, 0.01);
+  const MotionChecker finer(*h.space().validator, 0.01);
   for (const auto& s : a.plan.segments) CHECK(finer.pathValid(s));
   for (size_t i = 0; i + 1 < a.plan.viewpoints.size(); ++i)
-    CHECK(matchable(h.graph.observations[a.plan.viewpoints[i].node], h.graph.observations[a.plan.viewpoints[i + 1].node],
+    CHECK(matchable(h.graph().observations[a.plan.viewpoints[i].node], h.graph().observations[a.plan.viewpoints[i + 1].node],
                     0.4));
   // The recheck catches a broken plan.
   Plan broken = a.plan;
   broken.segments[0].push_back(Vec3(1000, 1000, 1000));
-  CHECK_FALSE(checkPlan(broken, h.graph, *h.space->checker, PlanOptions()).empty());
+  CHECK_FALSE(checkPlan(broken, h.graph(), *h.space().checker, PlanOptions()).empty());
 }
 
 TEST_CASE("a home position starts and ends the plan", "[planning]") {
-  const test::HouseGraph& h = test::house();
+  const test::House& h = test::house();
   PlanJobOptions o;
   o.budget = {Budget::Kind::kDistance, 120.0};
-  o.home_m = h.graph.views[3].position_m + Vec3(0.05, 0.05, 0.0);
-  o.local_search_moves = 20;
-  const PlanJobResult r = planJob(h.job, h.graph, *h.space, *h.scoring, h.options, o);
+  o.home_m = h.graph().views[3].position_m + Vec3(0.05, 0.05, 0.0);
+  o.optimiser.local_search_moves = 20;
+  const PlanJobResult r = planJob(h.prep, o);
   CHECK(r.check_errors.empty());
   REQUIRE(r.plan.viewpoints.size() > 2);
   CHECK(r.plan.viewpoints.front().type == PlanViewpoint::Type::kHome);
   CHECK(r.plan.viewpoints.back().type == PlanViewpoint::Type::kHome);
   CHECK((r.plan.viewpoints.front().pose.position_m - *o.home_m).norm() < 1e-9);
   o.home_m = Vec3(0, 0, 1.0);  // inside the house
-  CHECK_THROWS_WITH(planJob(h.job, h.graph, *h.space, *h.scoring, h.options, o), Catch::Contains("home"));
+  CHECK_THROWS_WITH(planJob(h.prep, o), Catch::Contains("home"));
 }
 
 TEST_CASE("bad budgets and methods are clear errors; a tiny budget is an empty plan", "[planning]") {
@@ -136,10 +137,10 @@ TEST_CASE("ours is never below the cost-benefit and greedy-tour paths it also gr
   // On the house these budgets grow ours from each of the three paths in turn.
   for (double budget : {40.0, 60.0, 150.0}) {
     const PlanJobResult ours = plan("recursive", {Budget::Kind::kDistance, budget}, 50);
-    seeds.insert(ours.seed);
+    seeds.insert(ours.plan.seed);
     for (const char* other : {"cost-benefit", "greedy-tour"}) {
       const PlanJobResult r = plan(other, {Budget::Kind::kDistance, budget}, 50);
-      INFO("budget " << budget << ": ours " << ours.plan.objective << " (grown from " << ours.seed << "), " << other
+      INFO("budget " << budget << ": ours " << ours.plan.objective << " (grown from " << ours.plan.seed << "), " << other
                      << " " << r.plan.objective);
       CHECK(ours.plan.objective >= r.plan.objective - 1e-6);
     }

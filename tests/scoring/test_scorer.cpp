@@ -5,6 +5,7 @@
 #include "mapping/voxel_grid.hpp"
 #include "pipeline/job.hpp"
 #include "scene/depth_mesh.hpp"
+#include "house_fixture.hpp"
 #include "scoring/scorer.hpp"
 #include "viewpoints/candidates.hpp"
 
@@ -12,30 +13,23 @@ using namespace plan3d;
 
 namespace {
 
-// A small map of builtin:house from a low-resolution initial circle.
+// A small map of builtin:house from a low-resolution initial circle of 8 views (the pipeline's
+// stages, house_fixture.hpp), and 12 candidates on it.
 struct SmallWorld {
-  Job job;
-  InitialScan scan;
-  OccupancyMap map;
-  VoxelGrid grid;
-  std::unique_ptr<ObservableSurface> surface;
-  std::unique_ptr<MeshRaycaster> mesh;
+  const test::House& h = test::house(12, 8);
+  const Job& job = h.job();
+  const OccupancyMap& map = h.map();
+  const VoxelGrid& grid = h.grid();
+  const ObservableSurface& surface = h.prep.surface();
+  const MeshRaycaster* mesh = h.scoring().mesh.get();  // from the initial scan's depth maps
   std::vector<ViewPose> views;
 
-  SmallWorld() : job(loadJob(SiteOptions())), map(MapParams()) {
-    ScanOptions so;
-    so.views = 8;
-    so.camera = CameraIntrinsics::make(200, 150, 115);
-    scan = runInitialScan(job, so);
-    map = buildMap(scan, mapParamsFor(job, scan, MapParams(), true));
-    grid = VoxelGrid::fromMap(map, planningBounds(job));
-    surface = std::make_unique<ObservableSurface>(grid, job.roi);
-    mesh = std::make_unique<MeshRaycaster>(meshFromDepth(scan.images));
+  SmallWorld() {
     CandidateParams cp;
     cp.max_count = 12;
     cp.min_count = 0;
     const PositionValidator validator(grid, job.space, cp.drone);
-    views = generateCandidates(validator, job.roi, scan.views, cp).views;
+    views = generateCandidates(validator, job.roi, h.scan().views, cp).views;
   }
 };
 
@@ -73,7 +67,7 @@ double agreement(const ViewObservations& a, const ViewObservations& b) {
 
 TEST_CASE("the surface holds exactly the free/non-free faces and the ROI voxels behind them", "[scoring]") {
   const SmallWorld& w = world();
-  const ObservableSurface& s = *w.surface;
+  const ObservableSurface& s = w.surface;
   REQUIRE(s.size() > 1000);
   REQUIRE(s.rectCount() > 0);
   CHECK(s.rectCount() < s.faceCount());  // merging happened
@@ -107,11 +101,11 @@ TEST_CASE("the surface holds exactly the free/non-free faces and the ROI voxels 
 TEST_CASE("fast scorer equals the OctoMap castRay reference on a small map", "[scoring]") {
   const SmallWorld& w = world();
   const InfoParams p = smallCamera();
-  const MeshRaycaster* meshes[2] = {nullptr, w.mesh.get()};
+  const MeshRaycaster* meshes[2] = {nullptr, w.mesh};
   for (const MeshRaycaster* mesh : meshes) {
     INFO("normals from " << (mesh ? "mesh" : "map"));
-    const RaycastScorer fast(*w.surface, p, mesh);
-    const ReferenceScorer slow(w.map, *w.surface, p, mesh);
+    const RaycastScorer fast(w.surface, p, mesh);
+    const ReferenceScorer slow(w.map, w.surface, p, mesh);
     size_t voxels = 0;
     for (size_t i = 0; i < w.views.size(); i += 2) {
       const ViewObservations a = fast.score(w.views[i]);
@@ -129,7 +123,7 @@ TEST_CASE("fast scorer equals the OctoMap castRay reference on a small map", "[s
 
 TEST_CASE("scoring is deterministic and independent of the thread count", "[scoring]") {
   const SmallWorld& w = world();
-  const RaycastScorer scorer(*w.surface, smallCamera(), w.mesh.get());
+  const RaycastScorer scorer(w.surface, smallCamera(), w.mesh);
   ScoringStats stats;
   const auto a = scorer.scoreAll(w.views, &stats);
   std::vector<ViewObservations> b;
@@ -147,14 +141,14 @@ TEST_CASE("scoring is deterministic and independent of the thread count", "[scor
 TEST_CASE("the crease rule: without a mesh surface near the voxel, incidence counts 0.2", "[scoring]") {
   const SmallWorld& w = world();
   InfoParams p = smallCamera();
-  const RaycastScorer with_mesh(*w.surface, p, w.mesh.get());
+  const RaycastScorer with_mesh(w.surface, p, w.mesh);
   // A mesh far from everything: every ray is a crease, so each factor is 0.2 * vi_r.
   TriangleMesh far;
   mesh_builder::addGround(far, 0, 0, 10, -500);
   const MeshRaycaster far_mesh(far);
-  const RaycastScorer creased(*w.surface, p, &far_mesh);
+  const RaycastScorer creased(w.surface, p, &far_mesh);
   p.incidence_threshold_deg = 90;  // incidence factor 1 everywhere
-  const RaycastScorer flat(*w.surface, p, nullptr);
+  const RaycastScorer flat(w.surface, p, nullptr);
   const ViewPose& v = w.views[0];
   const auto c = asMap(creased.score(v));
   const auto f = asMap(flat.score(v));

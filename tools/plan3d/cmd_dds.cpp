@@ -9,8 +9,8 @@
 
 #include "cli_common.hpp"
 #include "core/timer.hpp"
-#include "dds/convert.hpp"
-#include "dds/service.hpp"
+#include "services/dds/convert.hpp"
+#include "services/dds/service.hpp"
 #include "mapping/voxel_changes.hpp"
 #include "io/plan_json.hpp"
 #include "services/graph.hpp"
@@ -32,14 +32,10 @@ void installStop() {
   std::signal(SIGTERM, onSignal);
 }
 
+// Each service's settings; `serve NAME` and `up` bind only those of the services they run.
 struct ServeArgs {
-  std::string service;
-  SiteArgs site;
-  GraphArgs graph;
-  ScanArgs scan;
-  std::string map_file, colmap;
-  double publish_period_s = 1.0;
-  double map_period_s = 5.0;
+  services::MappingOptions mapping;
+  services::GraphServiceOptions graph;
   size_t exit_after_tasks = 0;
   size_t wait_workers = 0;
   bool local_scoring = false;
@@ -54,59 +50,46 @@ void serveOne(const std::string& name, const ServeArgs& a, const dds::Participan
     services::ScoringWorker s(p, status, a.exit_after_tasks);
     s.run(g_stop);
   } else if (name == "mapping") {
-    services::MappingOptions o;
-    o.map.resolution_m = a.scan.resolution_m.value_or(MapParams::kDefaultResolution_m);
-    if (a.scan.max_range_m) o.map.max_range_m = *a.scan.max_range_m;
-    o.map_file = a.map_file;
-    o.colmap_workspace = a.colmap;
-    o.publish_period_s = a.publish_period_s;
-    o.map_period_s = a.map_period_s;
-    services::MappingService s(p, status, o);
-    s.run(g_stop);
-  } else if (name == "graph") {
-    services::GraphServiceOptions o;
-    o.site = a.site.toOptions();
-    o.graph = a.graph.toOptions(a.scan.toOptions().camera);
-    services::GraphService s(p, status, o);
+    services::MappingService s(p, status, a.mapping);
     s.run(g_stop);
   } else {
-    throw InputError("service", name, "must be mapping, graph, scoring or planner");
+    services::GraphService s(p, status, a.graph);
+    s.run(g_stop);
   }
 }
 
 void addServeCommand(CLI::App& app) {
+  CLI::App* serve = app.add_subcommand("serve", "Run one DDS service: mapping | graph | scoring | planner");
+  serve->require_subcommand(1);
   auto a = std::make_shared<ServeArgs>();
-  CLI::App* cmd = app.add_subcommand("serve", "Run one DDS service: mapping | graph | scoring | planner");
-  cmd->add_option("service", a->service, "mapping | graph | scoring | planner")->required();
-  a->site.add(*cmd);
-  a->graph.add(*cmd);
-  a->scan.add(*cmd);
-  cmd->add_option("--map", a->map_file, "mapping: start from this map (.ot)");
-  cmd->add_option("--colmap-workspace", a->colmap, "mapping: integrate this COLMAP workspace first");
-  cmd->add_option("--publish-period", a->publish_period_s, "mapping: occupancy updates at most this often (s)")
-      ->capture_default_str();
-  cmd->add_option("--map-period", a->map_period_s, "mapping: the whole map at most this often while data arrives (s)")
-      ->capture_default_str();
-  cmd->add_option("--exit-after-tasks", a->exit_after_tasks, "scoring, for tests: exit abruptly after N tasks");
-  cmd->add_flag("--local-scoring", a->local_scoring, "planner: never use scoring workers");
-  cmd->add_option("--wait-workers", a->wait_workers,
-                  "planner: before the first scoring job, wait up to 30 s for this many scoring workers (0: use those alive)");
-  cmd->callback([a] {
-    installStop();
-    const dds::Participant p;
-    serveOne(a->service, *a, p);
-  });
+  auto run = [a](const std::string& name) {
+    return [a, name] {
+      installStop();
+      const dds::Participant p;
+      serveOne(name, *a, p);
+    };
+  };
+  CLI::App* mapping = serve->add_subcommand("mapping", "Integrate depth images and point clouds into the live map");
+  bindFields(*mapping, a->mapping);
+  mapping->callback(run("mapping"));
+  CLI::App* graph = serve->add_subcommand("graph", "Build the candidate graph from the live map");
+  bindFields(*graph, a->graph);
+  graph->callback(run("graph"));
+  CLI::App* scoring = serve->add_subcommand("scoring", "Score views for the planner (a scoring worker)");
+  scoring->add_option("--exit-after-tasks", a->exit_after_tasks, "for tests: exit abruptly after N tasks");
+  scoring->callback(run("scoring"));
+  CLI::App* planner = serve->add_subcommand("planner", "Answer plan requests (plan3d/plan)");
+  planner->add_flag("--local-scoring", a->local_scoring, "never use scoring workers");
+  planner->add_option("--wait-workers", a->wait_workers,
+                      "before the first scoring job, wait up to 30 s for this many scoring workers (0: use those alive)");
+  planner->callback(run("planner"));
 }
 
 void addUpCommand(CLI::App& app) {
   auto a = std::make_shared<ServeArgs>();
-  CLI::App* cmd = app.add_subcommand("up", "Run all services in one process (the embedded ground-station setup)");
-  a->site.add(*cmd);
-  a->graph.add(*cmd);
-  a->scan.add(*cmd);
-  cmd->add_option("--map", a->map_file, "mapping: start from this map (.ot)");
-  cmd->add_option("--publish-period", a->publish_period_s, "mapping: publish at most this often (s)")
-      ->capture_default_str();
+  CLI::App* cmd = app.add_subcommand("up", "Run mapping, graph and planner in one process (the ground-station setup)");
+  bindFields(*cmd, a->mapping);
+  bindFields(*cmd, a->graph);
   cmd->callback([a] {
     installStop();
     const dds::Participant p;
@@ -130,48 +113,38 @@ void addUpCommand(CLI::App& app) {
 }
 
 struct CallArgs {
-  services::CallArgs request;
-  std::string roi, flight_box, start;
-  std::vector<std::string> no_fly;
+  services::PlanRequestOptions request;
   std::string out = "out/plan.json";
   double timeout_s = 600;
   double wait_s = 30;
   bool progress = false;
 };
 
+// The settings a request carries: those of `plan3d plan`, less the files on this machine.
+void bindRequest(CLI::App& cmd, services::PlanRequestOptions& r) {
+  bindFields(cmd, r.prepare.site, {"scene", "mesh", "roi", "no_fly", "flight_bounds", "min_altitude_m"});
+  bindFields(cmd, r.prepare.scan, {"pattern", "views", "radius_m", "altitude_m", "extent_m", "camera"});
+  bindFields(cmd, r.prepare, {"resolution_m", "max_range_m", "bounded_map", "graph"});
+  bindFields(cmd, r.plan);
+  addBudgetAliases(cmd, r.plan.budget);
+  cmd.get_option("--method")->description("planning method: " + planMethodNames());
+  cmd.get_option("--time-limit")->description("planning deadline (s, 0: none); the service's reply deadline too");
+}
+
 void addCallCommand(CLI::App& app) {
   auto a = std::make_shared<CallArgs>();
   CLI::App* call = app.add_subcommand("call", "Call a plan3d DDS service");
   call->require_subcommand(1);
   CLI::App* cmd = call->add_subcommand("plan", "Request a plan from the planning service (plan3d/plan)");
-  cmd->add_option("--scene", a->request.scene, "scene, as the service sees it")->capture_default_str();
-  cmd->add_option("--roi", a->roi, "ROI box x0,y0,z0,x1,y1,z1");
-  cmd->add_option("--no-fly", a->no_fly, "no-fly box, repeatable");
-  cmd->add_option("--flight-box", a->flight_box, "flight box");
-  cmd->add_option("--min-altitude", a->request.min_altitude_m, "minimum altitude (m); < 0: default");
-  cmd->add_option("--budget-kind", a->request.budget_kind, "distance | time")->capture_default_str();
-  cmd->add_option("--budget", a->request.budget, "budget (m or s)")->capture_default_str();
-  cmd->add_option("--method", a->request.method, "planning method")->capture_default_str();
-  cmd->add_option("--home", a->start, "take-off position x,y,z");
-  cmd->add_option("--deadline", a->request.deadline_s, "planning deadline (s, 0: none)");
-  cmd->add_option("--candidates", a->request.max_candidates, "most candidates (0: default)");
-  cmd->add_option("--seed", a->request.seed, "seed (0: default)");
-  cmd->add_option("--views", a->request.initial_views, "initial scan views (0: default)");
-  cmd->add_option("--width", a->request.width, "camera width (0: default)");
-  cmd->add_option("--height", a->request.height, "camera height");
-  cmd->add_option("--focal", a->request.focal_px, "camera focal length (px)");
+  bindRequest(*cmd, a->request);
   cmd->add_option("--out", a->out, "plan file to write")->capture_default_str();
   cmd->add_option("--timeout", a->timeout_s, "seconds to wait for the reply")->capture_default_str();
   cmd->add_option("--wait-service", a->wait_s, "seconds to wait for the service to appear")->capture_default_str();
   cmd->add_flag("--progress", a->progress, "print the service's progress reports");
   cmd->callback([a] {
-    if (!a->roi.empty()) a->request.roi = parseBox(a->roi, "--roi");
-    for (size_t i = 0; i < a->no_fly.size(); ++i) a->request.no_fly.push_back(parseBox(a->no_fly[i], "--no-fly"));
-    if (!a->flight_box.empty()) a->request.flight_box = parseBox(a->flight_box, "--flight-box");
-    if (!a->start.empty()) {
-      const Box3 b = parseBox(a->start + "," + a->start, "--home");  // x,y,z twice: a degenerate box is rejected
-      a->request.start = b.min_m;
-    }
+    a->request.deadline_s = a->request.plan.time_limit_s;
+    a->request.prepare.check();
+    a->request.plan.check();
     const dds::Participant p;
     dds::ServiceClient<plan3d_msgs_srv_dds__Plan_Request_, plan3d_msgs_srv_dds__Plan_Response_> client(
         p, dds::topics::kPlanService);
@@ -185,9 +158,9 @@ void addCallCommand(CLI::App& app) {
     Stopwatch w;
     const int64_t seq = client.send(*req);
     bool ok = false;
-    std::string error;
+    std::string error, options;
     Plan plan;
-    bool check_ok = false;
+    std::vector<std::string> check_errors;
     double compute_s = 0, round_trip_s = 0;
     const auto deadline = std::chrono::steady_clock::now() + std::chrono::milliseconds(static_cast<int64_t>(a->timeout_s * 1000));
     bool got = false;
@@ -198,8 +171,8 @@ void addCallCommand(CLI::App& app) {
         error = dds::str(r.error_);
         compute_s = r.compute_s_;
         if (ok) {
-          plan = dds::fromMsg(r.plan_);
-          check_ok = r.plan_.check_ok_;
+          plan = dds::fromMsg(r.plan_, &check_errors);
+          options = dds::str(r.plan_.options_);
         }
       });
       if (a->progress)
@@ -210,14 +183,21 @@ void addCallCommand(CLI::App& app) {
     }
     if (!got) throw std::runtime_error("no reply within " + toText(a->timeout_s) + " s");
     if (!ok) throw InputError("request", "refused", error);
-    writeJsonFile(a->out, planToJson(plan, check_ok ? std::vector<std::string>{} : std::vector<std::string>{"see service"}));
+    Json pj = planToJson(plan, check_errors);
+    if (!options.empty()) pj["options"] = parseJson(options, "reply.plan.options");
+    writeJsonFile(a->out, pj);
     char line[512];
     std::snprintf(line, sizeof(line),
                   "plan: %s, status %s, %zu views, %.0f m, objective %.1f; round trip %.3f s (compute %.3f s, "
-                  "overhead %.1f ms); wrote %s",
+                  "overhead %.1f ms); recheck %s; wrote %s",
                   plan.method.c_str(), toString(plan.status), plan.viewpoints.size(), plan.length_m, plan.objective,
-                  round_trip_s, compute_s, 1000 * (round_trip_s - compute_s), a->out.c_str());
+                  round_trip_s, compute_s, 1000 * (round_trip_s - compute_s), check_errors.empty() ? "ok" : "FAILED",
+                  a->out.c_str());
     say(line);
+    if (!check_errors.empty()) {
+      for (const auto& e : check_errors) std::fprintf(stderr, "recheck: %s\n", e.c_str());
+      throw std::runtime_error("the service's plan failed its recheck");
+    }
   });
 }
 

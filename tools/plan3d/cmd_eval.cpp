@@ -13,9 +13,9 @@ namespace plan3d::cli {
 namespace {
 
 struct Args {
-  SiteArgs site;
-  ScanArgs scan;
-  EvalArgs eval;
+  SiteOptions site;
+  ScanOptions scan;
+  EvalParams eval;
   std::string plan_file;
   std::string json;
   std::string save_clouds;
@@ -24,13 +24,16 @@ struct Args {
 
 void run(const Args& a) {
   Stopwatch total;
-  const EvalParams params = a.eval.toParams(a.scan.toOptions().camera);  // bad options fail first, fast
-  const Job job = loadJob(a.site.toOptions());
+  EvalParams params = a.eval;
+  params.camera = a.scan.camera.intrinsics();
+  params.check();  // bad options fail first, fast
+  a.scan.check();
+  const Job job = loadJob(a.site);
   const Plan plan = loadPlan(a.plan_file);
   std::vector<ViewPose> views = captureViews(plan);
   size_t initial = 0;
   if (a.with_initial) {
-    const InitialScan scan = runInitialScan(job, a.scan.toOptions());
+    const InitialScan scan = runInitialScan(job, a.scan);
     initial = scan.views.size();
     views.insert(views.end(), scan.views.begin(), scan.views.end());
   }
@@ -63,40 +66,6 @@ void run(const Args& a) {
 
 }  // namespace
 
-void EvalArgs::add(CLI::App& cmd) {
-  cmd.add_option("--max-distance", max_distance_m, "fusion: drop depth beyond (m)")->capture_default_str();
-  cmd.add_option("--max-incidence", max_incidence_deg, "fusion: drop more grazing measurements (deg)")
-      ->capture_default_str();
-  cmd.add_option("--min-views", min_views, "fusion: images that must agree on a point")->capture_default_str();
-  cmd.add_option("--delta", delta_m, "precision/recall distance threshold (m)")->capture_default_str();
-  cmd.add_option("--voxel", voxel_m, "resampling grid (m)")->capture_default_str();
-  cmd.add_option("--gt-spacing", gt_spacing_m, "ground-truth sampling step (m)")->capture_default_str();
-  cmd.add_option("--depth-noise", depth_noise, "stereo depth noise: sigma = this * depth^2 (0: exact depth)")
-      ->capture_default_str();
-  cmd.add_option("--precise-sigma", precise_sigma_m,
-                 "fusion: measurements with expected error up to this are precise and take over from noisier "
-                 "ones nearby (m; 0: one tier)")
-      ->capture_default_str();
-  cmd.add_option("--noise-seed", noise_seed, "seed of the depth noise (another seed: another draw of the same noise)")
-      ->capture_default_str();
-}
-
-EvalParams EvalArgs::toParams(const CameraIntrinsics& camera) const {
-  EvalParams p;
-  p.fusion.max_distance_m = max_distance_m;
-  p.fusion.max_incidence_deg = max_incidence_deg;
-  p.fusion.min_views = min_views;
-  p.delta_m = delta_m;
-  p.voxel_m = voxel_m;
-  p.gt_spacing_m = gt_spacing_m;
-  p.fusion.noise_per_m2 = depth_noise;
-  p.fusion.precise_sigma_m = precise_sigma_m;
-  p.fusion.seed = noise_seed;
-  p.camera = camera;
-  p.check();
-  return p;
-}
-
 Json evalToJson(const EvalResult& r, const GroundTruth& gt, const EvalParams& params) {
   Json j;
   j["precision"] = r.scores.precision;
@@ -109,14 +78,7 @@ Json evalToJson(const EvalResult& r, const GroundTruth& gt, const EvalParams& pa
                  {"ground_truth", r.scores.ground_truth_points},
                  {"ground_truth_hidden", gt.hidden_points}};
   j["ground_truth_spacing_m"] = {{"step", gt.spacing_m}, {"mean_nearest_neighbour", gt.mean_spacing_m}};
-  j["params"] = {{"delta_m", params.delta_m},
-                 {"voxel_m", params.voxel_m},
-                 {"max_distance_m", params.fusion.max_distance_m},
-                 {"max_incidence_deg", params.fusion.max_incidence_deg},
-                 {"min_views", params.fusion.min_views},
-                 {"depth_noise_per_m2", params.fusion.noise_per_m2},
-                 {"precise_sigma_m", params.fusion.precise_sigma_m},
-                 {"noise_seed", params.fusion.seed}};
+  j["params"] = optionsToJson(params);
   j["timings_s"] = {{"ground_truth", gt.seconds}, {"fusion", r.fuse_s}, {"scoring", r.score_s}};
   return j;
 }
@@ -124,9 +86,9 @@ Json evalToJson(const EvalResult& r, const GroundTruth& gt, const EvalParams& pa
 void addEvalCommand(CLI::App& app) {
   auto args = std::make_shared<Args>();
   CLI::App* cmd = app.add_subcommand("eval", "Score a plan: render, fuse, precision / recall / F-score vs the mesh");
-  args->site.add(*cmd);
-  args->scan.add(*cmd);
-  args->eval.add(*cmd);
+  bindFields(*cmd, args->site);
+  bindFields(*cmd, args->scan);
+  bindFields(*cmd, args->eval);
   cmd->add_option("--plan", args->plan_file, "plan.json to evaluate")->required();
   cmd->add_option("--json", args->json, "JSON results to write");
   cmd->add_option("--save-clouds", args->save_clouds, "write fused.ply and gt.ply (before resampling) here");

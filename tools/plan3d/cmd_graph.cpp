@@ -9,10 +9,7 @@ namespace plan3d::cli {
 namespace {
 
 struct Args {
-  SiteArgs site;
-  ScanArgs scan;
-  GraphArgs graph;
-  std::string map_file;
+  PrepareOptions prepare;
   std::string out = "out/graph.bin";
   std::string json;
   bool list = false;
@@ -20,8 +17,10 @@ struct Args {
 
 void run(const Args& a) {
   Stopwatch total;
-  const Prepared p = prepare(a.site, a.scan, a.graph, a.map_file, "", true);
-  if (!a.out.empty()) saveGraph(p.graph, a.out);
+  Preparation p(a.prepare, scoringProgress());
+  const ViewpointGraph& g = p.graph();
+  const GraphBuildStats& s = p.stats();
+  if (!a.out.empty()) saveGraph(g, a.out);
   const Json j = graphSummary(p, a.list);
   if (!a.json.empty()) writeJsonFile(a.json, j);
   char line[1024];
@@ -29,10 +28,9 @@ void run(const Args& a) {
                 "graph: %s, %zu candidates, %zu edges (%zu by RRT*), %zu components (largest %zu)\n"
                 "scoring %.1f s (%.1f Mrays/s, normals: %s), motions %.1f s; %zu ROI surface voxels\n"
                 "wrote %s%s%s (%.1f s total)",
-                p.job.scene.name.c_str(), p.graph.nodeCount(), p.graph.edges.size(), p.graph.rrt_paths.size(),
-                p.graph.componentCount(), p.graph.largestComponentSize(), p.stats.scoring.seconds,
-                p.stats.scoring.raysPerSecond() / 1e6, p.stats.normals.c_str(), p.stats.motions_s,
-                p.graph.voxel_centers_m.size(), a.out.c_str(), a.json.empty() ? "" : " and ", a.json.c_str(),
+                p.job().scene.name.c_str(), g.nodeCount(), g.edges.size(), g.rrt_paths.size(), g.componentCount(),
+                g.largestComponentSize(), s.scoring.seconds, s.scoring.raysPerSecond() / 1e6, s.normals.c_str(),
+                s.motions_s, g.voxel_centers_m.size(), a.out.c_str(), a.json.empty() ? "" : " and ", a.json.c_str(),
                 total.seconds());
   say(line);
 }
@@ -42,10 +40,7 @@ void run(const Args& a) {
 void addGraphCommand(CLI::App& app) {
   auto args = std::make_shared<Args>();
   CLI::App* cmd = app.add_subcommand("graph", "Build the candidate viewpoint graph: candidates, scores, motions");
-  args->site.add(*cmd);
-  args->scan.add(*cmd);
-  args->graph.add(*cmd);
-  cmd->add_option("--map", args->map_file, "reuse a saved map (.ot) instead of integrating the scan");
+  bindFields(*cmd, args->prepare, kGraphKeys);
   cmd->add_option("--out", args->out, "graph file to write")->capture_default_str();
   cmd->add_option("--json", args->json, "JSON summary to write");
   cmd->add_flag("--list", args->list, "add every candidate's pose and score to the JSON");

@@ -10,8 +10,7 @@ namespace plan3d::cli {
 namespace {
 
 struct MapArgs {
-  SiteArgs site;
-  ScanArgs scan;
+  PrepareOptions prepare;
   std::string out = "out/map.ot";
   std::string json;
   std::string export_colmap;
@@ -41,13 +40,12 @@ Json mapSummary(const Job& job, const InitialScan& scan, const OccupancyMap& map
 }
 
 void run(const MapArgs& a) {
-  const Job job = loadJob(a.site.toOptions());
-  const ScanOptions scan_options = a.scan.toOptions();
+  Preparation p(a.prepare);
+  const Job& job = p.job();
   Stopwatch total;
-  const InitialScan scan = runInitialScan(job, scan_options);
-  const MapParams params = a.scan.mapParams(scan, job);
-  double integration_s = 0;
-  const OccupancyMap map = buildMap(scan, params, &integration_s);
+  const InitialScan& scan = p.scan();
+  const OccupancyMap& map = p.map();
+  const double integration_s = p.integrationSeconds();
   if (!a.out.empty()) map.save(a.out);
   if (!a.export_colmap.empty()) {
     writeColmapWorkspace(a.export_colmap, scan.images, a.export_format == "binary");
@@ -73,8 +71,7 @@ void run(const MapArgs& a) {
 void addMapCommand(CLI::App& app, int* /*threads*/) {
   auto args = std::make_shared<MapArgs>();
   CLI::App* cmd = app.add_subcommand("map", "Fly the initial pattern (or read a COLMAP workspace) and build the occupancy map");
-  args->site.add(*cmd);
-  args->scan.add(*cmd);
+  bindFields(*cmd, args->prepare, kMapKeys);
   cmd->add_option("--out", args->out, "map file to write (.ot)")->capture_default_str();
   cmd->add_option("--json", args->json, "JSON summary to write");
   cmd->add_option("--export-colmap", args->export_colmap,

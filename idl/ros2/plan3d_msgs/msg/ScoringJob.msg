@@ -8,7 +8,5 @@ uint32[] mesh_triangles
 uint32 width
 uint32 height
 float64 focal_px
-float64 max_range_m
-float64 discount
-uint32 coarse_factor
+string params           # InfoParams as JSON (docs/FORMATS.md)
 bool use_mesh

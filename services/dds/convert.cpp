@@ -1,4 +1,4 @@
-#include "dds/convert.hpp"
+#include "services/dds/convert.hpp"
 
 #include <chrono>
 #include <cmath>
@@ -6,6 +6,7 @@
 #include <sstream>
 
 #include "core/error.hpp"
+#include "io/options_json.hpp"
 
 namespace plan3d::dds {
 
@@ -91,9 +92,15 @@ Region fromMsg(const plan3d_msgs_msg_dds__Region_& m, const std::string& field) 
   return Region::fromPrism(p);
 }
 
-void toMsg(const Plan& plan, const std::vector<std::string>& errors, plan3d_msgs_msg_dds__Plan_* out) {
+void toMsg(const Plan& plan, const std::vector<std::string>& errors, plan3d_msgs_msg_dds__Plan_* out,
+           const std::string& options_json) {
   setHeader(&out->header_, "world");
   out->method_ = dupString(plan.method);
+  out->seed_ = dupString(plan.seed);
+  out->objective_model_ = dupString(plan.objective_model);
+  out->roi_voxels_ = static_cast<uint32_t>(plan.roi_voxels);
+  out->evaluations_ = plan.evaluations;
+  out->options_ = dupString(options_json);
   out->status_ = dupString(toString(plan.status));
   out->budget_kind_ = dupString(plan.budget.kind == Budget::Kind::kDistance ? "distance" : "time");
   out->budget_ = plan.budget.value;
@@ -125,9 +132,13 @@ void toMsg(const Plan& plan, const std::vector<std::string>& errors, plan3d_msgs
   out->planning_s_ = plan.planning_s;
 }
 
-Plan fromMsg(const plan3d_msgs_msg_dds__Plan_& m) {
+Plan fromMsg(const plan3d_msgs_msg_dds__Plan_& m, std::vector<std::string>* check_errors) {
   Plan p;
   p.method = str(m.method_);
+  p.seed = str(m.seed_);
+  p.objective_model = str(m.objective_model_);
+  p.roi_voxels = m.roi_voxels_;
+  p.evaluations = m.evaluations_;
   p.budget.kind = str(m.budget_kind_) == "time" ? Budget::Kind::kTime : Budget::Kind::kDistance;
   p.budget.value = m.budget_;
   p.length_m = m.length_m_;
@@ -156,6 +167,11 @@ Plan fromMsg(const plan3d_msgs_msg_dds__Plan_& m) {
     for (uint32_t k = 0; k < m.segments_._buffer[i].points_._length; ++k)
       seg.push_back(fromMsg(m.segments_._buffer[i].points_._buffer[k]));
     p.segments.push_back(seg);
+  }
+  if (check_errors) {
+    check_errors->clear();
+    for (uint32_t i = 0; i < m.check_errors_._length; ++i) check_errors->push_back(str(m.check_errors_._buffer[i]));
+    if (!m.check_ok_ && check_errors->empty()) check_errors->push_back("the service's recheck failed (no reason given)");
   }
   return p;
 }
@@ -468,6 +484,27 @@ void toMsg(const TriangleMesh& mesh, plan3d_msgs_msg_dds__ScoringJob_* out) {
   allocSequence<dds_sequence_uint32, uint32_t>(out->mesh_triangles_, 3 * mesh.triangles.size());
   for (size_t i = 0; i < mesh.triangles.size(); ++i)
     for (int a = 0; a < 3; ++a) out->mesh_triangles_._buffer[3 * i + a] = mesh.triangles[i][a];
+}
+
+void toMsg(const InfoParams& params, plan3d_msgs_msg_dds__ScoringJob_* out) {
+  out->width_ = static_cast<uint32_t>(params.camera.width_px);
+  out->height_ = static_cast<uint32_t>(params.camera.height_px);
+  out->focal_px_ = params.camera.fx_px;
+  out->params_ = dupString(optionsToJson(params).dump());
+}
+
+InfoParams infoParamsFromMsg(const plan3d_msgs_msg_dds__ScoringJob_& job) {
+  InfoParams p;
+  if (job.width_ == 0 || job.height_ == 0 || job.width_ > 8192 || job.height_ > 8192)
+    throw InputError("scoring_job.width", toText(job.width_) + "x" + toText(job.height_),
+                     "width and height must both be within [1, 8192]");
+  requirePositive(job.focal_px_, "scoring_job.focal_px");
+  p.camera = CameraIntrinsics::make(static_cast<int>(job.width_), static_cast<int>(job.height_), job.focal_px_);
+  const std::string text = str(job.params_);
+  if (text.size() > 65536) throw InputError("scoring_job.params", toText(text.size()) + " bytes", "at most 65536");
+  optionsFromJson(parseJson(text, "scoring_job.params"), p, "scoring_job.params");
+  p.check();
+  return p;
 }
 
 TriangleMesh meshFromMsg(const plan3d_msgs_msg_dds__ScoringJob_& job) {

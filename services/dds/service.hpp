@@ -15,7 +15,7 @@
 #include <optional>
 #include <string>
 
-#include "dds/dds.hpp"
+#include "services/dds/dds.hpp"
 
 namespace plan3d::dds {
 

@@ -8,12 +8,13 @@
 
 #include "core/camera.hpp"
 #include "core/geometry.hpp"
-#include "dds/dds.hpp"
-#include "dds/types.hpp"
+#include "services/dds/dds.hpp"
+#include "services/dds/types.hpp"
 #include "mapping/occupancy_map.hpp"
 #include "motion/graph.hpp"
 #include "planning/plan.hpp"
 #include "scene/mesh.hpp"
+#include "scoring/information.hpp"
 
 namespace plan3d::dds {
 
@@ -32,8 +33,11 @@ void setHeader(std_msgs_msg_dds__Header_* h, const std::string& frame);
 /// positive nose-down, so it is minus plan3d's).
 void toMsg(const ViewPose& v, geometry_msgs_msg_dds__Pose_* out);
 
-void toMsg(const Plan& plan, const std::vector<std::string>& check_errors, plan3d_msgs_msg_dds__Plan_* out);
-Plan fromMsg(const plan3d_msgs_msg_dds__Plan_& p);
+/// @param options_json the settings it was planned with (plan.json's "options"), or ""
+void toMsg(const Plan& plan, const std::vector<std::string>& check_errors, plan3d_msgs_msg_dds__Plan_* out,
+           const std::string& options_json = "");
+/// The plan, and its recheck's errors if asked (a plan whose check failed without a reason gets one).
+Plan fromMsg(const plan3d_msgs_msg_dds__Plan_& p, std::vector<std::string>* check_errors = nullptr);
 void toPath(const Plan& plan, nav_msgs_msg_dds__Path_* out);
 /// RViz: the path (line strip), capture views (red spheres), matching views (orange).
 void toMarkers(const Plan& plan, visualization_msgs_msg_dds__MarkerArray_* out);
@@ -64,6 +68,10 @@ void toMsg(const std::vector<Eigen::Vector3f>& points, sensor_msgs_msg_dds__Poin
 void toMsg(const ViewObservations& o, plan3d_msgs_msg_dds__ScoredView_* out);
 ViewObservations fromMsg(const plan3d_msgs_msg_dds__ScoredView_& v);
 void toMsg(const TriangleMesh& mesh, plan3d_msgs_msg_dds__ScoringJob_* out);
+/// The scoring camera and every information parameter (the JSON form of InfoParams).
+void toMsg(const InfoParams& params, plan3d_msgs_msg_dds__ScoringJob_* out);
+/// Throws InputError naming "scoring_job.params..." for a bad or unknown parameter.
+InfoParams infoParamsFromMsg(const plan3d_msgs_msg_dds__ScoringJob_& job);
 TriangleMesh meshFromMsg(const plan3d_msgs_msg_dds__ScoringJob_& job);
 
 std::string toString(const dds_sequence_octet& s);

@@ -1,4 +1,4 @@
-#include "dds/service.hpp"
+#include "services/dds/service.hpp"
 
 #include <iomanip>
 #include <sstream>

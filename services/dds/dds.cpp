@@ -1,4 +1,4 @@
-#include "dds/dds.hpp"
+#include "services/dds/dds.hpp"
 
 #include <cstdlib>
 

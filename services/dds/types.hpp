@@ -2,7 +2,7 @@
 /// The idlc-generated message types, registered with the C++ layer.
 
 #include "builtin_interfaces.h"
-#include "dds/dds.hpp"
+#include "services/dds/dds.hpp"
 #include "geometry_msgs.h"
 #include "nav_msgs.h"
 #include "octomap_msgs.h"

@@ -18,6 +18,7 @@
 #include "mapping/voxel_grid.hpp"
 #include "pipeline/job.hpp"
 #include "scene/depth_mesh.hpp"
+#include "scene/raycaster.hpp"
 #include "scoring/scorer.hpp"
 #include "motion/graph.hpp"
 #include "viewpoints/candidates.hpp"
@@ -52,18 +53,7 @@ double rawRaysPerSecond(RTCScene scene, const std::vector<ViewPose>& views, cons
     forEachPixelPacket(cam.width_px, cam.height_px, [&](const PixelPacket& px) {
       for (int k = 0; k < 16; ++k) {
         const Eigen::Vector3f d = (rot * cam.rayCamera(px.u[k], px.v[k]).cast<float>()).normalized();
-        rh.ray.org_x[k] = org.x();
-        rh.ray.org_y[k] = org.y();
-        rh.ray.org_z[k] = org.z();
-        rh.ray.dir_x[k] = d.x();
-        rh.ray.dir_y[k] = d.y();
-        rh.ray.dir_z[k] = d.z();
-        rh.ray.tnear[k] = 0.f;
-        rh.ray.tfar[k] = t_far;
-        rh.ray.mask[k] = 0xFFFFFFFF;
-        rh.ray.time[k] = 0.f;
-        rh.ray.flags[k] = 0;
-        rh.hit.geomID[k] = RTC_INVALID_GEOMETRY_ID;
+        setPacketRay(rh, k, org, d, 0.f, t_far);
       }
       rtcIntersect16(px.valid, scene, &context, &rh);
       for (int k = 0; k < 16; ++k) local += px.valid[k] && rh.hit.geomID[k] != RTC_INVALID_GEOMETRY_ID;

@@ -48,33 +48,35 @@ class PointHash {
     }
   }
   bool anyWithin(const Eigen::Vector3f& p, float r) const {
-    const Eigen::Vector3i c = cellOf(p, inv_);
     const float r2 = r * r;
-    for (int dz = -1; dz <= 1; ++dz)
-      for (int dy = -1; dy <= 1; ++dy)
-        for (int dx = -1; dx <= 1; ++dx) {
-          auto it = ranges_.find(keyOf(c + Eigen::Vector3i(dx, dy, dz)));
-          if (it == ranges_.end()) continue;
-          for (uint32_t k = it->second.first; k < it->second.second; ++k)
-            if ((points_[order_[k]] - p).squaredNorm() <= r2) return true;
-        }
-    return false;
+    return visitNeighbourCells(p, [&](uint32_t i) { return (points_[i] - p).squaredNorm() <= r2; });
   }
   float nearestWithinCells(const Eigen::Vector3f& p, uint32_t self) const {
-    const Eigen::Vector3i c = cellOf(p, inv_);
     float best = INFINITY;
-    for (int dz = -1; dz <= 1; ++dz)
-      for (int dy = -1; dy <= 1; ++dy)
-        for (int dx = -1; dx <= 1; ++dx) {
-          auto it = ranges_.find(keyOf(c + Eigen::Vector3i(dx, dy, dz)));
-          if (it == ranges_.end()) continue;
-          for (uint32_t k = it->second.first; k < it->second.second; ++k)
-            if (order_[k] != self) best = std::min(best, (points_[order_[k]] - p).squaredNorm());
-        }
+    visitNeighbourCells(p, [&](uint32_t i) {
+      if (i != self) best = std::min(best, (points_[i] - p).squaredNorm());
+      return false;
+    });
     return std::sqrt(best);
   }
 
  private:
+  // Calls f(point index) for every point in p's cell and the 26 around it, until f returns true;
+  // returns whether it did.
+  template <typename F>
+  bool visitNeighbourCells(const Eigen::Vector3f& p, F&& f) const {
+    const Eigen::Vector3i c = cellOf(p, inv_);
+    for (int dz = -1; dz <= 1; ++dz)
+      for (int dy = -1; dy <= 1; ++dy)
+        for (int dx = -1; dx <= 1; ++dx) {
+          auto it = ranges_.find(keyOf(c + Eigen::Vector3i(dx, dy, dz)));
+          if (it == ranges_.end()) continue;
+          for (uint32_t k = it->second.first; k < it->second.second; ++k)
+            if (f(order_[k])) return true;
+        }
+    return false;
+  }
+
   double inv_;
   const PointCloud& points_;
   std::vector<uint32_t> order_;

@@ -24,22 +24,6 @@ struct PositionCloud {
 using KdTree = nanoflann::KDTreeSingleIndexAdaptor<nanoflann::L2_Simple_Adaptor<double, PositionCloud>,
                                                    PositionCloud, 3, uint32_t>;
 
-size_t sharedCount(const std::vector<uint32_t>& a, const std::vector<uint32_t>& b) {
-  size_t i = 0, j = 0, n = 0;
-  while (i < a.size() && j < b.size()) {
-    if (a[i] < b[j]) {
-      ++i;
-    } else if (b[j] < a[i]) {
-      ++j;
-    } else {
-      ++n;
-      ++i;
-      ++j;
-    }
-  }
-  return n;
-}
-
 uint64_t mix(uint64_t x) {  // splitmix64
   x += 0x9E3779B97F4A7C15ull;
   x = (x ^ (x >> 30)) * 0xBF58476D1CE4E5B9ull;
@@ -60,7 +44,8 @@ void GraphParams::check() const {
 
 bool matchable(const std::vector<uint32_t>& a, const std::vector<uint32_t>& b, double alpha) {
   if (a.empty() || b.empty()) return false;
-  return static_cast<double>(sharedCount(a, b)) >= alpha * 0.5 * static_cast<double>(a.size() + b.size());
+  return static_cast<double>(sortedIntersectionSize(a, b)) >=
+         alpha * 0.5 * static_cast<double>(a.size() + b.size());
 }
 
 bool matchable(const ViewObservations& a, const ViewObservations& b, double alpha) {

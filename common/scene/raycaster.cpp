@@ -171,18 +171,7 @@ void MeshRaycaster::render(const CameraIntrinsics& camera, const Eigen::Isometry
             valid[k] = u < camera.width_px ? -1 : 0;
             // Unnormalised direction with camera z = 1: Embree's t is then the z-depth.
             const Eigen::Vector3f d = rot * camera.rayCamera(std::min(u, camera.width_px - 1), v).cast<float>();
-            rh.ray.org_x[k] = org.x();
-            rh.ray.org_y[k] = org.y();
-            rh.ray.org_z[k] = org.z();
-            rh.ray.dir_x[k] = d.x();
-            rh.ray.dir_y[k] = d.y();
-            rh.ray.dir_z[k] = d.z();
-            rh.ray.tnear[k] = 0.f;
-            rh.ray.tfar[k] = static_cast<float>(std::min(max_range_m / d.norm(), 1e30));
-            rh.ray.mask[k] = 0xFFFFFFFF;
-            rh.ray.time[k] = 0.f;
-            rh.ray.flags[k] = 0;
-            rh.hit.geomID[k] = RTC_INVALID_GEOMETRY_ID;
+            setPacketRay(rh, k, org, d, 0.f, static_cast<float>(std::min(max_range_m / d.norm(), 1e30)));
           }
           rtcIntersect16(valid, scene_.get(), &context, &rh);
           for (int k = 0; k < 16; ++k) {

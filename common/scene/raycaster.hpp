@@ -34,6 +34,24 @@ void forEachPixelPacket(int width_px, int height_px, F&& f) {
   }
 }
 
+/// Lane k of a packet: a ray from `origin` along `direction` over [tnear, tfar], all mask bits
+/// set, time 0, no flags, no hit yet. The values are stored as given: callers compute them.
+inline void setPacketRay(RTCRayHit16& rh, int k, const Eigen::Vector3f& origin,
+                         const Eigen::Vector3f& direction, float tnear, float tfar) {
+  rh.ray.org_x[k] = origin.x();
+  rh.ray.org_y[k] = origin.y();
+  rh.ray.org_z[k] = origin.z();
+  rh.ray.dir_x[k] = direction.x();
+  rh.ray.dir_y[k] = direction.y();
+  rh.ray.dir_z[k] = direction.z();
+  rh.ray.tnear[k] = tnear;
+  rh.ray.tfar[k] = tfar;
+  rh.ray.mask[k] = 0xFFFFFFFF;
+  rh.ray.time[k] = 0.f;
+  rh.ray.flags[k] = 0;
+  rh.hit.geomID[k] = RTC_INVALID_GEOMETRY_ID;
+}
+
 /// The process-wide Embree device (created on first use, with one error callback).
 /// Thread safe.
 RTCDevice embreeDevice();

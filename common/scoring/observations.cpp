@@ -83,8 +83,7 @@ std::vector<uint32_t> ViewObservations::coarseCells() const {
   return out;
 }
 
-size_t ViewObservations::sharedCoarse(const ViewObservations& other) const {
-  const std::vector<uint32_t> a = coarseCells(), b = other.coarseCells();
+size_t sortedIntersectionSize(const std::vector<uint32_t>& a, const std::vector<uint32_t>& b) {
   size_t i = 0, j = 0, n = 0;
   while (i < a.size() && j < b.size()) {
     if (a[i] < b[j]) {
@@ -98,6 +97,10 @@ size_t ViewObservations::sharedCoarse(const ViewObservations& other) const {
     }
   }
   return n;
+}
+
+size_t ViewObservations::sharedCoarse(const ViewObservations& other) const {
+  return sortedIntersectionSize(coarseCells(), other.coarseCells());
 }
 
 ViewObservations ViewObservations::fromEncoded(std::vector<uint8_t> voxels, std::vector<uint8_t> coarse,

@@ -10,6 +10,9 @@
 
 namespace plan3d {
 
+/// |a ∩ b| for two sorted lists of unique ids.
+size_t sortedIntersectionSize(const std::vector<uint32_t>& a, const std::vector<uint32_t>& b);
+
 /// NOTE: voxel ids are delta-encoded as varints (usually 1-2 bytes) followed by one byte q for the
 /// view's factor vi_i * vi_r quantised to q / 255 (vi = q / 255 / discount), so a view costs
 /// 2-3 bytes per observed voxel; coarse cells are delta varints too. Immutable; thread safe.

@@ -201,18 +201,7 @@ ViewObservations RaycastScorer::score(const ViewPose& view, ScoringStats* stats)
       const int* valid = px.valid;
       for (int k = 0; k < 16; ++k) {
         const Eigen::Vector3f d = rot * unit_rays_[static_cast<size_t>(px.v[k]) * cam.width_px + px.u[k]];
-        rh.ray.org_x[k] = org.x();
-        rh.ray.org_y[k] = org.y();
-        rh.ray.org_z[k] = org.z();
-        rh.ray.dir_x[k] = d.x();
-        rh.ray.dir_y[k] = d.y();
-        rh.ray.dir_z[k] = d.z();
-        rh.ray.tnear[k] = 0.f;
-        rh.ray.tfar[k] = t_far;
-        rh.ray.mask[k] = 0xFFFFFFFF;
-        rh.ray.time[k] = 0.f;
-        rh.ray.flags[k] = 0;
-        rh.hit.geomID[k] = RTC_INVALID_GEOMETRY_ID;
+        setPacketRay(rh, k, org, d, 0.f, t_far);
       }
       rtcIntersect16(px.valid, surface_.scene(), &context, &rh);
       bool any = false;
@@ -238,19 +227,11 @@ ViewObservations RaycastScorer::score(const ViewPose& view, ScoringStats* stats)
         // nearer than that would lie in known free space, which the map contradicts, so the
         // search starts there (short rays keep the second query cheap).
         for (int k = 0; k < 16; ++k) {
-          mh.ray.org_x[k] = rh.ray.org_x[k];
-          mh.ray.org_y[k] = rh.ray.org_y[k];
-          mh.ray.org_z[k] = rh.ray.org_z[k];
-          mh.ray.dir_x[k] = rh.ray.dir_x[k];
-          mh.ray.dir_y[k] = rh.ray.dir_y[k];
-          mh.ray.dir_z[k] = rh.ray.dir_z[k];
+          const Eigen::Vector3f o(rh.ray.org_x[k], rh.ray.org_y[k], rh.ray.org_z[k]);
+          const Eigen::Vector3f d(rh.ray.dir_x[k], rh.ray.dir_y[k], rh.ray.dir_z[k]);
           const float crease = static_cast<float>(params_.crease_distance_m) + 1e-3f;
-          mh.ray.tnear[k] = mesh_valid[k] ? std::max(0.f, pending[k].t_voxel - crease) : 0.f;
-          mh.ray.tfar[k] = mesh_valid[k] ? pending[k].t_voxel + crease : 0.f;
-          mh.ray.mask[k] = 0xFFFFFFFF;
-          mh.ray.time[k] = 0.f;
-          mh.ray.flags[k] = 0;
-          mh.hit.geomID[k] = RTC_INVALID_GEOMETRY_ID;
+          setPacketRay(mh, k, o, d, mesh_valid[k] ? std::max(0.f, pending[k].t_voxel - crease) : 0.f,
+                       mesh_valid[k] ? pending[k].t_voxel + crease : 0.f);
         }
         rtcIntersect16(mesh_valid, mesh_->scene(), &context, &mh);
       }

@@ -40,6 +40,15 @@ size_t countMismatches(const OccupancyMap& ours, const octomap::OcTree& referenc
   return bad;
 }
 
+// Depth images of builtin:house from `views` views on the default circle around its ROI.
+std::vector<PosedDepth> captureHouse(const Scene& scene, int views, const CameraIntrinsics& camera) {
+  const MeshRaycaster rc(scene.mesh);
+  const Box3 roi = scene.roi.bounds();
+  CirclePattern p = CirclePattern::defaultFor(roi, 0);
+  p.views = views;
+  return simulateCapture(rc, camera, circleViews(roi, 0, p));
+}
+
 }  // namespace
 
 TEST_CASE("parallel integration ends in the same voxel states as OctoMap's insertPointCloud", "[mapping]") {
@@ -71,13 +80,9 @@ TEST_CASE("parallel integration ends in the same voxel states as OctoMap's inser
 
 TEST_CASE("integrating a simulated capture of builtin:house matches insertPointCloud", "[mapping]") {
   const Scene scene = loadScene("builtin:house");
-  const MeshRaycaster rc(scene.mesh);
-  const Box3 roi = scene.roi.bounds();
-  CirclePattern p = CirclePattern::defaultFor(roi, 0);
-  p.views = 3;
   MapParams params;
   params.max_range_m = 40;
-  const auto images = simulateCapture(rc, CameraIntrinsics::make(150, 112, 86), circleViews(roi, 0, p));
+  const auto images = captureHouse(scene, 3, CameraIntrinsics::make(150, 112, 86));
   OccupancyMap ours(params);
   octomap::OcTree reference(params.resolution_m);
   configureTree(reference, params);
@@ -92,14 +97,11 @@ TEST_CASE("integrating a simulated capture of builtin:house matches insertPointC
 
 TEST_CASE("ROI counts and the dense grid agree with per-voxel queries", "[mapping]") {
   const Scene scene = loadScene("builtin:house");
-  const MeshRaycaster rc(scene.mesh);
   const Box3 roi = scene.roi.bounds();
-  CirclePattern p = CirclePattern::defaultFor(roi, 0);
-  p.views = 4;
   MapParams params;
   params.max_range_m = 50;
   OccupancyMap map(params);
-  for (const PosedDepth& im : simulateCapture(rc, CameraIntrinsics::make(200, 150, 115), circleViews(roi, 0, p)))
+  for (const PosedDepth& im : captureHouse(scene, 4, CameraIntrinsics::make(200, 150, 115)))
     map.integrate(im);
   const VoxelCounts c = map.counts(scene.roi);
   CHECK(c.free > 0);

@@ -20,6 +20,23 @@ uint64_t packFace(int axis, int side, int slice, int v, int u) {
 
 bool isFree(VoxelState s) { return s == VoxelState::kFree; }
 
+void unpackFace(uint64_t key, int* axis, int* side, int* slice, int* v, int* u) {
+  *axis = static_cast<int>(key >> 61);
+  *side = ((key >> 60) & 1) ? 1 : -1;
+  *slice = static_cast<int>((key >> 40) & kCoordMask);
+  *v = static_cast<int>((key >> 20) & kCoordMask);
+  *u = static_cast<int>(key & kCoordMask);
+}
+
+// The non-free voxel behind a face.
+Eigen::Vector3i voxelOfFace(int axis, int slice, int v, int u) {
+  Eigen::Vector3i c;
+  c[axis] = slice;
+  c[(axis + 1) % 3] = u;
+  c[(axis + 2) % 3] = v;
+  return c;
+}
+
 }  // namespace
 
 ObservableSurface::ObservableSurface(const VoxelGrid& grid, const Region& roi)
@@ -28,12 +45,20 @@ ObservableSurface::ObservableSurface(const VoxelGrid& grid, const Region& roi)
       inv_resolution_(1.0 / grid.resolution()),
       origin_f_(origin_m_.cast<float>()),
       inv_resolution_f_(static_cast<float>(inv_resolution_)) {
-  const Eigen::Vector3i dims = grid.dims();
-  const Eigen::Vector3i bdims = grid.brickDims();
-  constexpr int B = VoxelGrid::kBrick;
+  const std::vector<uint64_t> faces = collectFaces();
+  collectRoiVoxels(faces, roi);
+  mergeRects(faces);
+  buildFaceTable();
+  computeMapNormals();
+  buildScene();
+}
 
-  // 1. Every face between a free voxel and a non-free neighbour, found brick by brick: inside a
-  //    uniform brick there are none, so only its boundary layers are looked at.
+// Every face between a free voxel and a non-free neighbour, sorted, found brick by brick: inside
+// a uniform brick there are none, so only its boundary layers are looked at.
+std::vector<uint64_t> ObservableSurface::collectFaces() const {
+  const Eigen::Vector3i dims = grid_.dims();
+  const Eigen::Vector3i bdims = grid_.brickDims();
+  constexpr int B = VoxelGrid::kBrick;
   tbb::enumerable_thread_specific<std::vector<uint64_t>> local_faces;
   tbb::parallel_for(0, bdims.z(), [&](int bz) {
     std::vector<uint64_t>& faces = local_faces.local();
@@ -41,7 +66,7 @@ ObservableSurface::ObservableSurface(const VoxelGrid& grid, const Region& roi)
       for (int bx = 0; bx < bdims.x(); ++bx) {
         const Eigen::Vector3i b(bx, by, bz);
         VoxelState state;
-        const bool uniform = grid.brickUniform(bx, by, bz, &state);
+        const bool uniform = grid_.brickUniform(bx, by, bz, &state);
         for (int axis = 0; axis < 3; ++axis) {
           const int ua = (axis + 1) % 3, va = (axis + 2) % 3;
           for (int side : {+1, -1}) {
@@ -52,7 +77,7 @@ ObservableSurface::ObservableSurface(const VoxelGrid& grid, const Region& roi)
               nb[axis] += side;
               if (nb[axis] < 0 || nb[axis] >= bdims[axis]) continue;
               VoxelState ns;
-              if (grid.brickUniform(nb.x(), nb.y(), nb.z(), &ns) && isFree(ns)) continue;
+              if (grid_.brickUniform(nb.x(), nb.y(), nb.z(), &ns) && isFree(ns)) continue;
               // Only the layer that touches the neighbour brick.
               if (side > 0) lo[axis] = hi[axis]; else hi[axis] = lo[axis];
             }
@@ -62,7 +87,7 @@ ObservableSurface::ObservableSurface(const VoxelGrid& grid, const Region& roi)
                   Eigen::Vector3i n(x, y, z);
                   n[axis] += side;
                   if (n[axis] < 0 || n[axis] >= dims[axis]) continue;
-                  if (!isFree(grid.at(x, y, z)) || isFree(grid.at(n.x(), n.y(), n.z()))) continue;
+                  if (!isFree(grid_.at(x, y, z)) || isFree(grid_.at(n.x(), n.y(), n.z()))) continue;
                   faces.push_back(packFace(axis, side, n[axis], n[va], n[ua]));
                 }
           }
@@ -73,41 +98,30 @@ ObservableSurface::ObservableSurface(const VoxelGrid& grid, const Region& roi)
   std::vector<uint64_t> faces;
   for (auto& f : local_faces) faces.insert(faces.end(), f.begin(), f.end());
   tbb::parallel_sort(faces.begin(), faces.end());
+  return faces;
+}
 
-  auto unpack = [](uint64_t key, int* axis, int* side, int* slice, int* v, int* u) {
-    *axis = static_cast<int>(key >> 61);
-    *side = ((key >> 60) & 1) ? 1 : -1;
-    *slice = static_cast<int>((key >> 40) & kCoordMask);
-    *v = static_cast<int>((key >> 20) & kCoordMask);
-    *u = static_cast<int>(key & kCoordMask);
-  };
-  auto voxelOfFace = [](int axis, int slice, int v, int u) {
-    Eigen::Vector3i c;
-    c[axis] = slice;
-    c[(axis + 1) % 3] = u;
-    c[(axis + 2) % 3] = v;
-    return c;
-  };
+// The ROI voxels behind the faces get ids, in grid-index order.
+void ObservableSurface::collectRoiVoxels(const std::vector<uint64_t>& faces, const Region& roi) {
+  tbb::enumerable_thread_specific<std::vector<size_t>> local;
+  tbb::parallel_for(tbb::blocked_range<size_t>(0, faces.size(), 4096), [&](const auto& r) {
+    auto& out = local.local();
+    for (size_t i = r.begin(); i < r.end(); ++i) {
+      int axis, side, slice, v, u;
+      unpackFace(faces[i], &axis, &side, &slice, &v, &u);
+      const Eigen::Vector3i c = voxelOfFace(axis, slice, v, u);
+      if (roi.contains(grid_.center(c.x(), c.y(), c.z()))) out.push_back(grid_.index(c.x(), c.y(), c.z()));
+    }
+  });
+  for (auto& l : local) surface_grid_index_.insert(surface_grid_index_.end(), l.begin(), l.end());
+  tbb::parallel_sort(surface_grid_index_.begin(), surface_grid_index_.end());
+  surface_grid_index_.erase(std::unique(surface_grid_index_.begin(), surface_grid_index_.end()),
+                            surface_grid_index_.end());
+}
 
-  // 2. The ROI voxels behind the faces get ids, in grid-index order.
-  {
-    tbb::enumerable_thread_specific<std::vector<size_t>> local;
-    tbb::parallel_for(tbb::blocked_range<size_t>(0, faces.size(), 4096), [&](const auto& r) {
-      auto& out = local.local();
-      for (size_t i = r.begin(); i < r.end(); ++i) {
-        int axis, side, slice, v, u;
-        unpack(faces[i], &axis, &side, &slice, &v, &u);
-        const Eigen::Vector3i c = voxelOfFace(axis, slice, v, u);
-        if (roi.contains(grid.center(c.x(), c.y(), c.z()))) out.push_back(grid.index(c.x(), c.y(), c.z()));
-      }
-    });
-    for (auto& l : local) surface_grid_index_.insert(surface_grid_index_.end(), l.begin(), l.end());
-    tbb::parallel_sort(surface_grid_index_.begin(), surface_grid_index_.end());
-    surface_grid_index_.erase(std::unique(surface_grid_index_.begin(), surface_grid_index_.end()),
-                              surface_grid_index_.end());
-  }
-
-  // 3. Greedy merge: runs of faces along u in a row, stacked over consecutive rows of equal runs.
+// Greedy merge of the sorted faces: runs of faces along u in a row, stacked over consecutive rows
+// of equal runs.
+void ObservableSurface::mergeRects(const std::vector<uint64_t>& faces) {
   for (size_t i = 0; i < faces.size();) {
     const uint64_t plane = faces[i] >> 40;
     size_t j = i;
@@ -116,19 +130,19 @@ ObservableSurface::ObservableSurface(const VoxelGrid& grid, const Region& roi)
     int prev_v = -2;
     for (size_t k = i; k < j;) {
       int axis, side, slice, v, u;
-      unpack(faces[k], &axis, &side, &slice, &v, &u);
+      unpackFace(faces[k], &axis, &side, &slice, &v, &u);
       std::vector<uint32_t> next_open;
       size_t o = 0;
       const bool adjacent = (v == prev_v + 1);
       while (k < j) {
         int a2, s2, sl2, v2, u0;
-        unpack(faces[k], &a2, &s2, &sl2, &v2, &u0);
+        unpackFace(faces[k], &a2, &s2, &sl2, &v2, &u0);
         if (v2 != v) break;
         int u1 = u0;
         ++k;
         while (k < j) {
           int a3, s3, sl3, v3, u3;
-          unpack(faces[k], &a3, &s3, &sl3, &v3, &u3);
+          unpackFace(faces[k], &a3, &s3, &sl3, &v3, &u3);
           if (v3 != v || u3 != u1 + 1) break;
           u1 = u3;
           ++k;
@@ -152,8 +166,10 @@ ObservableSurface::ObservableSurface(const VoxelGrid& grid, const Region& roi)
     }
     i = j;
   }
+}
 
-  // 4. Face table: the surface id behind every cell of every rect.
+// Face table: the surface id behind every cell of every rect.
+void ObservableSurface::buildFaceTable() {
   uint32_t offset = 0;
   for (Rect& r : rects_) {
     r.table_offset = offset;
@@ -166,27 +182,31 @@ ObservableSurface::ObservableSurface(const VoxelGrid& grid, const Region& roi)
       for (int v = r.v0; v <= r.v1; ++v) {
         const Eigen::Vector3i c = voxelOfFace(r.axis, r.slice, v, u);
         face_surface_id_[r.table_offset + static_cast<size_t>(u - r.u0) * (r.v1 - r.v0 + 1) + (v - r.v0)] =
-            idOfGridIndex(grid.index(c.x(), c.y(), c.z()));
+            idOfGridIndex(grid_.index(c.x(), c.y(), c.z()));
       }
   });
+}
 
-  // 5. Map normals: towards the free voxels among the 26 neighbours.
+// Map normals: towards the free voxels among the 26 neighbours.
+void ObservableSurface::computeMapNormals() {
   map_normal_.resize(surface_grid_index_.size());
   tbb::parallel_for(size_t(0), surface_grid_index_.size(), [&](size_t id) {
-    const Eigen::Vector3i c = grid.coordsOf(surface_grid_index_[id]);
+    const Eigen::Vector3i c = grid_.coordsOf(surface_grid_index_[id]);
     Eigen::Vector3f n = Eigen::Vector3f::Zero();
     for (int dz = -1; dz <= 1; ++dz)
       for (int dy = -1; dy <= 1; ++dy)
         for (int dx = -1; dx <= 1; ++dx) {
           if ((dx | dy | dz) == 0) continue;
-          if (isFree(grid.atOrUnknown(c.x() + dx, c.y() + dy, c.z() + dz)))
+          if (isFree(grid_.atOrUnknown(c.x() + dx, c.y() + dy, c.z() + dz)))
             n += Eigen::Vector3f(dx, dy, dz).normalized();
         }
     const float len = n.norm();
     map_normal_[id] = len > 1e-6f ? Eigen::Vector3f(n / len) : Eigen::Vector3f(0, 0, 1);
   });
+}
 
-  // 6. The Embree scene: one quad per rect.
+// The Embree scene: one quad per rect.
+void ObservableSurface::buildScene() {
   RTCDevice device = embreeDevice();
   RTCScene scene = rtcNewScene(device);
   rtcSetSceneBuildQuality(scene, RTC_BUILD_QUALITY_HIGH);
@@ -195,8 +215,8 @@ ObservableSurface::ObservableSurface(const VoxelGrid& grid, const Region& roi)
                                                          3 * sizeof(float), 4 * std::max<size_t>(rects_.size(), 1)));
   auto* ib = static_cast<uint32_t*>(rtcSetNewGeometryBuffer(geom, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT4,
                                                             4 * sizeof(uint32_t), std::max<size_t>(rects_.size(), 1)));
-  const Vec3 origin = grid.minCorner();
-  const double res = grid.resolution();
+  const Vec3 origin = grid_.minCorner();
+  const double res = grid_.resolution();
   tbb::parallel_for(size_t(0), rects_.size(), [&](size_t ri) {
     const Rect& r = rects_[ri];
     const int ua = (r.axis + 1) % 3, va = (r.axis + 2) % 3;

@@ -71,6 +71,14 @@ class ObservableSurface {
   size_t memoryBytes() const;
 
  private:
+  // The construction, step by step (each uses what the ones before it made).
+  std::vector<uint64_t> collectFaces() const;  // free/non-free faces, packed and sorted
+  void collectRoiVoxels(const std::vector<uint64_t>& faces, const Region& roi);  // surface_grid_index_
+  void mergeRects(const std::vector<uint64_t>& faces);                           // rects_
+  void buildFaceTable();                                                         // face_surface_id_
+  void computeMapNormals();                                                      // map_normal_
+  void buildScene();                                                             // scene_
+
   const VoxelGrid& grid_;
   Vec3 origin_m_;            // the grid's minimum corner
   double inv_resolution_;

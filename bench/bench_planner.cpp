@@ -37,7 +37,9 @@ int run(int argc, char** argv) {
   PrepareOptions prep;
   std::string out_dir = "out/bench_planner";
   std::vector<double> budgets = {300, 600, 900, 1500, 3000};
-  std::vector<std::string> methods = {"recursive", "greedy", "cost-benefit", "greedy-tour", "milp", "hemisphere", "circle", "meander"};
+  std::vector<std::string> methods;  // default: the bench's rows of the method table
+  for (const PlanMethod& m : planMethods())
+    if (m.in_bench) methods.push_back(m.name);
   double speed_budget = 900;
   ObjectiveParams objective_params;
   for (int i = 1; i + 1 < argc; i += 2) {
@@ -55,6 +57,7 @@ int run(int argc, char** argv) {
     }
   }
   objective_params.check();  // before the graph is built: a bad name fails at once
+  for (const std::string& m : methods) findPlanMethod(m, "--methods");
   Stopwatch total;
   Preparation p(prep);
   const ViewpointGraph& g = p.graph();
@@ -80,10 +83,15 @@ int run(int argc, char** argv) {
                   plain.evaluations, plain.seconds / std::max(lazy.seconds, 1e-9),
                   lazy.views == plain.views ? "yes" : "NO");
     };
-    row("recursive greedy", [&](bool lazy) { return recursiveGreedy(problem, {lazy}); });
-    row("greedy (next best view)", [&](bool lazy) { return nextBestView(problem, {false, lazy}); });
-    row("cost-benefit", [&](bool lazy) { return nextBestView(problem, {true, lazy}); });
-    row("greedy tour", [&](bool lazy) { return greedyTour(problem, {false, lazy}); });
+    // Every optimiser of the method table that evaluates lazily.
+    for (const PlanMethod& m : planMethods()) {
+      if (m.kind != PlanMethod::Kind::kOptimiser || std::string(m.uses).find("lazy") == std::string::npos) continue;
+      row(m.label, [&](bool lazy) {
+        OptimiserOptions o;
+        o.lazy = lazy;
+        return m.run(problem, o, {});
+      });
+    }
   }
 
   // 2. Objective vs budget, every method through the whole planning step (as plan3d plan).

@@ -22,7 +22,7 @@ if [ "$what" = eval ] || [ "$what" = all ]; then
   for s in "${scenes[@]}"; do
     # The house is small: at 900 m every method covers it; 300 m separates them.
     budget=900; [ "$s" = builtin:house ] && budget=300
-    build/bin/plan3d bench --scene "$s" --budget-m "$budget" --chart-milp-time 10 --out "docs/results/bench/$(name "$s")" |
+    build/bin/plan3d bench --scene "$s" --budget-m "$budget" --milp-time 120 --chart-milp-time 10 --out "docs/results/bench/$(name "$s")" |
       tee "docs/results/bench/$(name "$s").txt"
   done
 fi

@@ -79,6 +79,7 @@ class Preparation {
   /// A scoring function for this job (e.g. remote workers), made when the scoring context is.
   std::function<ScoringContext::ScoreFunction(Preparation&)> make_scorer;
 
+  bool hasScan() const { return scan_.has_value(); }
   bool hasGraph() const { return graph_.has_value(); }
   bool graphLoaded() const { return graph_loaded_; }
   double integrationSeconds() const { return integration_s_; }

@@ -50,7 +50,7 @@ struct PlanningProblem {
   uint32_t end = 0;
   double budget_m = 0;
   /// Added to the cost for every viewpoint visited besides the start: a time budget's per-view
-  /// cost in metres of flight (see budget.hpp); 0 for a distance budget.
+  /// cost in metres of flight (Budget::optimizerViewCost_m, trajectory.hpp); 0 for a distance budget.
   double view_cost_m = 0;
   /// Optional: only these candidates may be chosen (empty: all).
   std::vector<uint8_t> allowed;

@@ -28,12 +28,23 @@ need() {
   fi
 }
 
+# The machine's own Debian sources (never a mirror named here): mmdebstrap pastes a file given
+# as a mirror into the image's sources list, deb822 or one-line.
+debian_sources() {
+  local f
+  for f in /etc/apt/sources.list /etc/apt/sources.list.d/*.list /etc/apt/sources.list.d/*.sources; do
+    [ -s "$f" ] && grep -v '^\s*#' "$f" | grep -q 'bookworm' && grep -qi 'debian' "$f" && echo "$f"
+  done
+  return 0
+}
+
 image() {
   need
   [ -x build/bin/plan3d ] || { echo "build/bin/plan3d missing: run ./tools/demo or ./tools/test first" >&2; exit 1; }
   if ! podman image exists localhost/bookworm-base:latest; then
-    mmdebstrap --variant=minbase --include=ca-certificates bookworm "$state/base.tar" \
-      "deb http://deb.debian.org/debian bookworm main"
+    mapfile -t sources < <(debian_sources)
+    [ ${#sources[@]} -gt 0 ] || { echo "no Debian bookworm sources in /etc/apt" >&2; exit 1; }
+    mmdebstrap --variant=minbase --include=ca-certificates bookworm "$state/base.tar" "${sources[@]}"
     podman import --change 'CMD ["/bin/bash"]' "$state/base.tar" localhost/bookworm-base:latest
   fi
   rm -rf "$state/context" && mkdir -p "$state/context"

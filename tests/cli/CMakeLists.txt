@@ -87,3 +87,20 @@ plan3d_cli_error_test(bench_bad_fraction "--budget-fractions = 0.5,x: \"x\" is n
   bench --budget-fractions 0.5,x --out ${CLI_OUT}/bench_bad)
 plan3d_cli_error_test(bench_unknown_method "--methods = teleport: matches no method"
   bench --methods teleport --out ${CLI_OUT}/bench_teleport)
+
+# A saved graph is used only with the map it was built on (issue 14).
+set_tests_properties(cli.graph_small PROPERTIES FIXTURES_SETUP small_graph)
+set_tests_properties(cli.map_small PROPERTIES FIXTURES_SETUP small_map)
+plan3d_cli_error_test(plan_graph_of_another_map "graph file .*was built on another map"
+  plan --map ${CLI_OUT}/map.ot --graph ${CLI_OUT}/graph.bin --out ${CLI_OUT}/other_map/plan.json)
+set_tests_properties(cli.plan_graph_of_another_map PROPERTIES FIXTURES_REQUIRED "small_graph;small_map")
+
+# serve and up take only the options of the services they run (issue 14).
+if(PLAN3D_BUILD_DDS)
+  plan3d_cli_error_test(serve_planner_rejects_graph_options "not expected: .*--candidates"
+    serve planner --candidates 300)
+  plan3d_cli_error_test(serve_scoring_rejects_site_options "not expected: .*--site"
+    serve scoring --site site.json)
+  plan3d_cli_error_test(call_plan_bad_home "--home = 1,2,z: \"z\" is not a number"
+    call plan --home 1,2,z --wait-service 0)
+endif()

@@ -167,6 +167,12 @@ TEST_CASE("a plan requested from the planner process equals plan3d plan's", "[dd
   CHECK(called.at("options") == local.at("options"));
   CHECK(called.at("seed") == local.at("seed"));
 
+  // The planner latched its plan: a client that joins now still gets it.
+  run({"echo", "plan", "--timeout", "30", "--json", (d / "echo.json").string()}, d / "echo.log");
+  const Json echoed = readJson(d / "echo.json");
+  CHECK(echoed.at("viewpoints").get<size_t>() == called.at("viewpoints").size());
+  CHECK(echoed.at("check_ok") == true);
+
   // A take-off position (--home x,y,z) reaches the service, and gives the local plan.
   const Json& at = called.at("viewpoints")[1].at("position");
   char home[128];
@@ -177,12 +183,6 @@ TEST_CASE("a plan requested from the planner process equals plan3d plan's", "[dd
   const Json called_home = readJson(d / "called_home.json");
   requireSamePlan(called_home, readJson(d / "local_home.json"));
   CHECK(called_home.at("viewpoints")[0].at("type") == "home");
-
-  // The planner latched its plan: a client that joins now still gets it.
-  run({"echo", "plan", "--timeout", "30", "--json", (d / "echo.json").string()}, d / "echo.log");
-  const Json echoed = readJson(d / "echo.json");
-  CHECK(echoed.at("viewpoints").get<size_t>() == called.at("viewpoints").size());
-  CHECK(echoed.at("check_ok") == true);
   CHECK(planner.running());
 }
 

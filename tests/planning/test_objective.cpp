@@ -6,17 +6,10 @@
 
 using namespace plan3d;
 
-namespace {
-ObjectiveParams model(const std::string& cap) {
-  ObjectiveParams p;
-  p.model = cap;
-  return p;
-}
-}  // namespace
 
 TEST_CASE("objective: each voxel saturates at 1 (Eq. 4), summed over voxels (Eq. 2)", "[planning]") {
   const ViewpointGraph& g = test::house().graph();
-  const Objective obj(g, model("paper"));
+  const Objective obj(g, ObjectiveParams{"paper"});
   // One view alone: the sum of its vi, each voxel capped at 1.
   const uint32_t v = 5;
   double expected = 0;
@@ -38,7 +31,7 @@ TEST_CASE("objective is monotone and submodular on random sets", "[planning]") {
   const std::string cap = GENERATE(as<std::string>{}, "paper", "best-views");
   INFO(cap);
   const ViewpointGraph& g = test::house().graph();
-  const Objective obj(g, model(cap));
+  const Objective obj(g, ObjectiveParams{cap});
   std::mt19937 rng(11);
   std::uniform_int_distribution<uint32_t> pick(0, static_cast<uint32_t>(g.nodeCount() - 1));
   for (int trial = 0; trial < 50; ++trial) {
@@ -59,7 +52,7 @@ TEST_CASE("the uncertainty objective caps voxels by how often the scan saw them"
   const ViewpointGraph& g = test::house().graph();
   ObjectiveParams p;
   p.model = "uncertainty";
-  const Objective weighted(g, p), paper(g, model("paper"));
+  const Objective weighted(g, p), paper(g, ObjectiveParams{"paper"});
   CHECK(weighted.maximum() < paper.maximum());
   for (uint32_t id = 0; id < g.voxel_centers_m.size(); id += 97) {
     const double expected = 1.0 / (1.0 + g.voxel_observations[id] / p.uncertainty_scale);
@@ -71,7 +64,7 @@ TEST_CASE("the uncertainty objective caps voxels by how often the scan saw them"
 
 TEST_CASE("best views: a voxel is worth the mean of its xi best factors, however many views see it", "[planning]") {
   const ViewpointGraph& g = test::house().graph();
-  const Objective best(g), paper(g, model("paper"));  // best views is the default
+  const Objective best(g), paper(g, ObjectiveParams{"paper"});  // best views is the default
   REQUIRE(best.bestViews() == 3);
   REQUIRE(paper.bestViews() == 0);
   std::mt19937 rng(5);
@@ -119,5 +112,5 @@ TEST_CASE("best views needs a whole number of views per voxel: any other discoun
   g.voxel_centers_m = {Eigen::Vector3f(0, 0, 0)};
   g.observations.emplace_back(std::vector<std::pair<uint32_t, float>>{{0, 0.5f}}, std::vector<uint32_t>{}, 2.5);
   CHECK_THROWS_WITH(Objective(g), Catch::Contains("discount = 2.5"));
-  CHECK_NOTHROW(Objective(g, model("paper")));
+  CHECK_NOTHROW(Objective(g, ObjectiveParams{"paper"}));
 }

@@ -11,18 +11,13 @@ using namespace plan3d;
 
 namespace {
 
-ObjectiveParams model(const std::string& cap) {
-  ObjectiveParams p;
-  p.model = cap;
-  return p;
-}
 
 struct Problem {
   Objective objective;
   TravelDistances travel;
   PlanningProblem problem;
   explicit Problem(double budget_m, double view_cost_m = 0, const std::string& cap = "best-views")
-      : objective(test::house().graph(), model(cap)), travel(test::house().graph()),
+      : objective(test::house().graph(), ObjectiveParams{cap}), travel(test::house().graph()),
         problem{objective, travel, 0, 0, budget_m, view_cost_m, {}} {
     problem.start = problem.end = bestStartView(objective);
   }

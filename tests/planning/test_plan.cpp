@@ -1,11 +1,13 @@
 #include <catch2/catch.hpp>
 #include <cmath>
+#include <filesystem>
 #include <set>
 
 #include "core/error.hpp"
+#include "house_fixture.hpp"
+#include "io/graph_file.hpp"
 #include "io/plan_json.hpp"
 #include "pipeline/plan_job.hpp"
-#include "house_fixture.hpp"
 
 using namespace plan3d;
 
@@ -147,4 +149,48 @@ TEST_CASE("ours is never below the cost-benefit and greedy-tour paths it also gr
   }
   // Each alternative is taken where it is better, not only computed.
   CHECK(seeds == std::set<std::string>{"recursive", "cost-benefit", "greedy-tour"});
+}
+
+TEST_CASE("a saved map and graph plan as the built ones, with no initial scan", "[planning]") {
+  const test::House& h = test::house();
+  const std::string dir = (std::filesystem::temp_directory_path() / "plan3d_test_saved").string();
+  std::filesystem::create_directories(dir);
+  h.map().save(dir + "/map.ot");
+  saveGraph(h.graph(), dir + "/graph.bin");
+  PrepareOptions o = test::smallHouseOptions(800);
+  o.map_file = dir + "/map.ot";
+  o.graph_file = dir + "/graph.bin";
+  Preparation saved(o);
+  PlanJobOptions po;
+  po.budget = {Budget::Kind::kDistance, 120.0};
+  po.optimiser.local_search_moves = 20;
+  const PlanJobResult a = planJob(h.prep, po), b = planJob(saved, po);
+  CHECK(b.check_errors.empty());
+  CHECK(saved.graphLoaded());
+  CHECK_FALSE(saved.hasScan());  // neither the map nor the graph needed the scan
+  REQUIRE(a.plan.viewpoints.size() == b.plan.viewpoints.size());
+  for (size_t i = 0; i < a.plan.viewpoints.size(); ++i) CHECK(a.plan.viewpoints[i].node == b.plan.viewpoints[i].node);
+  CHECK(a.plan.objective == b.plan.objective);
+}
+
+TEST_CASE("a graph built on another map is refused, naming what differs", "[planning]") {
+  const test::House& h = test::house();
+  const ObservableSurface& surface = h.prep.surface();
+  const Box3 bounds = planningBounds(h.job());
+  CHECK_NOTHROW(checkGraphMatchesMap(h.graph(), h.grid(), surface, bounds, "graph"));
+  ViewpointGraph g = h.graph();
+  g.voxel_size_m = 0.4;
+  CHECK_THROWS_WITH(checkGraphMatchesMap(g, h.grid(), surface, bounds, "graph"),
+                    Catch::Contains("graph = 0.4 m voxels: was built on another map"));
+  g = h.graph();
+  g.voxel_centers_m.pop_back();
+  CHECK_THROWS_WITH(checkGraphMatchesMap(g, h.grid(), surface, bounds, "graph"),
+                    Catch::Contains("surface voxels: was built on another map"));
+  g = h.graph();
+  g.voxel_centers_m[7].x() += 1.0f;
+  CHECK_THROWS_WITH(checkGraphMatchesMap(g, h.grid(), surface, bounds, "graph"), Catch::Contains("surface voxel 7"));
+  g = h.graph();
+  g.views[3].position_m.x() += 1000;
+  CHECK_THROWS_WITH(checkGraphMatchesMap(g, h.grid(), surface, bounds, "graph"),
+                    Catch::Contains("view 3: lies outside this job's planning volume"));
 }

@@ -3,30 +3,17 @@
 
 #include "core/error.hpp"
 #include "mapping/voxel_grid.hpp"
-#include "pipeline/job.hpp"
+#include "house_fixture.hpp"
 #include "viewpoints/candidates.hpp"
 
 using namespace plan3d;
 
 namespace {
 
-struct HouseMap {
-  Job job;
-  InitialScan scan;
-  OccupancyMap map;
-  VoxelGrid grid;
-  HouseMap() : job(loadJob(SiteOptions())), map(MapParams()) {
-    ScanOptions so;
-    so.camera = CameraIntrinsics::make(200, 150, 115);
-    scan = runInitialScan(job, so);
-    map = buildMap(scan, mapParamsFor(job, scan, MapParams(), true));
-    grid = VoxelGrid::fromMap(map, planningBounds(job));
-  }
-};
-
-const HouseMap& house() {
-  static const HouseMap h;
-  return h;
+// Candidates grown on the house's map from its initial scan's views.
+CandidateSet grow(const test::House& h, const FlightSpace& space, const CandidateParams& p) {
+  const PositionValidator validator(h.grid(), space, p.drone);
+  return generateCandidates(validator, h.job().roi, h.scan().views, p);
 }
 
 double distanceToBox(const Vec3& p, const Box3& b) {
@@ -36,26 +23,25 @@ double distanceToBox(const Vec3& p, const Box3& b) {
 }  // namespace
 
 TEST_CASE("every candidate's drone box is in known free space, inside the flight space, outside no-fly zones", "[viewpoints]") {
-  const HouseMap& h = house();
-  FlightSpace space = h.job.space;
+  const test::House& h = test::house();
+  FlightSpace space = h.job().space;
   // A no-fly zone over the garage.
   space.no_fly.push_back(Region::fromBox(Box3(Vec3(5, -5, 0), Vec3(15, 5, 40))));
   CandidateParams p;
   p.max_count = 1500;
-  const PositionValidator validator(h.grid, space, p.drone);
-  const CandidateSet set = generateCandidates(validator, h.job.roi, h.scan.views, p);
+  const CandidateSet set = grow(h, space, p);
   REQUIRE(set.views.size() >= 1000);
   CHECK(set.seeds_used > 0);
   const Vec3 half = p.drone.collisionHalfExtent();
   for (const ViewPose& v : set.views) {
     const Vec3& c = v.position_m;
     // Every voxel the box touches, checked one by one against the map itself.
-    const Eigen::Vector3i lo = h.grid.voxelOf(c - half), hi = h.grid.voxelOf(c + half);
+    const Eigen::Vector3i lo = h.grid().voxelOf(c - half), hi = h.grid().voxelOf(c + half);
     bool all_free = true;
     for (int z = lo.z(); z <= hi.z(); ++z)
       for (int y = lo.y(); y <= hi.y(); ++y)
         for (int x = lo.x(); x <= hi.x(); ++x)
-          all_free &= h.map.state(h.grid.center(x, y, z)) == VoxelState::kFree;
+          all_free &= h.map().state(h.grid().center(x, y, z)) == VoxelState::kFree;
     CHECK(all_free);
     CHECK(space.bounds.contains(c));
     CHECK(c.z() - space.ground_z_m >= space.min_altitude_m);
@@ -66,12 +52,11 @@ TEST_CASE("every candidate's drone box is in known free space, inside the flight
 }
 
 TEST_CASE("candidates are dense near the ROI and sparse far from it, and look towards it", "[viewpoints]") {
-  const HouseMap& h = house();
+  const test::House& h = test::house();
   CandidateParams p;
   p.max_count = 3000;
-  const PositionValidator validator(h.grid, h.job.space, p.drone);
-  const CandidateSet set = generateCandidates(validator, h.job.roi, h.scan.views, p);
-  const Box3 roi = h.job.roi.bounds();
+  const CandidateSet set = grow(h, h.job().space, p);
+  const Box3 roi = h.job().roi.bounds();
   double near_nn = 0, far_nn = 0;
   int near_n = 0, far_n = 0;
   double cos_sum = 0, far_cos = 0;
@@ -127,35 +112,34 @@ TEST_CASE("orientations: towards the ROI centre, Gaussian with the ROI's angular
 }
 
 TEST_CASE("candidate generation is deterministic for a seed", "[viewpoints]") {
-  const HouseMap& h = house();
+  const test::House& h = test::house();
   CandidateParams p;
   p.max_count = 800;
-  const PositionValidator validator(h.grid, h.job.space, p.drone);
-  const CandidateSet a = generateCandidates(validator, h.job.roi, h.scan.views, p);
-  const CandidateSet b = generateCandidates(validator, h.job.roi, h.scan.views, p);
+  const CandidateSet a = grow(h, h.job().space, p);
+  const CandidateSet b = grow(h, h.job().space, p);
   REQUIRE(a.views.size() == b.views.size());
   for (size_t i = 0; i < a.views.size(); ++i) {
     CHECK(a.views[i].position_m == b.views[i].position_m);
     CHECK(a.views[i].yaw_rad == b.views[i].yaw_rad);
   }
   p.seed = 2;
-  const CandidateSet c = generateCandidates(validator, h.job.roi, h.scan.views, p);
+  const CandidateSet c = grow(h, h.job().space, p);
   bool differs = false;
   for (size_t i = 0; i < std::min(a.views.size(), c.views.size()); ++i) differs |= a.views[i].yaw_rad != c.views[i].yaw_rad;
   CHECK(differs);
 }
 
 TEST_CASE("too few grown candidates are topped up with random free positions", "[viewpoints]") {
-  const HouseMap& h = house();
+  const test::House& h = test::house();
   CandidateParams p;
   p.max_count = 400;
   p.min_count = 400;
   p.base_step_m = 12;  // a coarse lattice cannot reach 400 ...
   p.min_separation = 0.05;  // ... but random positions may lie between its points
-  const PositionValidator validator(h.grid, h.job.space, p.drone);
-  const CandidateSet set = generateCandidates(validator, h.job.roi, h.scan.views, p);
+  const CandidateSet set = grow(h, h.job().space, p);
   CHECK(set.from_random > 0);
   CHECK(set.views.size() == 400);
+  const PositionValidator validator(h.grid(), h.job().space, p.drone);
   for (const ViewPose& v : set.views) CHECK(validator.valid(v.position_m));
 }
 

@@ -98,76 +98,52 @@ TopDownInput topDownScene(const Job& job) {
   return top;
 }
 
-void run(const Args& a) {
-  Stopwatch total;
-  EvalParams eval_params;
-  const std::vector<double> fractions = checkArgs(a, &eval_params);
-  const double budget = a.plan.budget.value;
-  Preparation p(a.prepare, scoringProgress());
-  const ViewpointGraph& graph = p.graph();
-  const Job& job = p.job();
-  const double prepare_s = total.seconds();
-  say("bench: " + job.scene.name + ", " + toText(graph.nodeCount()) + " candidates, budget " + toText(budget) + " " +
-      a.plan.budget.unit() + "; ground truth ...");
-  const GroundTruth gt = makeGroundTruth(job, eval_params, false);
-  say("  map and graph " + toText(std::round(prepare_s)) + " s, ground truth " + toText(gt.resampled.size()) +
-      " points from " + toText(gt.raw_points) + " samples " + toText(std::round(gt.seconds)) + " s");
-  const MeshRaycaster scene(job.scene.mesh);
-  const TopDownInput top = topDownScene(job);
+// One row of the table: the plan, its evaluation, and what the run prints and writes of it.
+struct Row {
+  std::string name;
+  Scores s;
+  double objective = 0;
+  size_t captures = 0, matching = 0;
+  double length = 0, time = 0, planning = 0;
+  bool recheck_ok = true;
+};
 
-  std::string csv = "method,precision,recall,fscore,objective,captures,matching,length_m,total_time_s,planning_s,recheck\n";
-  struct Row {
-    std::string name;
-    Scores s;
-    double objective;
-    size_t captures, matching;
-    double length, time, planning;
-  };
-  std::vector<Row> rows;
-  std::vector<Series> curves;
-  for (const Variant& v : variants(job.roi.bounds(), job.scene.ground_z_m, a)) {
-    const PlanJobResult r = planJob(p, v.options);
-    const Plan& plan = r.plan;
-    writeJsonFile(a.out + "/plan_" + slug(v.name) + ".json", planToJson(plan, r.check_errors));
-    const EvalResult e = evaluateViews(job, scene, captureViews(plan), gt, eval_params, false);
-    const size_t caps = plan.captures();
-    rows.push_back({v.name, e.scores, plan.objective, caps, plan.viewpoints.size() - caps, plan.length_m,
-                    plan.total_time_s, plan.planning_s});
-    char line[512];
-    std::snprintf(line, sizeof(line), "%s,%.2f,%.2f,%.2f,%.2f,%zu,%zu,%.1f,%.1f,%.2f,%s\n", v.name.c_str(),
-                  e.scores.precision, e.scores.recall, e.scores.fscore, plan.objective, caps, plan.viewpoints.size() - caps,
-                  plan.length_m, plan.total_time_s, plan.planning_s, r.check_errors.empty() ? "ok" : "FAILED");
-    csv += line;
-    // Objective over budget fractions (planning only).
-    Stopwatch chart_watch;
-    Series curve;
-    curve.name = v.name;
-    for (double f : fractions) {
-      PlanJobOptions o = v.options;
-      o.budget.value = budget * f;
-      o.optimiser.milp.time_limit_s = std::min(a.plan.optimiser.milp.time_limit_s, a.chart_milp_time_s);
-      const double obj = f == 1.0 ? plan.objective : planJob(p, o).plan.objective;
-      curve.x.push_back(o.budget.value);
-      curve.y.push_back(obj);
-    }
-    curves.push_back(curve);
-    const double chart_s = chart_watch.seconds();
-    // Top-down picture.
-    TopDownInput pic = top;
-    pic.title = v.name + ": F " + toText(std::round(e.scores.fscore * 10) / 10) + "%, " + toText(caps) + " views, " +
-                toText(std::round(plan.length_m)) + " m";
-    for (const auto& seg : plan.segments)
-      for (const Vec3& q : seg) pic.path.push_back(q.head<2>());
-    for (const PlanViewpoint& pv : plan.viewpoints)
-      (pv.type == PlanViewpoint::Type::kMatching ? pic.matching : pic.captures).push_back(pv.pose.position_m.head<2>());
-    topDownView(a.out + "/plan_" + slug(v.name) + ".png", pic);
-    std::snprintf(line, sizeof(line),
-                  "  %-26s P %5.1f  R %5.1f  F %5.1f | objective %9.1f, %3zu views, %6.0f m, planned %5.1f s, "
-                  "evaluated %5.1f s, chart %5.1f s%s",
-                  v.name.c_str(), e.scores.precision, e.scores.recall, e.scores.fscore, plan.objective, caps, plan.length_m,
-                  plan.planning_s, e.total_s, chart_s, r.check_errors.empty() ? "" : "  RECHECK FAILED");
-    say(line);
+std::string csvLine(const Row& r) {
+  char line[512];
+  std::snprintf(line, sizeof(line), "%s,%.2f,%.2f,%.2f,%.2f,%zu,%zu,%.1f,%.1f,%.2f,%s\n", r.name.c_str(), r.s.precision,
+                r.s.recall, r.s.fscore, r.objective, r.captures, r.matching, r.length, r.time, r.planning,
+                r.recheck_ok ? "ok" : "FAILED");
+  return line;
+}
+
+// The plan's path and views over the scene, seen from above.
+void writePicture(const std::string& path, TopDownInput pic, const Row& row, const Plan& plan) {
+  pic.title = row.name + ": F " + toText(std::round(row.s.fscore * 10) / 10) + "%, " + toText(row.captures) +
+              " views, " + toText(std::round(plan.length_m)) + " m";
+  for (const auto& seg : plan.segments)
+    for (const Vec3& q : seg) pic.path.push_back(q.head<2>());
+  for (const PlanViewpoint& pv : plan.viewpoints)
+    (pv.type == PlanViewpoint::Type::kMatching ? pic.matching : pic.captures).push_back(pv.pose.position_m.head<2>());
+  topDownView(path, pic);
+}
+
+// The objective of the method at fractions of the budget (planning only; the full budget's is known).
+Series objectiveCurve(Preparation& p, const Variant& v, const Args& a, const std::vector<double>& fractions,
+                      double full_objective) {
+  Series curve;
+  curve.name = v.name;
+  for (double f : fractions) {
+    PlanJobOptions o = v.options;
+    o.budget.value = a.plan.budget.value * f;
+    o.optimiser.milp.time_limit_s = std::min(a.plan.optimiser.milp.time_limit_s, a.chart_milp_time_s);
+    curve.x.push_back(o.budget.value);
+    curve.y.push_back(f == 1.0 ? full_objective : planJob(p, o).plan.objective);
   }
+  return curve;
+}
+
+// The paper's table: the best precision, recall and F-score in bold.
+std::string resultsTable(const std::vector<Row>& rows, const std::string& heading) {
   double best_p = 0, best_r = 0, best_f = 0;
   for (const Row& r : rows) {
     best_p = std::max(best_p, r.s.precision);
@@ -179,14 +155,62 @@ void run(const Args& a) {
     std::snprintf(buf, sizeof(buf), v >= best - 1e-9 ? "**%.1f**" : "%.1f", v);
     return std::string(buf);
   };
-  std::string md = "Scene `" + job.scene.name + "`, budget " + toText(budget) + " " + a.plan.budget.unit() + ", " +
-                   toText(graph.nodeCount()) + " candidates.\n\n| Method | Precision | Recall | F-Score | objective | views | length (m) |\n|---|---|---|---|---|---|---|\n";
+  std::string md = heading +
+                   "\n\n| Method | Precision | Recall | F-Score | objective | views | length (m) |\n"
+                   "|---|---|---|---|---|---|---|\n";
   for (const Row& r : rows) {
     char tail[128];
     std::snprintf(tail, sizeof(tail), " | %.0f | %zu+%zu | %.0f |\n", r.objective, r.captures, r.matching, r.length);
     md += "| " + r.name + " | " + cell(r.s.precision, best_p) + " | " + cell(r.s.recall, best_r) + " | " +
           cell(r.s.fscore, best_f) + tail;
   }
+  return md;
+}
+
+void run(const Args& a) {
+  Stopwatch total;
+  EvalParams eval_params;
+  const std::vector<double> fractions = checkArgs(a, &eval_params);
+  Preparation p(a.prepare, scoringProgress());
+  const ViewpointGraph& graph = p.graph();
+  const Job& job = p.job();
+  const double prepare_s = total.seconds();
+  const std::string budget = toText(a.plan.budget.value) + " " + a.plan.budget.unit();
+  say("bench: " + job.scene.name + ", " + toText(graph.nodeCount()) + " candidates, budget " + budget +
+      "; ground truth ...");
+  const GroundTruth gt = makeGroundTruth(job, eval_params, false);
+  say("  map and graph " + toText(std::round(prepare_s)) + " s, ground truth " + toText(gt.resampled.size()) +
+      " points from " + toText(gt.raw_points) + " samples " + toText(std::round(gt.seconds)) + " s");
+  const MeshRaycaster scene(job.scene.mesh);
+  const TopDownInput top = topDownScene(job);
+
+  std::string csv = "method,precision,recall,fscore,objective,captures,matching,length_m,total_time_s,planning_s,recheck\n";
+  std::vector<Row> rows;
+  std::vector<Series> curves;
+  for (const Variant& v : variants(job.roi.bounds(), job.scene.ground_z_m, a)) {
+    const PlanJobResult r = planJob(p, v.options);
+    const Plan& plan = r.plan;
+    writeJsonFile(a.out + "/plan_" + slug(v.name) + ".json", planToJson(plan, r.check_errors));
+    const EvalResult e = evaluateViews(job, scene, captureViews(plan), gt, eval_params, false);
+    const size_t caps = plan.captures();
+    const Row row{v.name,           e.scores,          plan.objective,   caps, plan.viewpoints.size() - caps,
+                  plan.length_m,    plan.total_time_s, plan.planning_s, r.check_errors.empty()};
+    rows.push_back(row);
+    csv += csvLine(row);
+    Stopwatch chart_watch;
+    curves.push_back(objectiveCurve(p, v, a, fractions, plan.objective));
+    const double chart_s = chart_watch.seconds();
+    writePicture(a.out + "/plan_" + slug(v.name) + ".png", top, row, plan);
+    char line[512];
+    std::snprintf(line, sizeof(line),
+                  "  %-26s P %5.1f  R %5.1f  F %5.1f | objective %9.1f, %3zu views, %6.0f m, planned %5.1f s, "
+                  "evaluated %5.1f s, chart %5.1f s%s",
+                  v.name.c_str(), e.scores.precision, e.scores.recall, e.scores.fscore, plan.objective, caps, plan.length_m,
+                  plan.planning_s, e.total_s, chart_s, row.recheck_ok ? "" : "  RECHECK FAILED");
+    say(line);
+  }
+  const std::string md = resultsTable(
+      rows, "Scene `" + job.scene.name + "`, budget " + budget + ", " + toText(graph.nodeCount()) + " candidates.");
   writeFileAtomic(a.out + "/results.md", [&](std::ostream& o) { o << md; });
   writeFileAtomic(a.out + "/results.csv", [&](std::ostream& o) { o << csv; });
   lineChart(a.out + "/objective.png", "objective vs budget", "budget (m)", "objective", curves);

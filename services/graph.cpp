@@ -13,7 +13,7 @@ using namespace std::chrono_literals;
 GraphService::GraphService(const dds::Participant& p, StatusPublisher& status, const GraphServiceOptions& o)
     : status_(status),
       options_(o),
-      job_(loadJob(o.site)),  // a bad site fails here, at start
+      job_(loadSiteJob(o.site, "live map")),  // a bad or missing site fails here, at start: no scene is loaded
       octomap_topic_(p, dds::topics::kOctomap),
       graph_topic_(p, dds::topics::kGraph),
       markers_topic_(p, dds::topics::kCandidateMarkers),
@@ -46,6 +46,7 @@ void GraphService::build(std::unique_ptr<OccupancyMap> live) {
   // A live map: no initial scan, so map normals unless a mesh file is set.
   if (po.graph.normals == "initial-scan") po.graph.normals = "map";
   Preparation prep(po);
+  prep.useJob(job_);
   prep.useScan(InitialScan{"live map", {}, {}, {}});
   prep.useMap(std::move(live));
   const ViewpointGraph& g = prep.graph();

@@ -1,7 +1,7 @@
 #pragma once
 /// The graph service: builds the candidate graph from the live map (the mapping service's
-/// latched octomap) and the site's ROI when the map changed enough, and publishes it (latched)
-/// with RViz markers.
+/// latched octomap) and the site's ROI (--site or --roi: required, no scene is loaded) when the
+/// map changed enough, and publishes it (latched) with RViz markers.
 
 #include <atomic>
 #include <memory>

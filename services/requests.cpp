@@ -30,6 +30,7 @@ void refuseKeys(const Json& options) {
       {{"plan", "budget", nullptr}, "set through request.budget_kind and request.budget"},
       {{"plan", "home_m", nullptr}, "set through request.start"},
       {{"plan", "time_limit_s", nullptr}, "set through request.deadline_s"},
+      {{"plan", "flown", nullptr}, "set through request.flown"},
   };
   for (const Refused& r : refused) {
     const Json* at = &options;
@@ -112,6 +113,24 @@ PlanRequestOptions fromRequest(const plan3d_msgs_srv_dds__Plan_Request_& r) {
   requireNonNegative(r.deadline_s_, "request.deadline_s");
   o.deadline_s = r.deadline_s_;
   o.plan.time_limit_s = r.deadline_s_;
+  const std::string source = dds::str(r.map_source_);
+  if (!source.empty()) o.map_source = enumFromName<MapSource>(source, "request.map_source");
+  o.map_file = dds::str(r.map_file_);
+  if (o.map_source == MapSource::kFile) {
+    // A name in the planner's data folder, nothing else (no path, no way out of it).
+    if (o.map_file.empty() || o.map_file.size() > 255 || o.map_file.find('/') != std::string::npos ||
+        o.map_file.find('\\') != std::string::npos || o.map_file[0] == '.')
+      throw InputError("request.map_file", o.map_file.substr(0, 80),
+                       "must be the name of a map file in the planner's data folder (no path)");
+  } else if (!o.map_file.empty()) {
+    throw InputError("request.map_file", o.map_file.substr(0, 80), "is only for map_source file");
+  }
+  if (o.map_source != MapSource::kScene && !dds::str(r.scene_).empty())
+    throw InputError("request.scene", dds::str(r.scene_).substr(0, 80),
+                     "is only for map_source scene (a " + std::string(enumName(o.map_source)) + " map has no scene)");
+  if (r.flown_._length > 100000) throw InputError("request.flown", toText(r.flown_._length) + " views", "at most 100000");
+  for (uint32_t i = 0; i < r.flown_._length; ++i)
+    o.plan.flown.push_back(dds::fromMsg(r.flown_._buffer[i], "request.flown[" + toText(i) + "]"));
   checkLimits(o);
   o.prepare.check();
   o.plan.check();
@@ -120,7 +139,7 @@ PlanRequestOptions fromRequest(const plan3d_msgs_srv_dds__Plan_Request_& r) {
 
 void toRequest(const PlanRequestOptions& o, dds::Owned<plan3d_msgs_srv_dds__Plan_Request_>& out) {
   const SiteOptions& site = o.prepare.site;
-  out->scene_ = dds::dupString(site.scene);
+  out->scene_ = dds::dupString(o.map_source == MapSource::kScene ? site.scene : "");  // a site has no scene
   out->has_roi_ = site.roi.has_value();
   if (site.roi) dds::toMsg(*site.roi, &out->roi_);
   dds::allocSequence<dds_sequence_plan3d_msgs_msg_dds__Region_, plan3d_msgs_msg_dds__Region_>(out->no_fly_,
@@ -145,8 +164,13 @@ void toRequest(const PlanRequestOptions& o, dds::Owned<plan3d_msgs_srv_dds__Plan
   Json& s = options["prepare"]["site"];
   for (const char* key : {"site_file", "scene", "roi", "no_fly", "flight_bounds", "min_altitude_m"}) s.erase(key);
   options["prepare"]["scan"].erase("colmap_workspace");
-  for (const char* key : {"method", "budget", "home_m", "time_limit_s"}) options["plan"].erase(key);
+  for (const char* key : {"method", "budget", "home_m", "time_limit_s", "flown"}) options["plan"].erase(key);
   out->options_ = dds::dupString(options.dump());
+  out->map_source_ = dds::dupString(enumName(o.map_source));
+  out->map_file_ = dds::dupString(o.map_file);
+  dds::allocSequence<dds_sequence_plan3d_msgs_msg_dds__ViewPose_, plan3d_msgs_msg_dds__ViewPose_>(out->flown_,
+                                                                                                   o.plan.flown.size());
+  for (size_t i = 0; i < o.plan.flown.size(); ++i) dds::toMsg(o.plan.flown[i], &out->flown_._buffer[i]);
 }
 
 }  // namespace plan3d::services

@@ -10,18 +10,35 @@
 
 namespace plan3d::services {
 
+/// Which map a request plans on.
+enum class MapSource {
+  kScene,  ///< simulate the scene's initial scan (built-in scenes, tests, demos)
+  kLive,   ///< the mapping service's current map (what the drone's images built)
+  kFile    ///< a saved map in the planner's data folder
+};
+
 /// What a plan request asks for: the options of `plan3d plan`, from the request's typed fields
 /// and its options_ (their JSON form, as plan.json's "options").
 struct PlanRequestOptions {
   PrepareOptions prepare;
   PlanJobOptions plan;
   double deadline_s = 0;  ///< 0: none
+  MapSource map_source = MapSource::kScene;
+  std::string map_file;  ///< kFile: a file name in the planner's data folder
   template <class V>
   void fields(V&& v) {
     v(Field{"prepare", "", "map and graph"}, prepare);
     v(Field{"plan", "", "planning"}, plan);
   }
 };
+
+}  // namespace plan3d::services
+template <>
+struct plan3d::EnumNames<plan3d::services::MapSource> {
+  static constexpr std::array<std::pair<services::MapSource, const char*>, 3> values{
+      {{services::MapSource::kScene, "scene"}, {services::MapSource::kLive, "live"}, {services::MapSource::kFile, "file"}}};
+};
+namespace plan3d::services {
 
 /// Throws InputError naming the request field ("request.budget", "request.roi.max.x",
 /// "request.options.prepare.graph.candidates.max_count" ...).

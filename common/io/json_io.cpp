@@ -119,6 +119,7 @@ Site siteFromJson(const Json& j, const std::string& field) {
       site.has_flight_bounds = true;
       site.flight_bounds = boxFromJson(fs["box"], f + ".box");
     }
+    if (fs.contains("ground_z_m")) site.ground_z_m = numberAt(fs["ground_z_m"], f + ".ground_z_m");
     if (fs.contains("min_altitude_m")) {
       site.has_min_altitude = true;
       site.min_altitude_m = numberAt(fs["min_altitude_m"], f + ".min_altitude_m");

@@ -3,6 +3,7 @@
 /// flight space. Readers throw InputError naming the JSON field (e.g. "site.no_fly[2].max").
 
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <string>
 
 #include "core/camera.hpp"
@@ -35,6 +36,7 @@ struct Site {
   Box3 flight_bounds;
   bool has_min_altitude = false;
   double min_altitude_m = 0;
+  std::optional<double> ground_z_m;  ///< the ground's height (altitudes are above it); default: the scene's
 };
 
 /// Parses a site JSON document; missing parts stay unset (has_* false).

@@ -26,6 +26,8 @@ NormalsMesh makeNormalsMesh(const GraphOptions& options, const Scene& scene,
     n.mesh = std::make_unique<MeshRaycaster>(meshFromDepth(scan().images));
     n.source = "mesh from the initial scan's depth maps (" + toText(n.mesh->mesh().triangleCount()) + " triangles)";
   } else if (options.normals == "scene") {
+    if (scene.mesh.triangles.empty())
+      throw InputError("normals", "scene", "this job has no scene mesh (a real site): use initial-scan, map or a mesh");
     n.mesh = std::make_unique<MeshRaycaster>(scene.mesh);
     n.source = "ground-truth scene mesh";
   } else if (options.normals == "map") {

@@ -12,17 +12,20 @@
 
 namespace plan3d {
 
-Job loadJob(const SiteOptions& options) {
+namespace {
+
+// The site file's and the options' ROI, zones and flight space over the scene's defaults.
+Job withSite(Scene scene, const SiteOptions& options, const Site* site) {
   Job job;
-  job.scene = loadScene(options.scene, options.mesh);
+  job.scene = std::move(scene);
   job.roi = job.scene.roi;
   job.space = defaultFlightSpace(job.scene);
-  if (!options.site_file.empty()) {
-    const Site site = loadSite(options.site_file);
-    if (site.has_roi) job.roi = site.roi;
-    job.space.no_fly = site.no_fly;
-    if (site.has_flight_bounds) job.space.bounds = site.flight_bounds;
-    if (site.has_min_altitude) job.space.min_altitude_m = site.min_altitude_m;
+  if (site) {
+    if (site->has_roi) job.roi = site->roi;
+    job.space.no_fly = site->no_fly;
+    if (site->has_flight_bounds) job.space.bounds = site->flight_bounds;
+    if (site->has_min_altitude) job.space.min_altitude_m = site->min_altitude_m;
+    if (site->ground_z_m) job.space.ground_z_m = *site->ground_z_m;
   }
   if (options.roi) job.roi = *options.roi;
   for (const Region& z : options.no_fly) job.space.no_fly.push_back(z);
@@ -31,6 +34,32 @@ Job loadJob(const SiteOptions& options) {
   job.roi.check("roi");
   job.space.check("flight_space");
   return job;
+}
+
+}  // namespace
+
+Job loadJob(const SiteOptions& options) {
+  const std::optional<Site> site =
+      options.site_file.empty() ? std::nullopt : std::optional<Site>(loadSite(options.site_file));
+  return withSite(loadScene(options.scene, options.mesh), options, site ? &*site : nullptr);
+}
+
+Job loadSiteJob(const SiteOptions& options, const std::string& name) {
+  const std::optional<Site> site =
+      options.site_file.empty() ? std::nullopt : std::optional<Site>(loadSite(options.site_file));
+  Scene scene;
+  scene.name = name;
+  if (options.roi) {
+    scene.roi = *options.roi;
+  } else if (site && site->has_roi) {
+    scene.roi = site->roi;
+  } else {
+    throw InputError("roi", "missing", "a map without a scene needs the ROI: give it in the request or the site");
+  }
+  scene.roi.check("roi");
+  scene.ground_z_m = site && site->ground_z_m ? *site->ground_z_m : scene.roi.bounds().min_m.z();
+  scene.building_bounds = scene.roi.bounds();
+  return withSite(std::move(scene), options, site ? &*site : nullptr);
 }
 
 void ScanOptions::check() const {

@@ -43,6 +43,11 @@ struct Job {
 
 /// Loads the scene and the site and validates them. Throws InputError naming the field.
 Job loadJob(const SiteOptions& options);
+/// The job of a map without a scene mesh (a real site: a live map, a saved one): the ROI (from
+/// the options or the site file) is required; the ground is the site's `ground_z_m`, else the ROI's
+/// lowest point; the flight space
+/// is the site's or the default around the ROI. `options.scene` is not read.
+Job loadSiteJob(const SiteOptions& options, const std::string& name);
 
 struct ScanOptions {
   /// circle | meander | auto (a circle for ROIs up to kCircleMaxExtent_m across, else a meander:

@@ -83,6 +83,8 @@ void PlanJobOptions::check() const {
   budget.check();
   if (home_m && !home_m->allFinite()) throw InputError("home", "non-finite", "must be finite");
   requireNonNegative(time_limit_s, "time_limit_s");
+  if (flown.size() > 100000) throw InputError("flown", toText(flown.size()) + " views", "at most 100000");
+  for (size_t i = 0; i < flown.size(); ++i) flown[i].check("flown[" + toText(i) + "]");
   optimiser.check();
   objective.check();
   assembly.trajectory.check();
@@ -97,7 +99,8 @@ PlanJobResult planJob(Preparation& prep, const PlanJobOptions& o, const PlannerC
   const ViewpointGraph& graph = *pg.graph;
   const size_t base_nodes = prep.graph().nodeCount();
 
-  const Objective objective(graph, o.objective);
+  Objective objective(graph, o.objective);
+  if (!o.flown.empty()) objective.setGained(prep.scoring().scorer->scoreAll(o.flown));
   const TravelDistances travel(graph);
   PlanningProblem problem{objective, travel, 0, 0, 0.0, 0.0, {}};
   problem.budget_m = o.budget.optimizerBudget_m(o.assembly.trajectory);

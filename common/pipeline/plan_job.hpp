@@ -17,6 +17,9 @@ struct PlanJobOptions {
   Budget budget{Budget::Kind::kDistance, 900.0};
   std::optional<Vec3> home_m;  ///< take-off and landing position; default: the best viewpoint
   double time_limit_s = 0;     ///< 0: no deadline
+  /// Views already captured (a re-plan after a flight): what they see counts as already gained,
+  /// so the plan goes for what is still unknown or poorly seen.
+  std::vector<ViewPose> flown;
   OptimiserOptions optimiser;
   ObjectiveParams objective;
   PlanOptions assembly;  ///< the trajectory model and matching views
@@ -28,6 +31,7 @@ struct PlanJobOptions {
     v(Field{"budget", "", "budget"}, budget);
     v(Field{"home_m", "home", "take-off and landing position (m); default: the best viewpoint"}, home_m);
     v(Field{"time_limit_s", "time-limit", "stop planning after this many seconds (0: none)"}, time_limit_s);
+    v(Field{"flown", "", "views already captured: their information counts as gained"}, flown);
     v(Field{"optimiser", "", "optimiser"}, optimiser);
     v(Field{"objective", "", "objective"}, objective);
     v(Field{"assembly", "", "plan assembly"}, assembly);

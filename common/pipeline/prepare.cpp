@@ -49,6 +49,11 @@ const MapParams& Preparation::mapParams() {
   return *map_params_;
 }
 
+void Preparation::useJob(Job job) {
+  if (job_) throw std::logic_error("Preparation::useJob after the job was made");
+  job_ = std::move(job);
+}
+
 void Preparation::useScan(InitialScan scan) {
   if (scan_) throw std::logic_error("Preparation::useScan after the scan was made");
   scan_ = std::move(scan);

@@ -69,6 +69,8 @@ class Preparation {
   ScoringContext& scoring();
   const ViewpointGraph& graph();
 
+  /// Uses this job instead of loading one (before job() is first called): a site without a scene.
+  void useJob(Job job);
   /// Uses this scan instead of simulating or reading one (before scan() is first called); an
   /// empty one for a live map that no initial scan of ours built.
   void useScan(InitialScan scan);

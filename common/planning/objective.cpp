@@ -87,21 +87,38 @@ uint64_t Objective::gainUnits(uint32_t v, const Coverage& c) const {
   return g;
 }
 
-void Objective::add(uint32_t v, Coverage& c) const {
+void Objective::add(uint32_t v, Coverage& c) const { addObservations(graph_.observations[v], c); }
+
+void Objective::addObservations(const ViewObservations& o, Coverage& c) const {
   if (best_views_ > 0) {
-    graph_.observations[v].forEachVoxelQ([&](uint32_t id, uint32_t q) { c[id] = insertBest(c[id], q, best_views_); });
+    o.forEachVoxelQ([&](uint32_t id, uint32_t q) { c[id] = insertBest(c[id], q, best_views_); });
     return;
   }
-  graph_.observations[v].forEachVoxelQ([&](uint32_t id, uint32_t q) {
+  o.forEachVoxelQ([&](uint32_t id, uint32_t q) {
     // Saturating: totals beyond the cap never matter, and this keeps them from overflowing.
     c[id] = std::min<uint32_t>(c[id] + q, 1u << 30);
   });
 }
 
-double Objective::value(const Coverage& c) const {
+uint64_t Objective::valueUnits(const Coverage& c) const {
   uint64_t sum = 0;
   for (size_t i = 0; i < c.size(); ++i) sum += std::min(voxelUnits(c[i]), caps_[i]);
-  return unitsToInformation(sum);
+  return sum;
+}
+
+double Objective::value(const Coverage& c) const { return unitsToInformation(valueUnits(c) - base_units_); }
+
+void Objective::setGained(const std::vector<ViewObservations>& flown) {
+  Coverage base(caps_.size(), 0);
+  for (const ViewObservations& o : flown) {
+    o.forEachVoxelQ([&](uint32_t id, uint32_t) {
+      if (id >= base.size()) throw std::logic_error("Objective::setGained: a voxel id beyond the surface");
+    });
+    addObservations(o, base);
+  }
+  base_units_ = valueUnits(base);
+  base_ = flown.empty() ? Coverage() : std::move(base);
+  if (flown.empty()) base_units_ = 0;
 }
 
 uint64_t Objective::removalLossUnits(const uint32_t* views, size_t n, const Coverage& all) const {
@@ -140,7 +157,7 @@ size_t Objective::observedVoxels(const Coverage& c) const {
 double Objective::maximum() const {
   uint64_t sum = 0;
   for (uint32_t cap : caps_) sum += cap;
-  return unitsToInformation(sum);
+  return unitsToInformation(sum - base_units_);
 }
 
 }  // namespace plan3d

@@ -53,7 +53,12 @@ class Objective {
   Objective(const ViewpointGraph& graph, const ObjectiveParams& params = {});
   size_t voxelCount() const { return caps_.size(); }
   size_t viewCount() const { return graph_.nodeCount(); }
-  Coverage emptyCoverage() const { return Coverage(caps_.size(), 0); }
+  /// What a path starts from: nothing, or what the views already flown gained (setGained).
+  Coverage emptyCoverage() const { return base_.empty() ? Coverage(caps_.size(), 0) : base_; }
+  /// Counts these views' information as already gained (the views flown before a re-plan): every
+  /// coverage starts from theirs, so gains are what a view adds on top, and value() and maximum()
+  /// count only what comes on top of them. Call before planning.
+  void setGained(const std::vector<ViewObservations>& flown);
 
   /// Exact gain of adding view v, in integer units (value() scale: unitsToInformation).
   uint64_t gainUnits(uint32_t v, const Coverage& coverage) const;
@@ -82,12 +87,16 @@ class Objective {
 
  private:
   uint32_t voxelUnits(uint32_t total) const;  // a voxel's value (before its cap), in units
+  void addObservations(const ViewObservations& o, Coverage& c) const;
+  uint64_t valueUnits(const Coverage& c) const;
 
   const ViewpointGraph& graph_;
   int best_views_ = 0;          // "best-views": xi; 0: totals
   std::vector<uint32_t> caps_;  // per voxel, in units
   double unit_;                 // units per unit of information: 255 * discount
   mutable std::atomic<size_t> evaluations_{0};
+  Coverage base_;            // what the flown views gained (empty: nothing)
+  uint64_t base_units_ = 0;  // its value
 };
 
 }  // namespace plan3d

@@ -48,7 +48,7 @@ image() {
     podman import --change 'CMD ["/bin/bash"]' "$state/base.tar" localhost/bookworm-base:latest
   fi
   rm -rf "$state/context" && mkdir -p "$state/context"
-  cp build/bin/plan3d "$state/context/" && cp -r deploy/cyclonedds "$state/context/"
+  cp build/bin/plan3d "$state/context/" && cp -r deploy/cyclonedds deploy/sites "$state/context/"
   podman build --network host -f deploy/container/Containerfile -t localhost/plan3d:latest "$state/context"
 }
 

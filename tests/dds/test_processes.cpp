@@ -203,8 +203,9 @@ TEST_CASE("the mapping process's latched map reaches a late joiner, and the grap
   CHECK(late.at("binary") == true);
 
   // The graph service builds candidates from the map it receives and latches them.
-  Process graph({"serve", "graph", "--candidates", "200", "--min-candidates", "100", "--width", "120", "--height",
-                 "90", "--focal", "69"},
+  // The site's ROI (here the house's default one): the graph service loads no scene.
+  Process graph({"serve", "graph", "--roi", "-7.5,-8,0.2,14,5.5,10.3", "--candidates", "200", "--min-candidates", "100",
+                 "--width", "120", "--height", "90", "--focal", "69"},
                 d / "graph.log");
   run({"echo", "graph", "--timeout", "300", "--json", (d / "graph.json").string()}, d / "echo_graph.log");
   const Json g = readJson(d / "graph.json");

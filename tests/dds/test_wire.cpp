@@ -203,6 +203,10 @@ TEST_CASE("the plan service request has the rmw_cyclonedds request layout (guid,
   r->deadline_s_ = 120;
   const std::string options = R"({"prepare":{"graph":{"candidates":{"max_count":3000}}}})";
   r->options_ = dupString(options);
+  r->map_source_ = dupString("live");
+  r->map_file_ = dupString("");
+  allocSequence<dds_sequence_plan3d_msgs_msg_dds__ViewPose_, plan3d_msgs_msg_dds__ViewPose_>(r->flown_, 1);
+  r->flown_._buffer[0] = {{1.5, -2, 12}, 90, -30};
 
   CdrBytes e;
   e.put<uint64_t>(0x0123456789abcdefULL).put<int64_t>(42);  // the 16-byte request header
@@ -212,7 +216,8 @@ TEST_CASE("the plan service request has the rmw_cyclonedds request layout (guid,
   e.put<uint8_t>(0).point(0, 0, 0).point(0, 0, 0);
   e.put(2.5).str("distance").put(900.0).str("recursive");
   e.put<uint8_t>(1).point(-30, 0, 10).put(120.0);
-  e.str(options);
+  e.str(options).str("live").str("");
+  e.put<uint32_t>(1).point(1.5, -2, 12).put(90.0).put(-30.0);  // flown: one ViewPose
   // The first 16 payload bytes are exactly the guid and seq, little endian.
   const std::vector<uint8_t> head(e.bytes().begin() + 4, e.bytes().begin() + 20);
   CHECK(head == std::vector<uint8_t>{0xef, 0xcd, 0xab, 0x89, 0x67, 0x45, 0x23, 0x01, 42, 0, 0, 0, 0, 0, 0, 0});
@@ -223,6 +228,9 @@ TEST_CASE("the plan service request has the rmw_cyclonedds request layout (guid,
   CHECK(decoded->seq_ == 42);
   CHECK(std::string(decoded->method_) == "recursive");
   CHECK(std::string(decoded->options_) == options);
+  CHECK(std::string(decoded->map_source_) == "live");
+  REQUIRE(decoded->flown_._length == 1);
+  CHECK(decoded->flown_._buffer[0].pitch_deg_ == -30.0);
 }
 
 TEST_CASE("topic and type names follow ROS 2's mapping", "[dds][wire]") {

@@ -56,3 +56,16 @@ TEST_CASE("a job applies site overrides and checks them", "[io]") {
   o.min_altitude_m = 1000;
   CHECK_THROWS_WITH(loadJob(o), Catch::Contains("flight_space.min_altitude"));
 }
+
+TEST_CASE("a site without a scene: the ROI is required, the ground is its lowest point", "[io]") {
+  SiteOptions o;
+  CHECK_THROWS_WITH(loadSiteJob(o, "live map"), Catch::Contains("roi = missing"));
+  o.roi = Region::fromBox(Box3(Vec3(-10, -8, 1.5), Vec3(10, 8, 12)));
+  o.no_fly.push_back(Region::fromBox(Box3(Vec3(20, 20, 0), Vec3(25, 25, 40))));
+  const Job job = loadSiteJob(o, "live map");
+  CHECK(job.scene.name == "live map");
+  CHECK(job.scene.mesh.empty());
+  CHECK(job.space.ground_z_m == 1.5);
+  CHECK(job.space.no_fly.size() == 1);
+  CHECK(job.space.bounds.containsBox(job.roi.bounds()));
+}

@@ -114,3 +114,32 @@ TEST_CASE("best views needs a whole number of views per voxel: any other discoun
   CHECK_THROWS_WITH(Objective(g), Catch::Contains("discount = 2.5"));
   CHECK_NOTHROW(Objective(g, ObjectiveParams{"paper"}));
 }
+
+TEST_CASE("views already flown count as gained: a plan is worth only what it adds to them", "[planning]") {
+  const std::string cap = GENERATE(as<std::string>{}, "paper", "best-views");
+  INFO(cap);
+  const ViewpointGraph& g = test::house().graph();
+  const Objective plain(g, ObjectiveParams{cap});
+  Objective after(g, ObjectiveParams{cap});
+  const std::vector<uint32_t> flown = {3, 17, 42};
+  std::vector<ViewObservations> flown_obs;
+  Coverage flown_coverage = plain.emptyCoverage();
+  for (uint32_t v : flown) {
+    flown_obs.push_back(g.observations[v]);
+    plain.add(v, flown_coverage);
+  }
+  after.setGained(flown_obs);
+  // Every gain is the gain on top of the flown views (a view at a flown pose is one more image
+  // of what it sees: it gains where the voxels are not saturated yet), and values count only that.
+  CHECK(after.evaluate({}) == 0.0);
+  for (uint32_t v : {3u, 5u, 99u, 250u}) {
+    CHECK(after.gain(v, after.emptyCoverage()) == plain.gain(v, flown_coverage));
+    Coverage c = flown_coverage;
+    plain.add(v, c);
+    CHECK(after.evaluate({v}) == Approx(plain.value(c) - plain.value(flown_coverage)).epsilon(1e-9));
+  }
+  CHECK(after.maximum() == Approx(plain.maximum() - plain.value(flown_coverage)).epsilon(1e-9));
+  CHECK(after.maximum() < plain.maximum());
+  after.setGained({});  // nothing flown: the plain objective again
+  CHECK(after.evaluate({5, 99}) == plain.evaluate({5, 99}));
+}

@@ -1,11 +1,13 @@
 #include <catch2/catch.hpp>
 #include <cmath>
 #include <filesystem>
+#include <fstream>
 #include <set>
 
 #include "core/error.hpp"
 #include "house_fixture.hpp"
 #include "io/graph_file.hpp"
+#include "io/json_io.hpp"
 #include "io/plan_json.hpp"
 #include "pipeline/plan_job.hpp"
 
@@ -193,4 +195,72 @@ TEST_CASE("a graph built on another map is refused, naming what differs", "[plan
   g.views[3].position_m.x() += 1000;
   CHECK_THROWS_WITH(checkGraphMatchesMap(g, h.grid(), surface, bounds, "graph"),
                     Catch::Contains("view 3: lies outside this job's planning volume"));
+}
+
+TEST_CASE("a map without a scene plans as the scene's job when map, site and seeds are the same", "[planning]") {
+  // The planner's live and file maps: a site job (no mesh), an empty scan, a given map. Given
+  // the map the scene's own scan built, the site of the scene and the scan's views as seeds, the
+  // graph and the plan are the scene's, bit for bit.
+  PrepareOptions o = test::smallHouseOptions(400);
+  o.graph.normals = "map";  // what a map without a mesh gives
+  Preparation scene(o);
+  const std::string dir = (std::filesystem::temp_directory_path() / "plan3d_test_site_job").string();
+  std::filesystem::create_directories(dir);
+  scene.map().save(dir + "/map.ot");
+  const Job& job = scene.job();
+  {
+    std::ofstream site(dir + "/site.json");
+    site << Json{{"roi", toJson(job.roi)},
+                 {"flight_space",
+                  {{"box", toJson(job.space.bounds)},
+                   {"ground_z_m", job.space.ground_z_m},
+                   {"min_altitude_m", job.space.min_altitude_m}}}}
+                .dump();
+  }
+  PrepareOptions s = o;
+  s.site.site_file = dir + "/site.json";
+  s.map_file = dir + "/map.ot";
+  s.graph.seeds = scene.scan().views;
+  Preparation site(s);
+  site.useJob(loadSiteJob(s.site, "map map.ot"));
+  site.useScan(InitialScan{"map map.ot", {}, {}, {}});
+  PlanJobOptions po;
+  po.budget = {Budget::Kind::kDistance, 120.0};
+  po.optimiser.local_search_moves = 20;
+  const PlanJobResult a = planJob(scene, po), b = planJob(site, po);
+  CHECK(site.job().scene.mesh.empty());
+  CHECK(site.graph().nodeCount() == scene.graph().nodeCount());
+  CHECK(site.graph().edges.size() == scene.graph().edges.size());
+  REQUIRE(a.plan.viewpoints.size() == b.plan.viewpoints.size());
+  for (size_t i = 0; i < a.plan.viewpoints.size(); ++i) CHECK(a.plan.viewpoints[i].node == b.plan.viewpoints[i].node);
+  CHECK(a.plan.objective == b.plan.objective);
+  CHECK(b.check_errors.empty());
+}
+
+TEST_CASE("a re-plan with the flown views counts what they saw as gained", "[planning]") {
+  const test::House& h = test::house();
+  PlanJobOptions first;
+  first.budget = {Budget::Kind::kDistance, 120.0};
+  first.optimiser.local_search_moves = 20;
+  const PlanJobResult r1 = planJob(h.prep, first);
+  PlanJobOptions again = first;
+  for (const PlanViewpoint& v : r1.plan.viewpoints) again.flown.push_back(v.pose);
+  again.home_m = r1.plan.viewpoints.back().pose.position_m;
+  const PlanJobResult r2 = planJob(h.prep, again);
+  CHECK(r2.check_errors.empty());
+  // The second plan is worth what it adds on top of the first: less than the same plan alone
+  // would be worth, and it goes elsewhere (most of its captures are new views).
+  PlanJobOptions alone = again;
+  alone.flown.clear();
+  const PlanJobResult r3 = planJob(h.prep, alone);
+  CHECK(r2.plan.objective < r3.plan.objective);
+  std::set<uint32_t> first_nodes;
+  for (const PlanViewpoint& v : r1.plan.viewpoints) first_nodes.insert(v.node);
+  size_t captures = 0, again_flown = 0;
+  for (const PlanViewpoint& v : r2.plan.viewpoints) {
+    captures += v.type == PlanViewpoint::Type::kCapture;
+    again_flown += v.type == PlanViewpoint::Type::kCapture && first_nodes.count(v.node);
+  }
+  INFO(again_flown << " of " << captures << " captures again at a first-plan view");
+  CHECK(2 * again_flown < captures);
 }

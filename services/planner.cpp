@@ -2,17 +2,20 @@
 
 #include "core/error.hpp"
 #include "core/timer.hpp"
+#include <filesystem>
+
 #include "io/options_json.hpp"
+#include "services/map_sync.hpp"
 #include "services/dds/convert.hpp"
 
 namespace plan3d::services {
 
 using namespace std::chrono_literals;
 
-PlannerService::PlannerService(const dds::Participant& p, StatusPublisher& status, bool distributed,
-                               size_t wait_workers)
+PlannerService::PlannerService(const dds::Participant& p, StatusPublisher& status, const PlannerOptions& options)
     : participant_(p),
       status_(status),
+      options_(options),
       server_(p, dds::topics::kPlanService),
       progress_topic_(p, dds::topics::kProgress),
       cancel_topic_(p, dds::topics::kCancel),
@@ -24,10 +27,11 @@ PlannerService::PlannerService(const dds::Participant& p, StatusPublisher& statu
       plans_(p, plan_topic_, dds::Qos(dds::Profile::kLatched)),
       paths_(p, path_topic_, dds::Qos(dds::Profile::kLatched)),
       markers_(p, markers_topic_, dds::Qos(dds::Profile::kLatched)) {
-  if (distributed) {
+  if (!options_.local_scoring) {
     monitor_ = std::make_unique<StatusMonitor>(p);
-    coordinator_ = std::make_unique<ScoringCoordinator>(p, *monitor_, wait_workers);
+    coordinator_ = std::make_unique<ScoringCoordinator>(p, *monitor_, options_.wait_workers);
   }
+  if (options_.live) live_ = std::make_unique<OccupancyMapSync>(p);
   thread_ = std::thread([this] { planningThread(); });
 }
 
@@ -45,7 +49,7 @@ PlannerService::~PlannerService() {
 
 void PlannerService::reply(uint64_t guid, int64_t seq, dds_instance_handle_t requester, bool ok,
                            const std::string& error, const Plan* plan, const std::vector<std::string>* check_errors,
-                           double compute_s, const std::string& options_json) {
+                           double compute_s, const ReplyInfo& info) {
   dds::Owned<Response> r;
   r->guid_ = guid;
   r->seq_ = seq;
@@ -53,10 +57,20 @@ void PlannerService::reply(uint64_t guid, int64_t seq, dds_instance_handle_t req
   r->error_ = dds::dupString(error);
   r->compute_s_ = compute_s;
   if (plan) {
-    dds::toMsg(*plan, *check_errors, &r->plan_, options_json);
+    dds::toMsg(*plan, *check_errors, &r->plan_, info.options_json);
   } else {
-    dds::toMsg(Plan(), {}, &r->plan_);
+    // A refused request's plan says so: no status "complete", no passed check.
+    dds::toMsg(Plan(), {"refused: " + error}, &r->plan_);
+    dds_string_free(r->plan_.status_);
+    r->plan_.status_ = dds::dupString("refused");
   }
+  r->map_source_ = dds::dupString(info.map_source);
+  r->map_sequence_ = info.map_sequence;
+  r->map_scans_ = info.map_scans;
+  r->map_free_ = info.roi_counts.free;
+  r->map_occupied_ = info.roi_counts.occupied;
+  r->map_unknown_ = info.roi_counts.unknown;
+  r->graph_source_ = dds::dupString(info.graph_source);
   const bool sent = server_.reply(*r, requester);
   if (!sent) log("planner", "reply to request " + toText(seq) + " lost: client reader gone");
 }
@@ -95,7 +109,7 @@ void PlannerService::run(const std::atomic<bool>& stop) {
       } catch (const std::exception& e) {
         status_.error(e.what());
         log("planner", "request " + toText(req.seq_) + " refused: " + e.what());
-        reply(req.guid_, req.seq_, requester, false, e.what(), nullptr, nullptr, 0);
+        reply(req.guid_, req.seq_, requester, false, e.what(), nullptr, nullptr, 0, ReplyInfo{});
       }
     });
     cancels_.take([&](const plan3d_msgs_msg_dds__Cancel_& c, const dds_sample_info_t&) {
@@ -115,6 +129,70 @@ void PlannerService::run(const std::atomic<bool>& stop) {
     });
     server_.waitForRequest(100ms);
   }
+}
+
+namespace {
+
+// The request's site over the planner's: its ROI, flight box and altitude win, its zones add.
+SiteOptions requestSite(const SiteOptions& planner, const SiteOptions& request) {
+  SiteOptions s = planner;
+  if (request.roi) s.roi = request.roi;
+  for (const Region& z : request.no_fly) s.no_fly.push_back(z);
+  if (request.flight_bounds) s.flight_bounds = request.flight_bounds;
+  if (request.min_altitude_m) s.min_altitude_m = request.min_altitude_m;
+  return s;
+}
+
+// A map file named by a request: inside the data folder, and there.
+std::string mapInDataDir(const std::string& data_dir, const std::string& name) {
+  namespace fs = std::filesystem;
+  if (data_dir.empty())
+    throw InputError("request.map_file", name, "this planner has no data folder (plan3d serve planner --data-dir)");
+  std::error_code ec;
+  const fs::path dir = fs::weakly_canonical(data_dir, ec);
+  const fs::path file = fs::weakly_canonical(dir / name, ec);
+  if (ec || file.parent_path() != dir) throw InputError("request.map_file", name, "is not in the data folder");
+  if (!fs::is_regular_file(file, ec)) throw InputError("request.map_file", name, "no such map in the data folder");
+  return file.string();
+}
+
+}  // namespace
+
+std::unique_ptr<Preparation> PlannerService::prepare(const PlanRequestOptions& request, ReplyInfo* info) {
+  info->map_source = enumName(request.map_source);
+  if (request.map_source == MapSource::kScene) {
+    auto prep = std::make_unique<Preparation>(request.prepare);
+    if (coordinator_) prep->make_scorer = [this](Preparation& p) { return coordinator_->scorerFor(p); };
+    return prep;
+  }
+  // A real site: no scene mesh, the request's or the planner's site, normals from the map.
+  PrepareOptions o = request.prepare;
+  o.site = requestSite(options_.site, request.prepare.site);
+  if (o.graph.normals == "initial-scan") o.graph.normals = "map";
+  // Candidates grow from where the drone has flown (else from random known-free positions).
+  if (o.graph.seeds.empty()) o.graph.seeds = request.plan.flown;
+  std::unique_ptr<OccupancyMap> map;
+  std::string name;
+  if (request.map_source == MapSource::kLive) {
+    if (!live_) throw InputError("request.map_source", "live", "this planner does not follow the live map (--no-live)");
+    OccupancyMapSync::Snapshot s = live_->snapshot();
+    if (!s.map || s.map->tree().size() == 0)
+      throw InputError("request.map_source", "live",
+                       "no map from the mapping service yet: no depth image or point cloud has arrived");
+    info->map_sequence = s.sequence;
+    info->map_scans = s.scans;
+    map = std::move(s.map);
+    name = "live map";
+  } else {
+    o.map_file = mapInDataDir(options_.data_dir, request.map_file);
+    name = "map " + request.map_file;
+  }
+  auto prep = std::make_unique<Preparation>(o);
+  if (coordinator_) prep->make_scorer = [this](Preparation& p) { return coordinator_->scorerFor(p); };
+  prep->useJob(loadSiteJob(o.site, name));
+  prep->useScan(InitialScan{name, {}, {}, {}});
+  if (map) prep->useMap(std::move(map));
+  return prep;
 }
 
 void PlannerService::reap(std::unique_ptr<Preparation> done) {
@@ -138,9 +216,9 @@ void PlannerService::planningThread() {
     auto service_s = [&] { return std::chrono::duration<double>(std::chrono::steady_clock::now() - job->received).count(); };
     status_.setLoad(1.0);
     try {
-      auto prepared = std::make_unique<Preparation>(job->options.prepare);
-      if (coordinator_) prepared->make_scorer = [this](Preparation& p) { return coordinator_->scorerFor(p); };
+      ReplyInfo info;
       progress(*job, "map and graph", 0.0, 0, 0);
+      std::unique_ptr<Preparation> prepared = prepare(job->options, &info);
       prepared->graph();
       progress(*job, "plan", 0.5, 0, 0);
       PlannerControl control;
@@ -152,11 +230,27 @@ void PlannerService::planningThread() {
         if (++reports % 16 == 0) progress(*job, "plan", 0.75, pr.views, pr.objective);
       };
       const PlanJobResult r = planJob(*prepared, job->options.plan, control);
-      const std::string options_json = optionsToJson(job->options).dump();
+      info.options_json = optionsToJson(job->options).dump();
+      info.roi_counts = prepared->map().counts(prepared->job().roi);
+      info.graph_source = prepared->graphLoaded() ? "file" : "built";
       progress(*job, "done", 1.0, r.plan.captures(), r.plan.objective);
-      reply(job->guid, job->seq, job->requester, true, "", &r.plan, &r.check_errors, service_s(), options_json);
+      if (!r.check_errors.empty()) {
+        // A plan that fails its safety recheck never leaves: the reply says why, and nothing goes
+        // on the plan, path or marker topics (an autopilot bridge flies what is there).
+        std::string why = "the plan failed its safety recheck:";
+        for (const std::string& e : r.check_errors) why += " " + e + ";";
+        status_.error(why);
+        log("planner", "request " + toText(job->seq) + ": " + why);
+        reply(job->guid, job->seq, job->requester, false, why, nullptr, nullptr, service_s(), info);
+        reap(std::move(prepared));
+        std::lock_guard<std::mutex> lock(mutex_);
+        running_.reset();
+        status_.setLoad(0.0);
+        continue;
+      }
+      reply(job->guid, job->seq, job->requester, true, "", &r.plan, &r.check_errors, service_s(), info);
       dds::Owned<plan3d_msgs_msg_dds__Plan_> plan_msg;
-      dds::toMsg(r.plan, r.check_errors, &*plan_msg, options_json);
+      dds::toMsg(r.plan, r.check_errors, &*plan_msg, info.options_json);
       plans_.write(*plan_msg);
       dds::Owned<nav_msgs_msg_dds__Path_> path;
       dds::toPath(r.plan, &*path);
@@ -173,7 +267,7 @@ void PlannerService::planningThread() {
       status_.error(e.what());
       log("planner", "request " + toText(job->seq) + " failed: " + e.what());
       try {
-        reply(job->guid, job->seq, job->requester, false, e.what(), nullptr, nullptr, service_s());
+        reply(job->guid, job->seq, job->requester, false, e.what(), nullptr, nullptr, service_s(), ReplyInfo{});
       } catch (const std::exception& e2) {
         log("planner", std::string("could not reply: ") + e2.what());
       }

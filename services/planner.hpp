@@ -18,11 +18,31 @@
 
 namespace plan3d::services {
 
+struct PlannerOptions {
+  bool local_scoring = false;  ///< never share scoring with the scoring workers on the status topic
+  size_t wait_workers = 0;     ///< before the first scoring job, wait up to 30 s for this many workers
+  /// The folder of the maps a request may name (map_source file); empty: none may be named.
+  std::string data_dir;
+  /// The site of live and saved maps (ROI, no-fly zones, flight space) where a request gives none.
+  SiteOptions site;
+  bool live = true;  ///< follow the mapping service's map, for map_source live
+  template <class V>
+  void fields(V&& v) {
+    v(Field{"local_scoring", "local-scoring", "never use scoring workers"}, local_scoring);
+    v(Field{"wait_workers", "wait-workers",
+            "before the first scoring job, wait up to 30 s for this many scoring workers (0: use those alive)"},
+      wait_workers);
+    v(Field{"data_dir", "data-dir", "folder of the maps a request may name (map_source file)"}, data_dir);
+    v(Field{"site", "", "site of live and saved maps"}, site);
+    v(Field{"live", "no-live", "do not follow the mapping service's map (no map_source live)"}, live);
+  }
+};
+
+class OccupancyMapSync;
+
 class PlannerService {
  public:
-  /// @param distributed share scoring with the scoring workers on the status topic
-  /// @param wait_workers with distributed: wait for this many workers before scoring (0: no wait)
-  PlannerService(const dds::Participant& p, StatusPublisher& status, bool distributed, size_t wait_workers = 0);
+  PlannerService(const dds::Participant& p, StatusPublisher& status, const PlannerOptions& options = {});
   ~PlannerService();
   void run(const std::atomic<bool>& stop);
 
@@ -37,15 +57,27 @@ class PlannerService {
     PlanRequestOptions options;
     std::atomic<bool> cancel{false};
   };
+  /// What a reply says besides the plan: the settings and the map it was planned with.
+  struct ReplyInfo {
+    std::string options_json;
+    std::string map_source;
+    uint32_t map_sequence = 0, map_scans = 0;
+    VoxelCounts roi_counts;
+    std::string graph_source;
+  };
   void reply(uint64_t guid, int64_t seq, dds_instance_handle_t requester, bool ok, const std::string& error,
              const Plan* plan, const std::vector<std::string>* check_errors, double compute_s,
-             const std::string& options_json = "");
+             const ReplyInfo& info);
+  /// The request's stages, on the map its source names (throws InputError for a bad source).
+  std::unique_ptr<Preparation> prepare(const PlanRequestOptions& request, ReplyInfo* info);
   void progress(const Job& job, const std::string& stage, double fraction, size_t views, double objective);
   void planningThread();
   void reap(std::unique_ptr<Preparation> done);
 
   const dds::Participant& participant_;
   StatusPublisher& status_;
+  PlannerOptions options_;
+  std::unique_ptr<OccupancyMapSync> live_;
   std::unique_ptr<StatusMonitor> monitor_;
   std::unique_ptr<ScoringCoordinator> coordinator_;
   dds::ServiceServer<Request, Response> server_;

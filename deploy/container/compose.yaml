@@ -9,12 +9,13 @@ services:
     environment: [ "ROS_DOMAIN_ID=${ROS_DOMAIN_ID:-0}" ]
   graph:
     image: localhost/plan3d:latest
-    command: ["serve", "graph"]
+    # The site's ROI and flight space (here builtin:house's; mount your own site file for a real site).
+    command: ["serve", "graph", "--site", "/opt/plan3d/sites/builtin_house.json"]
     network_mode: host
     environment: [ "ROS_DOMAIN_ID=${ROS_DOMAIN_ID:-0}" ]
   planner:
     image: localhost/plan3d:latest
-    command: ["serve", "planner"]
+    command: ["serve", "planner", "--site", "/opt/plan3d/sites/builtin_house.json"]
     network_mode: host
     environment: [ "ROS_DOMAIN_ID=${ROS_DOMAIN_ID:-0}" ]
   scoring:

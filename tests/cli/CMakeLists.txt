@@ -104,3 +104,17 @@ if(PLAN3D_BUILD_DDS)
   plan3d_cli_error_test(call_plan_bad_home "--home = 1,2,z: \"z\" is not a number"
     call plan --home 1,2,z --wait-service 0)
 endif()
+
+# A plan that fails its safety recheck never leaves as a plan (issue 17): a saved map and graph
+# planned under a no-fly zone that covers the flight space above 3 m (the graph's views are
+# inside it) give a rejected file, no plan file and a non-zero exit.
+plan3d_cli_test(map_for_graph "ROI voxels" map --views 6 --width 120 --height 90 --focal 69 --out ${CLI_OUT}/pair/map.ot)
+plan3d_cli_test(graph_on_map "graph: builtin:house" graph ${SMALL_JOB} --map ${CLI_OUT}/pair/map.ot
+  --out ${CLI_OUT}/pair/graph.bin)
+set_tests_properties(cli.map_for_graph PROPERTIES FIXTURES_SETUP pair_map)
+set_tests_properties(cli.graph_on_map PROPERTIES FIXTURES_REQUIRED pair_map FIXTURES_SETUP pair_graph)
+string(REPLACE ";" "|" rejected_args "plan;--map;${CLI_OUT}/pair/map.ot;--graph;${CLI_OUT}/pair/graph.bin;--no-fly;-100,-100,3,100,100,100;--out;${CLI_OUT}/rejected/plan.json")
+add_test(NAME cli.plan_failing_recheck_is_rejected COMMAND ${CMAKE_COMMAND}
+  -DCMD=${PLAN3D_CLI} "-DARGS=${rejected_args}" -DOUT=${CLI_OUT}/rejected -DPLAN=${CLI_OUT}/rejected/plan.json
+  -DREJECTED=${CLI_OUT}/rejected/plan.rejected.json -P ${CMAKE_CURRENT_SOURCE_DIR}/expect_rejected.cmake)
+set_tests_properties(cli.plan_failing_recheck_is_rejected PROPERTIES LABELS cli FIXTURES_REQUIRED pair_graph)

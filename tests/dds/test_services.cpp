@@ -146,7 +146,7 @@ TEST_CASE("malformed plan requests get an error reply naming the field, and the 
   constexpr dds_domainid_t kDomain = 43;
   const dds::Participant server_side(kDomain);
   services::StatusPublisher status(server_side, "planner");
-  services::PlannerService planner(server_side, status, /*distributed=*/false);
+  services::PlannerService planner(server_side, status, services::PlannerOptions{/*local_scoring=*/true});
   const Running running(planner);
 
   const dds::Participant client_side(kDomain);
@@ -199,6 +199,30 @@ TEST_CASE("malformed plan requests get an error reply naming the field, and the 
        "request.options.prepare.graph.normals"},
       {"the budget twice", {}, [](Request& r) { r.options_ = dds::dupString(R"({"plan": {"budget": {"value": 5}}})"); },
        "request.options.plan.budget"},
+      {"a live plan before any image arrived",
+       [](auto& a) {
+         a.map_source = services::MapSource::kLive;
+         a.prepare.site.roi = Region::fromBox(Box3(Vec3(-10, -8, 0), Vec3(10, 8, 9)));
+       },
+       {}, "request.map_source = live: no map from the mapping service yet"},
+      {"a map file outside the data folder",
+       [](auto& a) {
+         a.map_source = services::MapSource::kFile;
+         a.map_file = "../../etc/passwd";
+       },
+       {}, "request.map_file"},
+      {"a map file with no data folder",
+       [](auto& a) {
+         a.map_source = services::MapSource::kFile;
+         a.map_file = "site.ot";
+       },
+       {}, "request.map_file = site.ot: this planner has no data folder"},
+      {"an unknown map source", {}, [](Request& r) { r.map_source_ = dds::dupString("dream"); }, "request.map_source"},
+      {"a scene with a live map", [](auto& a) { a.map_source = services::MapSource::kLive; },
+       [](Request& r) { r.scene_ = dds::dupString("builtin:house"); }, "request.scene"},
+      {"a flown view that is not a pose", [&](auto& a) { a.plan.flown.push_back(ViewPose{Vec3(nan, 0, 0), 0, 0}); }, {},
+       "request.flown[0].position.x"},
+      {"a start in occupied space", [](auto& a) { a.plan.home_m = Vec3(0, 0, 1); }, {}, "home = 0,0,1: is not in known free space"},
       {"too many no-fly zones",
        [](auto& a) { a.prepare.site.no_fly.assign(5000, Region::fromBox(Box3(Vec3(0, 0, 0), Vec3(1, 1, 1)))); }, {},
        "request.no_fly"},

@@ -36,15 +36,14 @@ void installStop() {
 struct ServeArgs {
   services::MappingOptions mapping;
   services::GraphServiceOptions graph;
+  services::PlannerOptions planner;
   size_t exit_after_tasks = 0;
-  size_t wait_workers = 0;
-  bool local_scoring = false;
 };
 
 void serveOne(const std::string& name, const ServeArgs& a, const dds::Participant& p) {
   services::StatusPublisher status(p, name);
   if (name == "planner") {
-    services::PlannerService s(p, status, !a.local_scoring, a.wait_workers);
+    services::PlannerService s(p, status, a.planner);
     s.run(g_stop);
   } else if (name == "scoring") {
     services::ScoringWorker s(p, status, a.exit_after_tasks);
@@ -79,21 +78,23 @@ void addServeCommand(CLI::App& app) {
   scoring->add_option("--exit-after-tasks", a->exit_after_tasks, "for tests: exit abruptly after N tasks");
   scoring->callback(run("scoring"));
   CLI::App* planner = serve->add_subcommand("planner", "Answer plan requests (plan3d/plan)");
-  planner->add_flag("--local-scoring", a->local_scoring, "never use scoring workers");
-  planner->add_option("--wait-workers", a->wait_workers,
-                      "before the first scoring job, wait up to 30 s for this many scoring workers (0: use those alive)");
+  bindFields(*planner, a->planner);
   planner->callback(run("planner"));
 }
 
 void addUpCommand(CLI::App& app) {
   auto a = std::make_shared<ServeArgs>();
-  CLI::App* cmd = app.add_subcommand("up", "Run mapping, graph and planner in one process (the ground-station setup)");
+  CLI::App* cmd = app.add_subcommand(
+      "up", "Run mapping, graph and planner in one process (the ground station): --site site.json, then "
+            "`plan3d call plan --map live` plans on what the drone has sent");
   bindFields(*cmd, a->mapping);
   bindFields(*cmd, a->graph);
+  bindFields(*cmd, a->planner, {"data_dir"});
   cmd->callback([a] {
     installStop();
     const dds::Participant p;
-    a->local_scoring = true;  // one machine: the planner scores itself
+    a->planner.local_scoring = true;  // one machine: the planner scores itself
+    a->planner.site = a->graph.site;  // one site for the graph service and the planner
     std::vector<std::thread> threads;
     std::atomic<int> failed{0};
     for (const char* s : {"mapping", "graph", "planner"}) {
@@ -114,6 +115,7 @@ void addUpCommand(CLI::App& app) {
 
 struct CallArgs {
   services::PlanRequestOptions request;
+  std::optional<Vec3> flown_end;  ///< where the last --flown plan ended: the start, unless --home
   std::string out = "out/plan.json";
   double timeout_s = 600;
   double wait_s = 30;
@@ -121,7 +123,28 @@ struct CallArgs {
 };
 
 // The settings a request carries: those of `plan3d plan`, less the files on this machine.
-void bindRequest(CLI::App& cmd, services::PlanRequestOptions& r) {
+void bindRequest(CLI::App& cmd, services::PlanRequestOptions& r, std::optional<Vec3>& flown_end) {
+  cmd.add_option_function<std::string>(
+      "--map",
+      [&r](const std::string& s) {
+        r.map_source = s == "live" ? services::MapSource::kLive
+                                   : s == "scene" ? services::MapSource::kScene : services::MapSource::kFile;
+        r.map_file = r.map_source == services::MapSource::kFile ? s : "";
+      },
+      "the map to plan on: scene (simulate --scene's initial scan; the default) | live (the mapping "
+      "service's map: what the drone has sent) | NAME (a map file in the planner's --data-dir)");
+  cmd.add_option_function<std::vector<std::string>>(
+      "--flown",
+      [&r, &flown_end](const std::vector<std::string>& files) {
+        for (const std::string& f : files) {
+          const Plan p = loadPlan(f);
+          for (const PlanViewpoint& v : p.viewpoints)
+            if (v.type != PlanViewpoint::Type::kHome) r.plan.flown.push_back(v.pose);
+          if (!p.viewpoints.empty()) flown_end = p.viewpoints.back().pose.position_m;
+        }
+      },
+      "plan.json of a flight made: its views count as captured, and the plan starts where it ended (unless "
+      "--home); repeatable");
   bindFields(cmd, r.prepare.site, {"scene", "mesh", "roi", "no_fly", "flight_bounds", "min_altitude_m"});
   bindFields(cmd, r.prepare.scan, {"pattern", "views", "radius_m", "altitude_m", "extent_m", "camera"});
   bindFields(cmd, r.prepare, {"resolution_m", "max_range_m", "bounded_map", "graph"});
@@ -136,13 +159,14 @@ void addCallCommand(CLI::App& app) {
   CLI::App* call = app.add_subcommand("call", "Call a plan3d DDS service");
   call->require_subcommand(1);
   CLI::App* cmd = call->add_subcommand("plan", "Request a plan from the planning service (plan3d/plan)");
-  bindRequest(*cmd, a->request);
+  bindRequest(*cmd, a->request, a->flown_end);
   cmd->add_option("--out", a->out, "plan file to write")->capture_default_str();
   cmd->add_option("--timeout", a->timeout_s, "seconds to wait for the reply")->capture_default_str();
   cmd->add_option("--wait-service", a->wait_s, "seconds to wait for the service to appear")->capture_default_str();
   cmd->add_flag("--progress", a->progress, "print the service's progress reports");
   cmd->callback([a] {
     a->request.deadline_s = a->request.plan.time_limit_s;
+    if (!a->request.plan.home_m && a->flown_end) a->request.plan.home_m = a->flown_end;
     a->request.prepare.check();
     a->request.plan.check();
     const dds::Participant p;
@@ -159,6 +183,7 @@ void addCallCommand(CLI::App& app) {
     const int64_t seq = client.send(*req);
     bool ok = false;
     std::string error, options;
+    Json map_info;
     Plan plan;
     std::vector<std::string> check_errors;
     double compute_s = 0, round_trip_s = 0;
@@ -173,6 +198,9 @@ void addCallCommand(CLI::App& app) {
         if (ok) {
           plan = dds::fromMsg(r.plan_, &check_errors);
           options = dds::str(r.plan_.options_);
+          map_info = {{"source", dds::str(r.map_source_)}, {"sequence", r.map_sequence_}, {"scans", r.map_scans_},
+                      {"roi_voxels", {{"free", r.map_free_}, {"occupied", r.map_occupied_}, {"unknown", r.map_unknown_}}},
+                      {"graph_source", dds::str(r.graph_source_)}};
         }
       });
       if (a->progress)
@@ -185,14 +213,16 @@ void addCallCommand(CLI::App& app) {
     if (!ok) throw InputError("request", "refused", error);
     Json pj = planToJson(plan, check_errors);
     if (!options.empty()) pj["options"] = parseJson(options, "reply.plan.options");
+    pj["map"] = map_info;
     writeJsonFile(a->out, pj);
     char line[512];
     std::snprintf(line, sizeof(line),
                   "plan: %s, status %s, %zu views, %.0f m, objective %.1f; round trip %.3f s (compute %.3f s, "
-                  "overhead %.1f ms); recheck %s; wrote %s",
+                  "overhead %.1f ms); recheck %s; map %s (sequence %u, %u scans); wrote %s",
                   plan.method.c_str(), toString(plan.status), plan.viewpoints.size(), plan.length_m, plan.objective,
                   round_trip_s, compute_s, 1000 * (round_trip_s - compute_s), check_errors.empty() ? "ok" : "FAILED",
-                  a->out.c_str());
+                  map_info["source"].get<std::string>().c_str(), map_info["sequence"].get<unsigned>(),
+                  map_info["scans"].get<unsigned>(), a->out.c_str());
     say(line);
     if (!check_errors.empty()) {
       for (const auto& e : check_errors) std::fprintf(stderr, "recheck: %s\n", e.c_str());

@@ -16,7 +16,7 @@ struct Args {
   SiteOptions site;
   ScanOptions scan;
   EvalParams eval;
-  std::string plan_file;
+  std::vector<std::string> plan_files;  ///< the flights made: their captures are evaluated together
   std::string json;
   std::string save_clouds;
   bool with_initial = false;
@@ -29,8 +29,13 @@ void run(const Args& a) {
   params.check();  // bad options fail first, fast
   a.scan.check();
   const Job job = loadJob(a.site);
-  const Plan plan = loadPlan(a.plan_file);
-  std::vector<ViewPose> views = captureViews(plan);
+  std::vector<ViewPose> views;
+  Plan plan;
+  for (const std::string& f : a.plan_files) {
+    plan = loadPlan(f);
+    const std::vector<ViewPose> v = captureViews(plan);
+    views.insert(views.end(), v.begin(), v.end());
+  }
   size_t initial = 0;
   if (a.with_initial) {
     const InitialScan scan = runInitialScan(job, a.scan);
@@ -46,7 +51,7 @@ void run(const Args& a) {
   }
   Json j = evalToJson(r, gt, params);
   j["scene"] = job.scene.name;
-  j["plan"] = a.plan_file;
+  j["plan"] = a.plan_files.size() == 1 ? Json(a.plan_files[0]) : Json(a.plan_files);
   j["method"] = plan.method;
   j["capture_views"] = views.size() - initial;
   j["initial_views"] = initial;
@@ -57,7 +62,7 @@ void run(const Args& a) {
                 "eval: %s (%s), %zu views%s: precision %.1f%%, recall %.1f%%, F-score %.1f%%\n"
                 "points: %zu fused in the ROI (%zu resampled), ground truth %zu (%zu resampled, spacing %.4f m)\n"
                 "%.1f s total%s%s",
-                a.plan_file.c_str(), plan.method.c_str(), views.size(), a.with_initial ? " incl. the initial scan" : "",
+                a.plan_files.back().c_str(), plan.method.c_str(), views.size(), a.with_initial ? " incl. the initial scan" : "",
                 r.scores.precision, r.scores.recall, r.scores.fscore, r.fused_points, r.scores.reconstructed_points,
                 gt.raw_points, r.scores.ground_truth_points, gt.mean_spacing_m, total.seconds(),
                 a.json.empty() ? "" : "; wrote ", a.json.c_str());
@@ -89,7 +94,9 @@ void addEvalCommand(CLI::App& app) {
   bindFields(*cmd, args->site);
   bindFields(*cmd, args->scan);
   bindFields(*cmd, args->eval);
-  cmd->add_option("--plan", args->plan_file, "plan.json to evaluate")->required();
+  cmd->add_option("--plan", args->plan_files,
+                  "plan.json to evaluate; repeatable: the captures of every flight given, together")
+      ->required();
   cmd->add_option("--json", args->json, "JSON results to write");
   cmd->add_option("--save-clouds", args->save_clouds, "write fused.ply and gt.ply (before resampling) here");
   cmd->add_flag("--with-initial", args->with_initial, "also use the initial scan's images");

@@ -12,6 +12,14 @@
 namespace plan3d::cli {
 namespace {
 
+// plan.json -> plan.rejected.json
+std::string rejectedName(const std::string& out) {
+  const size_t dot = out.rfind('.');
+  const size_t slash = out.rfind('/');
+  const bool ext = dot != std::string::npos && (slash == std::string::npos || dot > slash);
+  return (ext ? out.substr(0, dot) : out) + ".rejected" + (ext ? out.substr(dot) : ".json");
+}
+
 std::atomic<bool> g_cancel{false};
 extern "C" void onInterrupt(int) { g_cancel = true; }
 
@@ -35,7 +43,10 @@ void run(const Args& a) {
   const Plan& plan = r.plan;
   Json pj = planToJson(plan, r.check_errors);
   pj["options"] = {{"prepare", optionsToJson(a.prepare)}, {"plan", optionsToJson(a.plan)}};
-  if (!a.out.empty()) writeJsonFile(a.out, pj);
+  // A plan that fails its safety recheck is never written where a plan is expected: at most as
+  // a clearly named rejected file, for inspection.
+  const std::string written = a.out.empty() ? "" : r.check_errors.empty() ? a.out : rejectedName(a.out);
+  if (!written.empty()) writeJsonFile(written, pj);
   if (!a.json.empty()) {
     Json s = graphSummary(p, false);
     s["plan"] = pj;
@@ -59,11 +70,12 @@ void run(const Args& a) {
                 plan.total_time_s, a.plan.assembly.trajectory.view_time_s, plan.budget.value,
                 plan.budget.unit().c_str(), plan.objective, plan.roi_voxels_observed, plan.surface_voxels, share,
                 g.nodeCount(), g.edges.size(), p.graphLoaded() ? "loaded" : "built", plan.planning_s,
-                r.check_errors.empty() ? "ok" : "FAILED", a.out.c_str(), total.seconds());
+                r.check_errors.empty() ? "ok" : "FAILED", written.c_str(), total.seconds());
   say(line);
   if (!r.check_errors.empty()) {
     for (const auto& e : r.check_errors) std::fprintf(stderr, "recheck: %s\n", e.c_str());
-    throw std::runtime_error("the plan failed its recheck (written with check.ok = false)");
+    throw std::runtime_error("the plan failed its safety recheck: no plan written (the rejected one is " + written +
+                             ")");
   }
 }
 

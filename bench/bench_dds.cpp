@@ -315,7 +315,8 @@ int main(int argc, char** argv) {
                 total_voxels ? static_cast<double>(total_bytes) / total_voxels : 0.0,
                 span_s > 0 ? total_bytes / 1e3 / span_s : 0.0);
     if (!map_bytes.empty())
-      std::printf("  full octomap messages: %zu, last %.2f MB (binary OcTree); updates in all = %.2fx one full map\n",
+      std::printf("  whole-map octomap messages: %zu, last %.2f MB (full-form OcTree, log-odds per node); updates in "
+                  "all = %.2fx one whole map\n",
                   map_bytes.size(), map_bytes.back() / 1e6, static_cast<double>(total_bytes) / map_bytes.back());
     std::printf("  last image to last update: %.1f s (the service integrates as images arrive)\n",
                 last_update_s - published_s);

@@ -10,6 +10,7 @@ idlc_generate(TARGET plan3d_idl_generated
     ${CMAKE_CURRENT_SOURCE_DIR}/ros/octomap_msgs.idl
     ${CMAKE_CURRENT_SOURCE_DIR}/ros/sensor_msgs.idl
     ${CMAKE_CURRENT_SOURCE_DIR}/ros/visualization_msgs.idl
+    ${CMAKE_CURRENT_SOURCE_DIR}/ros/rmw_dds_common.idl
     ${CMAKE_CURRENT_SOURCE_DIR}/plan3d/plan3d_msgs.idl
   INCLUDES ${CMAKE_CURRENT_SOURCE_DIR}/ros
   DEFAULT_EXTENSIBILITY final)

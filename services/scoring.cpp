@@ -187,7 +187,7 @@ std::vector<ViewObservations> ScoringCoordinator::score(Preparation& job, const 
   {
     dds::Owned<plan3d_msgs_msg_dds__ScoringJob_> j;
     j->job_ = job_id;
-    dds::toMsg(job.map(), &j->map_);
+    dds::toBinaryMsg(job.map(), &j->map_);  // the planner's states exactly, compact
     dds::toMsg(job.job().roi, &j->roi_);
     const Box3 b = planningBounds(job.job());  // the grid the workers must rebuild, exactly
     dds::toMsg(b.min_m, &j->bounds_min_);

@@ -36,9 +36,9 @@ std::string instanceName(const std::string& service) {
          tag_text;
 }
 
-StatusPublisher::StatusPublisher(const dds::Participant& p, std::string service)
+StatusPublisher::StatusPublisher(const dds::Participant& p, std::string service, std::string instance)
     : service_(std::move(service)),
-      instance_(instanceName(service_)),
+      instance_(instance.empty() ? instanceName(service_) : std::move(instance)),
       topic_(p, dds::topics::kStatus),
       writer_(p, topic_, dds::Qos(dds::Profile::kDefault)) {
   thread_ = std::thread([this] {

@@ -19,7 +19,8 @@ void log(const std::string& service, const std::string& line);
 
 class StatusPublisher {
  public:
-  StatusPublisher(const dds::Participant& p, std::string service);
+  /// @param instance this instance's name ("": instanceName(service))
+  StatusPublisher(const dds::Participant& p, std::string service, std::string instance = "");
   ~StatusPublisher();
   StatusPublisher(const StatusPublisher&) = delete;
   StatusPublisher& operator=(const StatusPublisher&) = delete;

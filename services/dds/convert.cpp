@@ -287,28 +287,113 @@ void toMsg(const std::string& bytes, dds_sequence_octet* out) {
   if (!bytes.empty()) std::memcpy(out->_buffer, bytes.data(), bytes.size());
 }
 
+namespace {
+
+// OctoMap's full (.ot data) form, as OcTreeBaseImpl::writeData writes an OcTree: each node in
+// depth-first order as its float log-odds, then one byte whose bit i says child i exists, then
+// the existing children. Written straight from the ObservedOcTree (its nodes' log-odds; the
+// observation counts are plan3d's own and stay out), so no copy of a large map is made.
+void writeFullNode(const ObservedOcTree& tree, const ObservedNode* node, std::string& out) {
+  const float value = node->getLogOdds();
+  out.append(reinterpret_cast<const char*>(&value), sizeof(value));
+  uint8_t children = 0;
+  for (unsigned i = 0; i < 8; ++i)
+    if (tree.nodeChildExists(node, i)) children |= static_cast<uint8_t>(1u << i);
+  out.push_back(static_cast<char>(children));
+  for (unsigned i = 0; i < 8; ++i)
+    if (children & (1u << i)) writeFullNode(tree, tree.getNodeChild(node, i), out);
+}
+
+// Checks full-form data before OctoMap reads it (OctoMap's reader trusts its input: a truncated or
+// hostile message would make it recurse without bound): the node structure fits the tree depth,
+// every value is finite, and the data ends with the last node. Returns the number of nodes.
+size_t checkFullData(const uint8_t* data, size_t size, unsigned tree_depth) {
+  size_t pos = 0, nodes = 0;
+  // An explicit stack of (depth, children still to read) instead of recursion.
+  struct Level {
+    unsigned depth;
+    unsigned pending;
+  };
+  std::vector<Level> stack;
+  auto readNode = [&](unsigned depth) {
+    if (size - pos < 5)
+      throw InputError("octomap.data", toText(size) + " bytes", "full OcTree data ends inside node " + toText(nodes));
+    float value;
+    std::memcpy(&value, data + pos, sizeof(value));
+    if (!std::isfinite(value))
+      throw InputError("octomap.data", "node " + toText(nodes), "log-odds must be finite");
+    const uint8_t children = data[pos + 4];
+    pos += 5;
+    ++nodes;
+    const unsigned count = static_cast<unsigned>(__builtin_popcount(children));
+    if (count && depth >= tree_depth)
+      throw InputError("octomap.data", "node " + toText(nodes - 1), "has children below the tree's depth");
+    if (count) stack.push_back({depth + 1, count});
+  };
+  readNode(0);
+  while (!stack.empty()) {
+    if (stack.back().pending == 0) {
+      stack.pop_back();
+      continue;
+    }
+    --stack.back().pending;
+    readNode(stack.back().depth);
+  }
+  if (pos != size)
+    throw InputError("octomap.data", toText(size) + " bytes", "trailing bytes after the full OcTree's last node");
+  return nodes;
+}
+
+}  // namespace
+
 void toMsg(const OccupancyMap& map, octomap_msgs_msg_dds__Octomap_* out) {
   setHeader(&out->header_, "world");
+  out->binary_ = false;
+  out->id_ = dupString("OcTree");  // octomap_msgs' fullMapToMsg of an OcTree; msgToMap creates one
+  out->resolution_ = map.resolution();
+  std::string data;
+  const ObservedOcTree& tree = map.tree();
+  if (tree.getRoot()) {
+    data.reserve(tree.size() * 5);
+    writeFullNode(tree, tree.getRoot(), data);
+  }
+  toMsg(data, &out->data_);
+}
+
+void toBinaryMsg(const OccupancyMap& map, octomap_msgs_msg_dds__Octomap_* out) {
+  setHeader(&out->header_, "world");
   out->binary_ = true;
-  out->id_ = dupString("OcTree");  // what octomap_msgs and RViz expect for binary maps
+  out->id_ = dupString("OcTree");  // what octomap_msgs' binaryMapToMsg writes
   out->resolution_ = map.resolution();
   std::ostringstream s;
-  map.tree().writeBinaryData(s);
+  map.tree().writeBinaryData(s);  // occupied = not free by the map's own free_below
   toMsg(s.str(), &out->data_);
 }
 
 OccupancyMap fromMsg(const octomap_msgs_msg_dds__Octomap_& msg, const MapParams& params) {
-  if (!msg.binary_) throw InputError("octomap.binary", "false", "only binary octomaps are read");
   if (!(msg.resolution_ > 0) || !std::isfinite(msg.resolution_))
     throw InputError("octomap.resolution", toText(msg.resolution_), "must be positive");
   octomap::OcTree tree(msg.resolution_);
   std::istringstream in(toString(msg.data_));
   // No data is an empty map (nothing observed yet), as OctoMap writes one.
-  if (msg.data_._length > 0 && !tree.readBinaryData(in))
-    throw InputError("octomap.data", toText(msg.data_._length) + " bytes", "not OctoMap binary data");
+  if (msg.binary_) {
+    if (msg.data_._length > 0 && !tree.readBinaryData(in))
+      throw InputError("octomap.data", toText(msg.data_._length) + " bytes", "not OctoMap binary data");
+  } else {
+    const std::string id = str(msg.id_);
+    if (id != "OcTree")
+      throw InputError("octomap.id", id, "a full (non-binary) octomap is read only as an OcTree (log-odds per node)");
+    if (msg.data_._length > 0) {
+      checkFullData(msg.data_._buffer, msg.data_._length, tree.getTreeDepth());
+      if (!tree.readData(in))
+        throw InputError("octomap.data", toText(msg.data_._length) + " bytes", "not OctoMap OcTree data");
+    }
+  }
   MapParams p = params;
   p.resolution_m = msg.resolution_;
   OccupancyMap map(p);
+  // Binary: free / occupied leaves at the clamping bounds; full: the writer's log-odds, which the
+  // map classifies with its own free_below (the planner's states).
   map.tree().assignFrom(tree, 1);
   return map;
 }

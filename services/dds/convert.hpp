@@ -45,10 +45,21 @@ void toMarkers(const Plan& plan, visualization_msgs_msg_dds__MarkerArray_* out);
 void toMarkers(const ViewpointGraph& graph, visualization_msgs_msg_dds__MarkerArray_* out);
 void toMsg(const ViewpointGraph& graph, double scoring_s, double motions_s, plan3d_msgs_msg_dds__CandidateGraph_* out);
 
-/// The map as octomap_msgs/Octomap in OctoMap's binary format (free / occupied), as RViz and
-/// octomap_server exchange it.
+/// The map for ROS consumers (rt/plan3d/octomap): octomap_msgs/Octomap in OctoMap's full form
+/// (binary_ = false, id "OcTree", every node's log-odds, as octomap_msgs' fullMapToMsg writes
+/// it). A ROS reader (octomap_msgs::msgToMap: an OcTree with OctoMap's default occupancy
+/// threshold 0.5) then sees occupied / free as OctoMap defines them, and plan3d's fromMsg gets
+/// the log-odds back and classifies them with the planner's free_below (0.25). See docs/DDS.md.
 void toMsg(const OccupancyMap& map, octomap_msgs_msg_dds__Octomap_* out);
-/// A binary octomap message back into a map (observation counts 1).
+/// The map in OctoMap's binary form (2 bits per child: free / occupied as the map's own
+/// free_below decides, so the planner's states exactly; 17 times smaller than the full form on the
+/// house map).
+/// For plan3d's own messages (scoring jobs): a ROS reader would take every voxel at or above
+/// free_below, e.g. one at 0.3, for occupied.
+void toBinaryMsg(const OccupancyMap& map, octomap_msgs_msg_dds__Octomap_* out);
+/// An octomap message back into a map (observation counts 1): the full form (id OcTree) keeps the
+/// log-odds, classified with params.free_below; the binary form keeps the writer's free/occupied.
+/// Throws InputError naming the field for malformed messages.
 OccupancyMap fromMsg(const octomap_msgs_msg_dds__Octomap_& msg, const MapParams& params);
 
 /// The parts of a posed depth image, each checked: depth (32FC1 metres or 16UC1 millimetres),

@@ -60,10 +60,20 @@ dds_domainid_t domainFromEnvironment() {
   return static_cast<dds_domainid_t>(id);
 }
 
-Participant::Participant(dds_domainid_t domain)
-    : Entity(check(dds_create_participant(domain == DDS_DOMAIN_DEFAULT ? domainFromEnvironment() : domain, nullptr,
-                                          nullptr),
-                   "create participant")) {}
+namespace {
+dds_entity_t createParticipant(dds_domainid_t domain) {
+  // As rmw_cyclonedds: the ROS 2 enclave in the participant's user data.
+  const dds_domainid_t id = domain == DDS_DOMAIN_DEFAULT ? domainFromEnvironment() : domain;
+  dds_qos_t* qos = dds_create_qos();
+  const std::string user_data = "enclave=/;";
+  dds_qset_userdata(qos, user_data.data(), user_data.size());
+  const dds_entity_t p = dds_create_participant(id, qos, nullptr);
+  dds_delete_qos(qos);
+  return check(p, "create participant");
+}
+}  // namespace
+
+Participant::Participant(dds_domainid_t domain) : Entity(createParticipant(domain)) {}
 
 bool waitForStatus(dds_entity_t entity, uint32_t status_mask, std::chrono::milliseconds timeout) {
   // An entity attached to a waitset triggers it through its own status condition.

@@ -33,6 +33,14 @@ inline dds_return_t check(dds_return_t rc, const char* what) {
   return rc;
 }
 
+namespace detail {
+/// Endpoint lifecycle hooks, defined in ros_graph.cpp: a reader or writer made while a RosNode is
+/// open on this thread joins that ROS 2 node, and an entity about to be deleted leaves any
+/// node listing it. Both cost nothing measurable when no RosGraph exists.
+void endpointCreated(dds_entity_t endpoint, bool is_reader);
+void entityDeleting(dds_entity_t entity) noexcept;
+}  // namespace detail
+
 /// Owns one DDS entity (deleted with its children).
 class Entity {
  public:
@@ -52,7 +60,10 @@ class Entity {
   Entity& operator=(const Entity&) = delete;
   dds_entity_t get() const { return e_; }
   void reset() {
-    if (e_ > 0) dds_delete(e_);
+    if (e_ > 0) {
+      detail::entityDeleting(e_);
+      dds_delete(e_);
+    }
     e_ = 0;
   }
   dds_instance_handle_t instanceHandle() const;
@@ -91,7 +102,8 @@ dds_domainid_t domainFromEnvironment();
 
 /// A domain participant. The network settings come from CYCLONEDDS_URI (see
 /// deploy/cyclonedds/*.xml), the domain from ROS_DOMAIN_ID or that file; nothing
-/// network-related is hard-coded.
+/// network-related is hard-coded. Its USER_DATA is "enclave=/;", as an rmw_cyclonedds
+/// participant's (ROS 2's default security enclave; ros2 node list --include-enclaves shows it).
 class Participant : public Entity {
  public:
   explicit Participant(dds_domainid_t domain = DDS_DOMAIN_DEFAULT);
@@ -141,6 +153,7 @@ class Writer : public Entity {
   Writer(const Participant& p, const Topic<T>& t, const Qos& qos)
       : Entity(check(dds_create_writer(p.get(), t.get(), qos.get(), nullptr), "create writer")) {
     check(dds_set_status_mask(get(), DDS_PUBLICATION_MATCHED_STATUS), "writer status mask");
+    detail::endpointCreated(get(), false);
   }
   void write(const T& sample) const { check(dds_write(get(), &sample), "write"); }
   size_t matched() const {
@@ -158,6 +171,7 @@ class Reader : public Entity {
   Reader(const Participant& p, const Topic<T>& t, const Qos& qos)
       : Entity(check(dds_create_reader(p.get(), t.get(), qos.get(), nullptr), "create reader")) {
     check(dds_set_status_mask(get(), DDS_SUBSCRIPTION_MATCHED_STATUS | DDS_DATA_AVAILABLE_STATUS), "reader status mask");
+    detail::endpointCreated(get(), true);
   }
   /// Takes up to `max` samples, calling f(sample, info) for each valid one; returns their count.
   size_t take(const std::function<void(const T&, const dds_sample_info_t&)>& f, size_t max = 16) const {

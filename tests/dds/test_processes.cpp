@@ -200,7 +200,7 @@ TEST_CASE("the mapping process's latched map reaches a late joiner, and the grap
   CHECK(late.at("bytes") == early.at("bytes"));
   CHECK(late.at("bytes").get<size_t>() > 1000);
   CHECK(late.at("resolution_m").get<double>() == Approx(0.2));
-  CHECK(late.at("binary") == true);
+  CHECK(late.at("binary") == false);  // the full form, for ROS consumers (docs/DDS.md)
 
   // The graph service builds candidates from the map it receives and latches them.
   Process graph({"serve", "graph", "--candidates", "200", "--min-candidates", "100", "--width", "120", "--height",

@@ -19,6 +19,7 @@
 #include <vector>
 
 #include "services/dds/convert.hpp"
+#include "services/dds/ros_graph.hpp"
 #include "services/dds/types.hpp"
 
 using namespace plan3d;
@@ -43,6 +44,11 @@ class CdrBytes {
     put<uint32_t>(static_cast<uint32_t>(s.size() + 1));
     bytes_.insert(bytes_.end(), s.begin(), s.end());
     bytes_.push_back(0);
+    return *this;
+  }
+  /// A fixed array of octets (no count, alignment 1), e.g. rmw_dds_common's Gid data[24].
+  CdrBytes& array(const uint8_t* o, size_t n) {
+    bytes_.insert(bytes_.end(), o, o + n);
     return *this;
   }
   CdrBytes& octets(const std::vector<uint8_t>& o) {
@@ -156,6 +162,7 @@ TEST_CASE("geometry_msgs/PoseStamped has the rmw_cyclonedds byte layout", "[dds]
 }
 
 TEST_CASE("octomap_msgs/Octomap of a real map has the rmw_cyclonedds byte layout", "[dds][wire]") {
+  // rt/plan3d/octomap carries OctoMap's full form (binary_ = false): see the semantics test below.
   const Participant p(kDomain);
   MapParams params;
   OccupancyMap map(params);
@@ -167,12 +174,12 @@ TEST_CASE("octomap_msgs/Octomap of a real map has the rmw_cyclonedds byte layout
   toMsg(map, &*m);
   const std::string data = toString(m->data_);
   REQUIRE(data.size() > 10);
-  REQUIRE(m->binary_);
+  REQUIRE(!m->binary_);
   CdrBytes e;
   e.header(m->header_.stamp_.sec_, m->header_.stamp_.nanosec_, str(m->header_.frame_id_));
-  e.put<uint8_t>(1).str(str(m->id_)).put(m->resolution_);
+  e.put<uint8_t>(0).str(str(m->id_)).put(m->resolution_);
   e.octets(std::vector<uint8_t>(data.begin(), data.end()));
-  CHECK(str(m->id_) == "OcTree");  // what octomap_msgs' binaryMapToMsg writes, so RViz reads it
+  CHECK(str(m->id_) == "OcTree");  // what octomap_msgs' fullMapToMsg writes for an OcTree, so RViz reads it
   CHECK(str(m->header_.frame_id_) == "world");
   std::vector<uint8_t> rmw = e.bytes();
   Owned<octomap_msgs_msg_dds__Octomap_> decoded;
@@ -181,6 +188,171 @@ TEST_CASE("octomap_msgs/Octomap of a real map has the rmw_cyclonedds byte layout
   const OccupancyMap back = fromMsg(*decoded, params);
   CHECK(back.tree().getNumLeafNodes() == map.tree().getNumLeafNodes());
   CHECK(back.tree().size() == map.tree().size());
+  // And every voxel in the planner's state: the log-odds came back exactly.
+  size_t leaves = 0, differ = 0;
+  for (auto it = map.tree().begin_leafs(), end = map.tree().end_leafs(); it != end; ++it, ++leaves)
+    differ += back.state(it.getKey()) != map.state(it.getKey());
+  CHECK(leaves > 10);
+  CHECK(differ == 0);
+}
+
+namespace {
+
+/// What a ROS 2 consumer (RViz's octomap display, octomap_server's tools) does with the message:
+/// octomap_msgs::msgToMap, i.e. binaryMsgToMap (an OcTree with OctoMap's defaults, readBinaryData)
+/// for binary maps, fullMsgToMap (AbstractOcTree::createTree(id, resolution), readData) otherwise.
+std::unique_ptr<octomap::OcTree> rosMsgToMap(const octomap_msgs_msg_dds__Octomap_& m) {
+  std::stringstream data(toString(m.data_));
+  if (m.binary_) {
+    auto tree = std::make_unique<octomap::OcTree>(m.resolution_);
+    if (m.data_._length) tree->readBinaryData(data);
+    return tree;
+  }
+  std::unique_ptr<octomap::AbstractOcTree> tree(octomap::AbstractOcTree::createTree(str(m.id_), m.resolution_));
+  REQUIRE(tree);
+  if (m.data_._length) tree->readData(data);
+  auto* oc = dynamic_cast<octomap::OcTree*>(tree.get());
+  REQUIRE(oc);
+  tree.release();
+  return std::unique_ptr<octomap::OcTree>(oc);
+}
+
+enum class RosState { kUnknown, kFree, kOccupied };
+RosState rosState(const octomap::OcTree& t, const octomap::point3d& p) {
+  const octomap::OcTreeNode* n = t.search(p);
+  if (!n) return RosState::kUnknown;
+  return t.isNodeOccupied(n) ? RosState::kOccupied : RosState::kFree;
+}
+
+}  // namespace
+
+TEST_CASE("the published octomap reads as ROS assumes (OctoMap's 0.5 threshold) and as the planner's states in plan3d",
+          "[dds][wire]") {
+  MapParams params;  // the planner's: a voxel below 0.25 is free
+  REQUIRE(params.free_below == 0.25);
+  OccupancyMap map(params);
+  const octomap::point3d at_030(1.1f, 0.1f, 0.1f), at_085(3.1f, 0.1f, 0.1f), at_015(5.1f, 0.1f, 0.1f),
+      unseen(7.1f, 0.1f, 0.1f);
+  map.tree().setNodeValue(at_030, octomap::logodds(0.30));  // seen once or twice: not free for the planner
+  map.tree().setNodeValue(at_085, octomap::logodds(0.85));
+  map.tree().setNodeValue(at_015, octomap::logodds(0.15));
+  const auto state = [](const OccupancyMap& m, const octomap::point3d& p) {
+    return m.state(Vec3(p.x(), p.y(), p.z()));
+  };
+  REQUIRE(state(map, at_030) == VoxelState::kOccupied);
+
+  Owned<octomap_msgs_msg_dds__Octomap_> m;
+  toMsg(map, &*m);
+  CHECK(!m->binary_);
+  CHECK(str(m->id_) == "OcTree");
+
+  // A ROS consumer: OctoMap's default threshold 0.5, so the 0.3 voxel is free.
+  const auto ros = rosMsgToMap(*m);
+  CHECK(ros->getOccupancyThres() == Approx(0.5));
+  CHECK(rosState(*ros, at_030) == RosState::kFree);
+  CHECK(rosState(*ros, at_085) == RosState::kOccupied);
+  CHECK(rosState(*ros, at_015) == RosState::kFree);
+  CHECK(rosState(*ros, unseen) == RosState::kUnknown);
+  CHECK(ros->search(at_030)->getOccupancy() == Approx(0.30).epsilon(1e-6));  // the probability itself
+  // Our writer writes exactly what OctoMap's OcTree::writeData writes for that tree.
+  std::ostringstream rewritten;
+  ros->writeData(rewritten);
+  CHECK(rewritten.str() == toString(m->data_));
+
+  // plan3d's own reader (graph service, map sync) gets the planner's states back.
+  const OccupancyMap back = fromMsg(*m, MapParams());
+  CHECK(state(back, at_030) == VoxelState::kOccupied);
+  CHECK(state(back, at_085) == VoxelState::kOccupied);
+  CHECK(state(back, at_015) == VoxelState::kFree);
+  CHECK(state(back, unseen) == VoxelState::kUnknown);
+
+  SECTION("the binary form (scoring jobs) bakes in the planner's states, which a ROS reader takes as they are") {
+    Owned<octomap_msgs_msg_dds__Octomap_> b;
+    toBinaryMsg(map, &*b);
+    CHECK(b->binary_);
+    CHECK(rosState(*rosMsgToMap(*b), at_030) == RosState::kOccupied);  // why ROS topics do not use it
+    const OccupancyMap from_binary = fromMsg(*b, MapParams());
+    CHECK(state(from_binary, at_030) == VoxelState::kOccupied);
+    CHECK(state(from_binary, at_015) == VoxelState::kFree);
+    CHECK(state(from_binary, unseen) == VoxelState::kUnknown);
+  }
+  SECTION("malformed full maps are refused, naming the field") {
+    const std::string data = toString(m->data_);
+    Owned<octomap_msgs_msg_dds__Octomap_> bad;
+    bad->binary_ = false;
+    bad->resolution_ = m->resolution_;
+    bad->id_ = dupString("OcTree");
+    toMsg(data.substr(0, data.size() - 3), &bad->data_);
+    CHECK_THROWS_WITH(fromMsg(*bad, MapParams()), Catch::Contains("octomap.data"));
+    dds_free(bad->data_._buffer);
+    toMsg(data + "x", &bad->data_);
+    CHECK_THROWS_WITH(fromMsg(*bad, MapParams()), Catch::Contains("trailing bytes"));
+    dds_free(bad->data_._buffer);
+    // A node claiming children at every level below the tree's depth (16).
+    std::string deep;
+    for (int i = 0; i < 20; ++i) deep += std::string("\0\0\0\0\x01", 5);
+    toMsg(deep, &bad->data_);
+    CHECK_THROWS_WITH(fromMsg(*bad, MapParams()), Catch::Contains("below the tree's depth"));
+    dds_free(bad->id_);
+    bad->id_ = dupString("ColorOcTree");
+    CHECK_THROWS_WITH(fromMsg(*bad, MapParams()), Catch::Contains("octomap.id"));
+  }
+}
+
+TEST_CASE("rmw_dds_common/ParticipantEntitiesInfo (ros_discovery_info) has the rmw_cyclonedds byte layout",
+          "[dds][wire][ros]") {
+  const Participant p(kDomain);
+  using Info = rmw_dds_common_msg_dds__ParticipantEntitiesInfo_;
+  using NodeMsg = rmw_dds_common_msg_dds__NodeEntitiesInfo_;
+  using GidMsg = rmw_dds_common_msg_dds__Gid_;
+  // Gids as rmw_cyclonedds makes them: a 16-byte GUID, then 8 zero bytes.
+  auto gid = [](uint8_t entity) {
+    dds_guid_t g;
+    for (int i = 0; i < 12; ++i) g.v[i] = static_cast<uint8_t>(0xa0 + i);  // the participant's prefix
+    g.v[12] = 0;
+    g.v[13] = 0;
+    g.v[14] = entity;
+    g.v[15] = entity == 1 ? 0xc1 : 0x07;  // entity kind: participant, else a reader
+    return gidOf(g);
+  };
+  const Gid participant = gid(1), r1 = gid(0x12), r2 = gid(0x13), w1 = gid(0x22), w2 = gid(0x23);
+  Owned<Info> s;
+  std::memcpy(s->gid_.data_, participant.data(), 24);
+  allocSequence<dds_sequence_rmw_dds_common_msg_dds__NodeEntitiesInfo_, NodeMsg>(s->node_entities_info_seq_, 2);
+  auto fill = [](NodeMsg& n, const char* ns, const char* name, const std::vector<Gid>& readers,
+                 const std::vector<Gid>& writers) {
+    std::snprintf(n.node_namespace_, sizeof(n.node_namespace_), "%s", ns);
+    std::snprintf(n.node_name_, sizeof(n.node_name_), "%s", name);
+    allocSequence<dds_sequence_rmw_dds_common_msg_dds__Gid_, GidMsg>(n.reader_gid_seq_, readers.size());
+    for (size_t i = 0; i < readers.size(); ++i) std::memcpy(n.reader_gid_seq_._buffer[i].data_, readers[i].data(), 24);
+    allocSequence<dds_sequence_rmw_dds_common_msg_dds__Gid_, GidMsg>(n.writer_gid_seq_, writers.size());
+    for (size_t i = 0; i < writers.size(); ++i) std::memcpy(n.writer_gid_seq_._buffer[i].data_, writers[i].data(), 24);
+  };
+  fill(s->node_entities_info_seq_._buffer[0], "/plan3d", "mapping", {r1, r2}, {w1});
+  fill(s->node_entities_info_seq_._buffer[1], "/plan3d", "graph", {}, {w2});
+
+  CdrBytes e;
+  e.array(participant.data(), 24).put<uint32_t>(2);
+  e.str("/plan3d").str("mapping").put<uint32_t>(2).array(r1.data(), 24).array(r2.data(), 24);
+  e.put<uint32_t>(1).array(w1.data(), 24);
+  // "graph" (4 + 6 bytes) leaves the next count 2 bytes of padding.
+  e.str("/plan3d").str("graph").put<uint32_t>(0).put<uint32_t>(1).array(w2.data(), 24);
+  REQUIRE(e.bytes().size() == 4 + 24 + 4 + (12 + 12 + 4 + 48 + 4 + 24) + (12 + 10 + 2 + 4 + 4 + 24));
+  std::vector<uint8_t> rmw = e.bytes();
+  Owned<Info> decoded;
+  requireSameWire(serialize(p, *s, "wire/ros_discovery_info", &rmw, &*decoded), e.bytes());
+  CHECK(std::equal(participant.begin(), participant.end(), decoded->gid_.data_));
+  REQUIRE(decoded->node_entities_info_seq_._length == 2);
+  const NodeMsg& n0 = decoded->node_entities_info_seq_._buffer[0];
+  CHECK(std::string(n0.node_namespace_) == "/plan3d");
+  CHECK(std::string(n0.node_name_) == "mapping");
+  REQUIRE(n0.reader_gid_seq_._length == 2);
+  CHECK(std::equal(r2.begin(), r2.end(), n0.reader_gid_seq_._buffer[1].data_));
+  const NodeMsg& n1 = decoded->node_entities_info_seq_._buffer[1];
+  CHECK(std::string(n1.node_name_) == "graph");
+  CHECK(n1.reader_gid_seq_._length == 0);
+  REQUIRE(n1.writer_gid_seq_._length == 1);
+  CHECK(std::equal(w2.begin(), w2.end(), n1.writer_gid_seq_._buffer[0].data_));
 }
 
 TEST_CASE("the plan service request has the rmw_cyclonedds request layout (guid, seq first)", "[dds][wire]") {
@@ -233,6 +405,42 @@ TEST_CASE("topic and type names follow ROS 2's mapping", "[dds][wire]") {
   CHECK(std::string(plan3d_msgs_srv_dds__Plan_Response__desc.m_typename) == "plan3d_msgs::srv::dds_::Plan_Response_");
   CHECK(std::string(topics::kOctomap) == "rt/plan3d/octomap");
   CHECK(std::string(topics::kPlanService) == "plan3d/plan");  // rq/plan3d/planRequest, rr/plan3d/planReply
+  CHECK(std::string(rmw_dds_common_msg_dds__ParticipantEntitiesInfo__desc.m_typename) ==
+        "rmw_dds_common::msg::dds_::ParticipantEntitiesInfo_");
+  CHECK(std::string(kRosDiscoveryTopic) == "ros_discovery_info");  // no rt/: rmw's own topic
+}
+
+TEST_CASE("plan3d's names follow ROS 2's naming rules (nodes, namespace, topics)", "[dds][wire][ros]") {
+  CHECK(isValidRosNamespace(kRosNamespace));
+  for (const char* n : {"mapping", "graph", "planner", "scoring", "_x", "a1_b2"}) CHECK(isValidRosNodeName(n));
+  for (const char* n : {"", "1st", "map-ping", "a.b", "a/b", "scoring@host:42", "n\xc3\xa4me"})
+    CHECK_FALSE(isValidRosNodeName(n));
+  CHECK(isValidRosNodeName(std::string(255, 'a')));
+  CHECK_FALSE(isValidRosNodeName(std::string(256, 'a')));
+  for (const char* ns : {"/", "/plan3d", "/a/b_c", "/_9"}) CHECK(isValidRosNamespace(ns));
+  for (const char* ns : {"", "plan3d", "/plan3d/", "//a", "/a//b", "/9a", "/a-b", "/a/1"}) CHECK_FALSE(isValidRosNamespace(ns));
+  CHECK(isValidRosNamespace("/" + std::string(244, 'a')));
+  CHECK_FALSE(isValidRosNamespace("/" + std::string(245, 'a')));
+  // Instance names (service@host:pid.k-tag) become valid node names.
+  CHECK(toRosNodeName("scoring@gs-1.local:4242.2-ab12") == "scoring_gs_1_local_4242_2_ab12");
+  CHECK(toRosNodeName("42") == "_42");
+  CHECK(toRosNodeName("") == "_");
+  CHECK(toRosNodeName(std::string(300, 'x')).size() == 255);
+  for (const std::string t : {"scoring@h:1-0a0a", "9", "-", "ä"}) CHECK(isValidRosNodeName(toRosNodeName(t)));
+  // Every plan3d topic is a valid ROS 2 topic name once rmw's prefix is taken off.
+  for (const char* t : {topics::kOctomap, topics::kOccupancyUpdates, topics::kDepthImage, topics::kDepthCameraInfo,
+                        topics::kDepthPose, topics::kPoints, topics::kPointsOrigin, topics::kGraph,
+                        topics::kCandidateMarkers, topics::kPlan, topics::kPath, topics::kPlanMarkers,
+                        topics::kProgress, topics::kCancel, topics::kStatus, topics::kScoringJobs,
+                        topics::kScoringTasks, topics::kScoringResults, topics::kPlanService}) {
+    INFO(t);
+    CHECK(isValidRosTopicName(rosTopicName(t)));
+    CHECK(rosTopicName(t).rfind("/plan3d/", 0) == 0);
+  }
+  CHECK(rosTopicName("rq/plan3d/planRequest") == "/plan3d/planRequest");
+  CHECK_FALSE(isValidRosTopicName("/plan3d/3d"));
+  CHECK_FALSE(isValidRosTopicName("/plan3d/a b"));
+  CHECK_FALSE(isValidRosTopicName("/" + std::string(247, 'a')));
 }
 
 // idl/ros2/plan3d_msgs (.msg/.srv for ROS 2 nodes) must generate exactly our IDL's layout: same
@@ -256,9 +464,11 @@ std::string idlTypeOf(std::string ros) {
   static const std::map<std::string, std::string> prim = {
       {"float64", "double"}, {"float32", "float"}, {"uint8", "octet"},   {"bool", "boolean"},
       {"uint32", "uint32"},  {"int32", "int32"},   {"uint64", "uint64"}, {"int64", "int64"},
-      {"string", "string"},  {"uint16", "uint16"}};
+      {"string", "string"},  {"uint16", "uint16"},  {"char", "octet"}};  // char is uint8 in .msg
   std::string t;
-  if (prim.count(ros)) {
+  if (ros.rfind("string<=", 0) == 0) {
+    t = "string<" + ros.substr(8) + ">";  // a bounded string
+  } else if (prim.count(ros)) {
     t = prim.at(ros);
   } else if (ros.find('/') != std::string::npos) {
     t = ros.substr(0, ros.find('/')) + "::msg::dds_::" + ros.substr(ros.find('/') + 1) + "_";
@@ -277,7 +487,15 @@ std::vector<std::pair<std::string, std::string>> msgFields(const std::string& te
     line = line.substr(0, line.find('#'));
     std::istringstream l(line);
     std::string type, name;
-    if (l >> type >> name) out.emplace_back(idlTypeOf(type), name + "_");
+    if (!(l >> type >> name)) continue;
+    // T[N] is an array: IDL writes the size after the member name.
+    std::string size;
+    const size_t bracket = type.find('[');
+    if (bracket != std::string::npos && type.compare(type.size() - 2, 2, "[]") != 0) {
+      size = type.substr(bracket);
+      type = type.substr(0, bracket);
+    }
+    out.emplace_back(idlTypeOf(type), name + "_" + size);
   }
   return out;
 }
@@ -326,4 +544,19 @@ TEST_CASE("the ROS 2 package's .msg and .srv files match the IDL member by membe
   for (const auto& f : msgFields(srv.substr(split + 4))) response.push_back(f);
   CHECK(request == idlFields(idl, "Plan_Request_"));
   CHECK(response == idlFields(idl, "Plan_Response_"));
+}
+
+TEST_CASE("rmw_dds_common's .msg files (Humble) match idl/ros/rmw_dds_common.idl member by member", "[dds][wire][ros]") {
+  // rmw_dds_common/msg/*.msg on the humble branch of ros2/rmw_dds_common, verbatim.
+  const std::map<std::string, std::string> msgs = {
+      {"Gid", "char[24] data\n"},
+      {"NodeEntitiesInfo",
+       "string<=256 node_namespace\nstring<=256 node_name\nGid[] reader_gid_seq\nGid[] writer_gid_seq\n"},
+      {"ParticipantEntitiesInfo", "Gid gid\nNodeEntitiesInfo[] node_entities_info_seq\n"}};
+  const std::string idl = readText(std::string(PLAN3D_SOURCE_DIR) + "/idl/ros/rmw_dds_common.idl");
+  for (const auto& [type, text] : msgs) {
+    INFO(type << ".msg");
+    CHECK(msgFields(text) == idlFields(idl, type + "_"));
+  }
+  CHECK(idlFields(idl, "Gid_") == std::vector<std::pair<std::string, std::string>>{{"octet", "data_[24]"}});
 }

@@ -10,6 +10,7 @@
 #include "cli_common.hpp"
 #include "core/timer.hpp"
 #include "services/dds/convert.hpp"
+#include "services/dds/ros_graph.hpp"
 #include "services/dds/service.hpp"
 #include "mapping/voxel_changes.hpp"
 #include "io/plan_json.hpp"
@@ -41,8 +42,17 @@ struct ServeArgs {
   bool local_scoring = false;
 };
 
-void serveOne(const std::string& name, const ServeArgs& a, const dds::Participant& p) {
-  services::StatusPublisher status(p, name);
+// The ROS 2 node a service appears as (docs/DDS.md "Seen by ROS 2"): /plan3d/<service> for the
+// single ones, and a name made unique by the instance for scoring workers, of which several run.
+std::string rosNodeName(const std::string& service, const std::string& instance) {
+  return service == "scoring" ? dds::toRosNodeName(instance) : service;
+}
+
+void serveOne(const std::string& name, const ServeArgs& a, const dds::Participant& p, dds::RosGraph& graph) {
+  const std::string instance = services::instanceName(name);
+  // Every reader and writer the service makes on this thread (its status writer too) is this node's.
+  const dds::RosNode node(graph, rosNodeName(name, instance));
+  services::StatusPublisher status(p, name, instance);
   if (name == "planner") {
     services::PlannerService s(p, status, !a.local_scoring, a.wait_workers);
     s.run(g_stop);
@@ -66,7 +76,8 @@ void addServeCommand(CLI::App& app) {
     return [a, name] {
       installStop();
       const dds::Participant p;
-      serveOne(name, *a, p);
+      dds::RosGraph graph(p);
+      serveOne(name, *a, p, graph);
     };
   };
   CLI::App* mapping = serve->add_subcommand("mapping", "Integrate depth images and point clouds into the live map");
@@ -93,13 +104,14 @@ void addUpCommand(CLI::App& app) {
   cmd->callback([a] {
     installStop();
     const dds::Participant p;
+    dds::RosGraph graph(p);  // one participant: all three nodes in its ros_discovery_info
     a->local_scoring = true;  // one machine: the planner scores itself
     std::vector<std::thread> threads;
     std::atomic<int> failed{0};
     for (const char* s : {"mapping", "graph", "planner"}) {
       threads.emplace_back([&, s] {
         try {
-          serveOne(s, *a, p);
+          serveOne(s, *a, p, graph);
         } catch (const std::exception& e) {
           services::log(s, std::string("stopped: ") + e.what());
           ++failed;
@@ -146,6 +158,8 @@ void addCallCommand(CLI::App& app) {
     a->request.prepare.check();
     a->request.plan.check();
     const dds::Participant p;
+    dds::RosGraph graph(p);
+    const dds::RosNode node(graph, dds::toRosNodeName(services::instanceName("call")));
     dds::ServiceClient<plan3d_msgs_srv_dds__Plan_Request_, plan3d_msgs_srv_dds__Plan_Response_> client(
         p, dds::topics::kPlanService);
     const dds::Topic<plan3d_msgs_msg_dds__Progress_> progress_topic(p, dds::topics::kProgress);
@@ -285,6 +299,8 @@ void addEchoCommand(CLI::App& app) {
     std::string t = a->topic;
     if (t.rfind("rt/plan3d/", 0) == 0) t = t.substr(10);
     const dds::Participant p;
+    dds::RosGraph graph(p);
+    const dds::RosNode node(graph, dds::toRosNodeName(services::instanceName("echo")));
     Json last;
     size_t n = 0;
     const std::string name = "rt/plan3d/" + t;

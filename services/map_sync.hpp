@@ -4,6 +4,22 @@
 /// sequence. On a gap (an update lost, or one older than the map) it re-reads the latched map and
 /// goes on from the next update. Voxel states equal the service's map (log-odds are those of the
 /// states: an update carries states only). A background thread takes the samples as they come.
+///
+/// How a latched map is tied to the update sequence: the mapping service publishes, beside each
+/// map and with the same stamp, a sample on rt/plan3d/octomap/sequence (latched) naming N, the
+/// last update the map includes, and the scans it covers; it sends its pending changes as an
+/// update right before a map, so the map is exactly updates 1..N. The sync starts from such a
+/// pair, drops updates <= N and applies N+1, N+2, ... as they come. A hole (an update that never
+/// came, one rejected as it was applied, or a map whose updates did not follow within a second)
+/// is a resync: the next latched map that reaches the first update held (or any newer one after
+/// a second) replaces the map. A latched map behind ours, or one from another writer, means the
+/// service restarted: it replaces ours too (one mapping service per domain is assumed: updates of
+/// two would interleave). Malformed samples (sequence 0, a resolution other than the map's, runs
+/// that do not decode or do not hold `voxels_` voxels, a repeated sequence) are dropped, counted
+/// in rejected() and logged; nothing a sample holds makes the thread stop.
+///
+/// Voxels are set with OccupancyMap::setState (occupied / free at the clamping bounds' log-odds,
+/// unknown removed), so observation counts in a synced map are 1 for every observed voxel.
 
 #include <atomic>
 #include <chrono>
@@ -22,6 +38,8 @@ class OccupancyMapSync {
   struct Snapshot {
     std::unique_ptr<OccupancyMap> map;  ///< null before the first map arrived
     uint32_t sequence = 0;  ///< the last update applied (0: the latched map only)
+                            ///< (the latched map's own N if no update followed it: the map
+                            ///< always equals the service's after update `sequence`)
     uint32_t scans = 0;     ///< scans integrated into it, as the mapping service counts them
   };
 
@@ -31,6 +49,10 @@ class OccupancyMapSync {
   OccupancyMapSync& operator=(const OccupancyMapSync&) = delete;
 
   bool hasMap() const;
+  /// Blocks until the mapping service's writers (map, its sequence, updates) have matched this
+  /// sync's readers (or the timeout); true if they have. Updates written before that are not
+  /// received (the topic is volatile): the next latched map covers them.
+  bool waitForService(std::chrono::milliseconds timeout) const;
   /// Blocks until a map is there (or the timeout); true if there is one.
   bool waitForMap(std::chrono::milliseconds timeout) const;
   /// Blocks until the map has integrated at least `scans` scans (or the timeout).

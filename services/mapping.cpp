@@ -30,13 +30,15 @@ MappingService::MappingService(const dds::Participant& p, StatusPublisher& statu
       origin_topic_(p, dds::topics::kPointsOrigin),
       octomap_topic_(p, dds::topics::kOctomap),
       update_topic_(p, dds::topics::kOccupancyUpdates),
+      map_sequence_topic_(p, dds::topics::kOctomapSequence),
       images_(p, image_topic_, dds::Qos(dds::Profile::kDefault)),
       infos_(p, info_topic_, dds::Qos(dds::Profile::kDefault)),
       poses_(p, pose_topic_, dds::Qos(dds::Profile::kDefault)),
       points_(p, points_topic_, dds::Qos(dds::Profile::kDefault)),
       origins_(p, origin_topic_, dds::Qos(dds::Profile::kDefault)),
       octomaps_(p, octomap_topic_, dds::Qos(dds::Profile::kLatched)),
-      updates_(p, update_topic_, dds::Qos(dds::Profile::kDefault)) {
+      updates_(p, update_topic_, dds::Qos(dds::Profile::kDefault)),
+      map_sequences_(p, map_sequence_topic_, dds::Qos(dds::Profile::kLatched)) {
   requireNonNegative(o.publish_period_s, "publish_period");
   requireNonNegative(o.map_period_s, "map_period");
   if (!o.colmap_workspace.empty()) {
@@ -50,7 +52,7 @@ void MappingService::integrate(const ScanPoints& scan) {
   std::vector<OccupancyMap::VoxelChange> changes;
   map_.integrate(scan, nullptr, &changes);
   for (const auto& c : changes) changed_.add(c.key, c.after);
-  dirty_ = map_dirty_ = true;
+  map_dirty_ = true;  // even with no change: the map's sequence sample carries the scan count
   last_data_ = std::chrono::steady_clock::now();
   status_.handled();
   publishDue();  // between images too: a burst of images must not make one giant update
@@ -74,35 +76,58 @@ void MappingService::tryDepth(const Stamp& s) {
 }
 
 void MappingService::publishMap() {
+  // The pending changes first, so that this map is exactly updates 1..update_sequence_.
+  if (!changed_.empty()) publishUpdate();
   dds::Owned<octomap_msgs_msg_dds__Octomap_> m;
   dds::toMsg(map_, &*m);
+  // The map and its sequence sample share a stamp, strictly increasing from map to map, so that
+  // a reader pairs them (they travel on two latched topics).
+  builtin_interfaces_msg_dds__Time_& t = m->header_.stamp_;
+  if (t.sec_ < last_map_stamp_.sec_ || (t.sec_ == last_map_stamp_.sec_ && t.nanosec_ <= last_map_stamp_.nanosec_)) {
+    t = last_map_stamp_;
+    if (++t.nanosec_ >= 1000000000u) {
+      t.nanosec_ = 0;
+      ++t.sec_;
+    }
+  }
+  last_map_stamp_ = t;
+  dds::Owned<plan3d_msgs_msg_dds__OccupancyUpdate_> s;
+  dds::setHeader(&s->header_, "world");
+  s->header_.stamp_ = t;
+  s->resolution_ = map_.resolution();
+  s->scans_ = static_cast<uint32_t>(map_.scans());
+  s->sequence_ = update_sequence_;
+  s->voxels_ = 0;
+  dds::allocSequence<dds_sequence_octet, uint8_t>(s->runs_, 0);
   octomaps_.write(*m);
+  map_sequences_.write(*s);
   map_dirty_ = false;
 }
 
 void MappingService::publishUpdate() {
+  // Never an empty update: a scan that changed no voxel (an image of known space, the same image
+  // twice) makes none, and the sequence numbers of those published stay contiguous.
+  if (changed_.empty()) return;
   dds::Owned<plan3d_msgs_msg_dds__OccupancyUpdate_> u;
   dds::setHeader(&u->header_, "world");
   u->resolution_ = map_.resolution();
   u->scans_ = static_cast<uint32_t>(map_.scans());
-  u->sequence_ = ++update_sequence_;
   size_t voxels = 0;
   const std::vector<uint8_t> runs = changed_.encode(&voxels);
+  changed_.clear();
+  if (voxels == 0) return;  // (cannot happen: every entry is a voxel)
+  u->sequence_ = ++update_sequence_;
   u->voxels_ = static_cast<uint32_t>(voxels);
   dds::allocSequence<dds_sequence_octet, uint8_t>(u->runs_, runs.size());
   if (!runs.empty()) std::memcpy(u->runs_._buffer, runs.data(), runs.size());
   updates_.write(*u);
-  changed_.clear();
-  dirty_ = false;
+  last_update_ = std::chrono::steady_clock::now();
 }
 
 void MappingService::publishDue() {
   const auto now = std::chrono::steady_clock::now();
   const auto period = std::chrono::duration<double>(options_.publish_period_s);
-  if (dirty_ && now - last_update_ >= period) {
-    publishUpdate();
-    last_update_ = now;
-  }
+  if (!changed_.empty() && now - last_update_ >= period) publishUpdate();
   const bool idle = now - last_data_ >= period;
   if (map_dirty_ && (idle || now - last_map_ >= std::chrono::duration<double>(options_.map_period_s))) {
     publishMap();

@@ -3,6 +3,11 @@
 /// of the same stamp) and point clouds (PointCloud2 + the sensor origin as a PoseStamped of the
 /// same stamp) into the occupancy map; publishes the map (octomap_msgs/Octomap, latched) and the
 /// voxels whose state changed (incremental updates), at most once per publish period.
+///
+/// Updates are numbered from 1 without gaps and never empty (a scan that changed no voxel makes
+/// none). Right before each map the pending changes go out as an update, so a map is exactly
+/// updates 1..N; beside it, on rt/plan3d/octomap/sequence (latched, the map's stamp), goes N and
+/// the scans the map covers (services/map_sync.hpp keeps a client's copy in sync from these).
 
 #include <atomic>
 #include <chrono>
@@ -60,6 +65,7 @@ class MappingService {
   dds::Topic<geometry_msgs_msg_dds__PoseStamped_> origin_topic_;
   dds::Topic<octomap_msgs_msg_dds__Octomap_> octomap_topic_;
   dds::Topic<plan3d_msgs_msg_dds__OccupancyUpdate_> update_topic_;
+  dds::Topic<plan3d_msgs_msg_dds__OccupancyUpdate_> map_sequence_topic_;
   dds::Reader<sensor_msgs_msg_dds__Image_> images_;
   dds::Reader<sensor_msgs_msg_dds__CameraInfo_> infos_;
   dds::Reader<geometry_msgs_msg_dds__PoseStamped_> poses_;
@@ -67,6 +73,7 @@ class MappingService {
   dds::Reader<geometry_msgs_msg_dds__PoseStamped_> origins_;
   dds::Writer<octomap_msgs_msg_dds__Octomap_> octomaps_;
   dds::Writer<plan3d_msgs_msg_dds__OccupancyUpdate_> updates_;
+  dds::Writer<plan3d_msgs_msg_dds__OccupancyUpdate_> map_sequences_;
   // Pending parts of a depth triple / point cloud pair, by stamp (bounded).
   std::map<Stamp, DepthImage> depth_;
   std::map<Stamp, CameraIntrinsics> info_;
@@ -74,9 +81,10 @@ class MappingService {
   std::map<Stamp, ScanPoints> clouds_;
   std::map<Stamp, Vec3> origin_;
   VoxelChangeSet changed_;  // since the last update
-  uint32_t update_sequence_ = 0;
-  bool dirty_ = true;      // changes not yet in an update
-  bool map_dirty_ = true;  // changes not yet in a published map
+  uint32_t update_sequence_ = 0;  // the last update published (0: none yet)
+  bool map_dirty_ = true;  // scans not yet in a published map
+  // Maps' stamps strictly increase: a reader pairs a map with its sequence sample by stamp.
+  builtin_interfaces_msg_dds__Time_ last_map_stamp_{0, 0};
   std::chrono::steady_clock::time_point last_data_{};
 };
 

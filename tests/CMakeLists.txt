@@ -34,6 +34,7 @@ foreach(t test_viewpoints test_scoring test_motion test_planning)
 endforeach()
 plan3d_add_test(test_eval SOURCES eval/test_eval.cpp DEPS plan3d::eval)
 plan3d_add_test(test_dds SOURCES dds/test_wire.cpp dds/test_services.cpp dds/test_defaults.cpp
+  dds/test_map_sync.cpp
   DEPS plan3d::dds plan3d::services ENV ${PLAN3D_LOOPBACK_DDS})
 target_compile_definitions(test_dds PRIVATE PLAN3D_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   PLAN3D_BINARY_DIR="${CMAKE_BINARY_DIR}")

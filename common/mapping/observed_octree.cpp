@@ -241,4 +241,101 @@ void ObservedOcTree::assignFrom(const octomap::OcTree& plain, uint16_t observati
   copyRecurs(*this, root, plain, plain.getRoot(), observations);
 }
 
+void ObservedOcTree::copyFrom(const ObservedOcTree& other) {
+  clear();
+  if (other.root == nullptr) return;
+  // Iterative, so that the copy needs no deep recursion of its own (depth is at most 16 anyway).
+  struct Item {
+    ObservedNode* dst;
+    const ObservedNode* src;
+  };
+  root = new ObservedNode();
+  std::vector<Item> stack{{root, other.root}};
+  size_t nodes = 0;
+  while (!stack.empty()) {
+    const Item it = stack.back();
+    stack.pop_back();
+    it.dst->copyData(*it.src);
+    ++nodes;
+    if (!other.nodeHasChildren(it.src)) continue;
+    for (unsigned k = 0; k < 8; ++k) {
+      if (!other.nodeChildExists(it.src, k)) continue;
+      if (it.dst->children == nullptr) allocNodeChildren(it.dst);
+      auto* c = new ObservedNode();
+      it.dst->children[k] = c;
+      stack.push_back({c, other.getNodeChild(it.src, k)});
+    }
+  }
+  tree_size = nodes;
+  size_changed = true;
+}
+
+void ObservedOcTree::setRecurs(ObservedNode* node, bool just_created, unsigned depth, const octomap::OcTreeKey& key,
+                               float log_odds, uint16_t observations, Counts* counts) {
+  if (depth == kTreeDepth) {
+    node->setLogOdds(log_odds);
+    node->observations_ = observations;
+    return;
+  }
+  const unsigned pos = octomap::computeChildIdx(key, static_cast<int>(kTreeDepth - 1 - depth));
+  bool child_created = false;
+  ObservedNode* child = ensureChild(node, just_created, pos, &child_created, counts);
+  setRecurs(child, child_created, depth + 1, key, log_odds, observations, counts);
+  finishInner(node, counts);
+}
+
+void ObservedOcTree::setVoxel(const octomap::OcTreeKey& key, float log_odds, uint16_t observations) {
+  bool created_root = false;
+  if (root == nullptr) {
+    root = new ObservedNode();
+    ++tree_size;
+    created_root = true;
+  }
+  Counts counts;
+  setRecurs(root, created_root, 0, key, log_odds, observations, &counts);
+  tree_size = tree_size + counts.created - counts.deleted;
+  size_changed = true;
+}
+
+bool ObservedOcTree::deleteRecurs(ObservedNode* node, unsigned depth, const octomap::OcTreeKey& key, Counts* counts) {
+  if (depth == kTreeDepth) return true;  // the voxel itself: its parent deletes it
+  const unsigned pos = octomap::computeChildIdx(key, static_cast<int>(kTreeDepth - 1 - depth));
+  if (!nodeChildExists(node, pos)) {
+    if (nodeHasChildren(node)) return false;  // no such voxel: it is unknown already
+    // A pruned leaf: expand it into eight children with its value, then go on.
+    if (node->children == nullptr) allocNodeChildren(node);
+    for (unsigned k = 0; k < 8; ++k) {
+      auto* c = new ObservedNode();
+      c->copyData(*node);
+      node->children[k] = c;
+    }
+    counts->created += 8;
+  }
+  ObservedNode* child = getNodeChild(node, pos);
+  if (deleteRecurs(child, depth + 1, key, counts)) {
+    delete child;
+    node->children[pos] = nullptr;
+    ++counts->deleted;
+    if (!nodeHasChildren(node)) {
+      delete[] node->children;
+      node->children = nullptr;
+      return true;  // nothing known below: this node goes too
+    }
+  }
+  finishInner(node, counts);
+  return false;
+}
+
+void ObservedOcTree::deleteVoxel(const octomap::OcTreeKey& key) {
+  if (root == nullptr) return;
+  Counts counts;
+  if (deleteRecurs(root, 0, key, &counts)) {
+    delete root;
+    root = nullptr;
+    ++counts.deleted;
+  }
+  tree_size = tree_size + counts.created - counts.deleted;
+  size_changed = true;
+}
+
 }  // namespace plan3d

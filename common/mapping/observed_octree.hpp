@@ -85,6 +85,20 @@ class ObservedOcTree : public octomap::OccupancyOcTreeBase<ObservedNode> {
   /// Replaces the contents with a copy of a plain OctoMap tree (same shape and log-odds), every
   /// node with the given observation count.
   void assignFrom(const octomap::OcTree& plain, uint16_t observations);
+  /// Replaces the contents with a deep copy of another tree (shape, log-odds, counts; the
+  /// sensor model is the caller's to set). OctoMap's copy constructor cannot be used: it copies
+  /// the children as plain OcTreeDataNode, losing the counts.
+  void copyFrom(const ObservedOcTree& other);
+
+  /// Sets one voxel (a leaf at full depth) to a log-odds value and an observation count. A pruned
+  /// node on its path is expanded first, as updateNode does; on the way back inner nodes are
+  /// pruned or take the maximum of their children (lazy_eval = false semantics, the same rule
+  /// as applyBricks). NOT thread safe.
+  void setVoxel(const octomap::OcTreeKey& key, float log_odds, uint16_t observations);
+  /// Removes one voxel (it becomes unknown): a pruned node on its path is expanded first; inner
+  /// nodes left without children are removed too. Nothing happens if the voxel is unknown.
+  /// NOT thread safe.
+  void deleteVoxel(const octomap::OcTreeKey& key);
 
  private:
   struct Counts {
@@ -100,6 +114,9 @@ class ObservedOcTree : public octomap::OccupancyOcTreeBase<ObservedNode> {
   void finishInner(ObservedNode* node, Counts* counts);
   bool collapsible(const ObservedNode* node) const;
   void updateLeaf(ObservedNode* leaf, bool hit);
+  void setRecurs(ObservedNode* node, bool just_created, unsigned depth, const octomap::OcTreeKey& key,
+                 float log_odds, uint16_t observations, Counts* counts);
+  bool deleteRecurs(ObservedNode* node, unsigned depth, const octomap::OcTreeKey& key, Counts* counts);
 
   // Registers the tree type once per process (OctoMap's pattern for custom trees).
   class StaticMemberInitializer {

@@ -5,6 +5,7 @@
 #include <tbb/parallel_for.h>
 #include <tbb/parallel_sort.h>
 
+#include <algorithm>
 #include <cmath>
 #include <deque>
 #include <filesystem>
@@ -356,6 +357,33 @@ void OccupancyMap::integrate(const ScanPoints& scan, IntegrationTimes* times, st
   }
   if (times) times->update_s += watch.seconds();
   ++scans_;
+}
+
+OccupancyMap OccupancyMap::clone() const {
+  OccupancyMap copy(params_);
+  copy.tree_->copyFrom(*tree_);
+  copy.scans_ = scans_;
+  return copy;
+}
+
+void OccupancyMap::setState(const octomap::OcTreeKey& key, VoxelState s) {
+  const ObservedNode* node = tree_->search(key);
+  const VoxelState now = node ? classify(*node) : VoxelState::kUnknown;
+  if (now == s) return;
+  if (s == VoxelState::kUnknown) {
+    tree_->deleteVoxel(key);
+    return;
+  }
+  const uint16_t observations = std::max<uint16_t>(node ? node->observations() : 0, 1);
+  float log_odds = tree_->getClampingThresMaxLog();
+  if (s == VoxelState::kFree) {
+    // Free is strictly below the threshold (isNodeOccupied is >=).
+    const float threshold = tree_->getOccupancyThresLog();
+    log_odds = std::min(tree_->getClampingThresMinLog(), std::nextafter(threshold, -std::numeric_limits<float>::infinity()));
+  } else if (log_odds < tree_->getOccupancyThresLog()) {
+    log_odds = tree_->getOccupancyThresLog();
+  }
+  tree_->setVoxel(key, log_odds, observations);
 }
 
 VoxelState OccupancyMap::state(const octomap::OcTreeKey& key) const {

@@ -115,6 +115,20 @@ class OccupancyMap {
     integrate(pointsFromDepth(image), times, changes);
   }
   size_t scans() const { return scans_; }
+  /// For a map rebuilt from elsewhere (a map message, a synced copy): the scans it covers.
+  void setScans(size_t scans) { scans_ = scans; }
+
+  /// A deep copy (tree, counts, parameters, scan count). OccupancyMap has no copy constructor
+  /// on purpose: a map can be hundreds of megabytes, so copies are spelled out.
+  OccupancyMap clone() const;
+
+  /// Sets one voxel to a state, as an incremental update (which carries states only) does:
+  /// occupied -> the clamping maximum's log-odds, free -> the clamping minimum's (or just below
+  /// the free threshold if that were not below it), unknown -> the voxel's node is removed, so
+  /// that state(key) returns the state set. A voxel already in that state is left as it is. An
+  /// observed voxel keeps its observation count (at least 1: the count of the node it was in,
+  /// e.g. the pruned free block around it); an unknown one has none. NOT thread safe.
+  void setState(const octomap::OcTreeKey& key, VoxelState state);
 
   /// Thread safe (read only).
   VoxelState state(const octomap::OcTreeKey& key) const;

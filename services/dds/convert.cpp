@@ -297,17 +297,53 @@ void toMsg(const OccupancyMap& map, octomap_msgs_msg_dds__Octomap_* out) {
   toMsg(s.str(), &out->data_);
 }
 
+namespace {
+// Walks OctoMap's binary stream (2 bytes per inner node: 2 bits per child, 11 = has children,
+// then the children's subtrees in order) without building anything. OctoMap's readBinaryData
+// checks neither the end of the data nor the depth, so a malformed map could make it read past
+// the end and recurse without bound; this makes that an error instead.
+bool binaryNodeFits(const uint8_t*& p, const uint8_t* end, unsigned depth, std::string* why) {
+  if (end - p < 2) {
+    *why = "truncated (a node needs 2 bytes, " + toText(end - p) + " left)";
+    return false;
+  }
+  unsigned inner = 0;
+  for (int b = 0; b < 2; ++b, ++p)
+    for (int i = 0; i < 4; ++i) inner += ((*p >> (2 * i)) & 3u) == 3u;
+  if (inner && depth >= 15) {  // the children of a depth-15 node are voxels: leaves
+    *why = "deeper than the tree's 16 levels";
+    return false;
+  }
+  for (unsigned k = 0; k < inner; ++k)
+    if (!binaryNodeFits(p, end, depth + 1, why)) return false;
+  return true;
+}
+}  // namespace
+
 OccupancyMap fromMsg(const octomap_msgs_msg_dds__Octomap_& msg, const MapParams& params) {
   if (!msg.binary_) throw InputError("octomap.binary", "false", "only binary octomaps are read");
   if (!(msg.resolution_ > 0) || !std::isfinite(msg.resolution_))
     throw InputError("octomap.resolution", toText(msg.resolution_), "must be positive");
+  MapParams p = params;
+  p.resolution_m = msg.resolution_;
   octomap::OcTree tree(msg.resolution_);
+  // Binary data holds states only: leaves read back at the clamping bounds, here p's (the same
+  // log-odds OccupancyMap::setState gives a voxel, so that equal states prune together).
+  configureTree(tree, p);
   std::istringstream in(toString(msg.data_));
+  if (msg.data_._length > 0) {
+    const uint8_t* at = msg.data_._buffer;
+    const uint8_t* end = at + msg.data_._length;
+    std::string why;
+    if (!at || !binaryNodeFits(at, end, 0, &why))
+      throw InputError("octomap.data", toText(msg.data_._length) + " bytes", "not OctoMap binary data: " + why);
+    if (at != end)
+      throw InputError("octomap.data", toText(msg.data_._length) + " bytes",
+                       "not OctoMap binary data: " + toText(end - at) + " bytes after the tree");
+  }
   // No data is an empty map (nothing observed yet), as OctoMap writes one.
   if (msg.data_._length > 0 && !tree.readBinaryData(in))
     throw InputError("octomap.data", toText(msg.data_._length) + " bytes", "not OctoMap binary data");
-  MapParams p = params;
-  p.resolution_m = msg.resolution_;
   OccupancyMap map(p);
   map.tree().assignFrom(tree, 1);
   return map;

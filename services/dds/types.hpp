@@ -36,6 +36,9 @@ PLAN3D_DDS_TYPE(plan3d_msgs_srv_dds__Plan_Response_);
 namespace topics {
 constexpr const char* kOctomap = "rt/plan3d/octomap";
 constexpr const char* kOccupancyUpdates = "rt/plan3d/occupancy_updates";
+/// Latched, beside each octomap: which update sequence it includes (an OccupancyUpdate with the
+/// map's stamp, sequence_ and scans_, no runs). See docs/DDS.md, "Keeping a map in sync".
+constexpr const char* kOctomapSequence = "rt/plan3d/octomap/sequence";
 constexpr const char* kDepthImage = "rt/plan3d/depth/image";
 constexpr const char* kDepthCameraInfo = "rt/plan3d/depth/camera_info";
 constexpr const char* kDepthPose = "rt/plan3d/depth/pose";

@@ -1,0 +1,531 @@
+// OccupancyMapSync (services/map_sync.hpp) against an in-process MappingService fed depth images of
+// builtin:house (80x60 px, few views, 0.4 m map): early and late joiners end with the service's
+// voxel states, a lost update is recovered from the latched map, malformed updates are rejected,
+// the service publishes no empty update, a restarted service's map replaces the sync's. Each DDS
+// test case has its own domain, 181-185, away from the other tests' (a mapping service of another
+// test on the same domain would be a second source of updates). Maps are compared voxel by voxel
+// over all of space (both trees walked together: every leaf of each).
+#include <catch2/catch.hpp>
+
+#include <map>
+#include <thread>
+
+#include "core/error.hpp"
+#include "mapping/voxel_changes.hpp"
+#include "pipeline/job.hpp"
+#include "services/dds/convert.hpp"
+#include "services/dds/types.hpp"
+#include "services/map_sync.hpp"
+#include "services/mapping.hpp"
+
+using namespace plan3d;
+using namespace std::chrono_literals;
+
+namespace {
+
+using UpdateMsg = plan3d_msgs_msg_dds__OccupancyUpdate_;
+
+class Running {
+ public:
+  template <typename S>
+  explicit Running(S& s) : thread_([this, &s] { s.run(stop_); }) {}
+  ~Running() {
+    stop_ = true;
+    thread_.join();
+  }
+
+ private:
+  std::atomic<bool> stop_{false};
+  std::thread thread_;
+};
+
+const InitialScan& houseScan() {
+  static const InitialScan scan = [] {
+    ScanOptions so;
+    so.views = 6;
+    so.camera = {80, 60, 46};
+    return runInitialScan(loadJob(SiteOptions()), so);
+  }();
+  return scan;
+}
+
+/// A coarse map, so that copies and comparisons stay quick (0.2 m and 120 m: 5 M nodes).
+MapParams smallMap() {
+  MapParams m;
+  m.resolution_m = 0.4;
+  m.max_range_m = 60;
+  return m;
+}
+
+services::MappingOptions mappingOptions(double publish_period_s) {
+  services::MappingOptions mo;
+  mo.map = smallMap();
+  mo.publish_period_s = publish_period_s;
+  return mo;
+}
+
+/// Voxels (depth-16 cells) whose states differ between two maps, and the voxels each knows.
+struct Diff {
+  uint64_t differing = 0;
+  uint64_t known_a = 0, known_b = 0;
+  uint64_t occupied_a = 0;
+  size_t leaves_a = 0, leaves_b = 0;
+};
+
+void compareRecurs(const OccupancyMap& ma, const ObservedNode* a, bool a_leaf_above, const OccupancyMap& mb,
+                   const ObservedNode* b, bool b_leaf_above, unsigned depth, Diff& d) {
+  const ObservedOcTree& ta = ma.tree();
+  const ObservedOcTree& tb = mb.tree();
+  const bool a_leaf = !a || !ta.nodeHasChildren(a);
+  const bool b_leaf = !b || !tb.nodeHasChildren(b);
+  // Each real leaf counted once (not again as it stands in for its cube's parts below).
+  if (a && a_leaf && !a_leaf_above) ++d.leaves_a;
+  if (b && b_leaf && !b_leaf_above) ++d.leaves_b;
+  if (a_leaf && b_leaf) {
+    const uint64_t voxels = uint64_t(1) << (3 * (16 - depth));
+    const VoxelState sa = a ? ma.classify(*a) : VoxelState::kUnknown;
+    const VoxelState sb = b ? mb.classify(*b) : VoxelState::kUnknown;
+    if (sa != VoxelState::kUnknown) d.known_a += voxels;
+    if (sb != VoxelState::kUnknown) d.known_b += voxels;
+    if (sa == VoxelState::kOccupied) d.occupied_a += voxels;
+    if (sa != sb) d.differing += voxels;
+    return;
+  }
+  for (unsigned k = 0; k < 8; ++k) {
+    // A leaf stands for all of its cube: it is compared with each part of the other side's.
+    const ObservedNode* ca = a_leaf ? a : (ta.nodeChildExists(a, k) ? ta.getNodeChild(a, k) : nullptr);
+    const ObservedNode* cb = b_leaf ? b : (tb.nodeChildExists(b, k) ? tb.getNodeChild(b, k) : nullptr);
+    compareRecurs(ma, ca, a_leaf, mb, cb, b_leaf, depth + 1, d);
+  }
+}
+
+Diff compare(const OccupancyMap& a, const OccupancyMap& b) {
+  Diff d;
+  compareRecurs(a, a.tree().getRoot(), false, b, b.tree().getRoot(), false, 0, d);
+  return d;
+}
+
+/// Every voxel of two maps has the same state (and there is something to compare).
+void requireSameStates(const OccupancyMap& service, const OccupancyMap& synced, const std::string& who) {
+  INFO(who);
+  const Diff d = compare(service, synced);
+  CHECK(d.differing == 0);
+  CHECK(d.known_a == d.known_b);
+  CHECK(d.known_a > 10000);
+  CHECK(d.occupied_a > 100);
+  CHECK(d.leaves_a > 100);
+  CHECK(d.leaves_b > 100);
+}
+
+/// Writes posed depth images to the mapping service (the three parts share a stamp).
+class Camera {
+ public:
+  explicit Camera(const dds::Participant& p)
+      : image_topic_(p, dds::topics::kDepthImage),
+        info_topic_(p, dds::topics::kDepthCameraInfo),
+        pose_topic_(p, dds::topics::kDepthPose),
+        images_(p, image_topic_, dds::Qos()),
+        infos_(p, info_topic_, dds::Qos()),
+        poses_(p, pose_topic_, dds::Qos()) {
+    REQUIRE(images_.waitForMatch(1, 10s));
+    REQUIRE(infos_.waitForMatch(1, 10s));
+    REQUIRE(poses_.waitForMatch(1, 10s));
+  }
+  void send(const PosedDepth& image) {
+    dds::Owned<sensor_msgs_msg_dds__Image_> im;
+    dds::Owned<sensor_msgs_msg_dds__CameraInfo_> info;
+    dds::Owned<geometry_msgs_msg_dds__PoseStamped_> pose;
+    dds::toMsgs(image, &*im, &*info, &*pose);
+    ++stamp_;
+    for (auto* h : {&im->header_, &info->header_, &pose->header_}) h->stamp_ = {stamp_, 0};
+    images_.write(*im);
+    infos_.write(*info);
+    poses_.write(*pose);
+  }
+
+ private:
+  int32_t stamp_ = 0;
+  dds::Topic<sensor_msgs_msg_dds__Image_> image_topic_;
+  dds::Topic<sensor_msgs_msg_dds__CameraInfo_> info_topic_;
+  dds::Topic<geometry_msgs_msg_dds__PoseStamped_> pose_topic_;
+  dds::Writer<sensor_msgs_msg_dds__Image_> images_;
+  dds::Writer<sensor_msgs_msg_dds__CameraInfo_> infos_;
+  dds::Writer<geometry_msgs_msg_dds__PoseStamped_> poses_;
+};
+
+/// The snapshot once it covers `scans` scans.
+services::OccupancyMapSync::Snapshot synced(const services::OccupancyMapSync& sync, uint32_t scans) {
+  REQUIRE(sync.waitForScans(scans, 60s));
+  services::OccupancyMapSync::Snapshot s = sync.snapshot();
+  REQUIRE(s.map);
+  CHECK(s.scans == scans);
+  CHECK(s.map->scans() == scans);
+  return s;
+}
+
+/// An update sample from a test writer: the given runs (one occupied voxel by default).
+void writeUpdate(const dds::Writer<UpdateMsg>& w, uint32_t sequence, double resolution, std::vector<uint8_t> runs,
+                 uint32_t voxels) {
+  dds::Owned<UpdateMsg> u;
+  dds::setHeader(&u->header_, "world");
+  u->sequence_ = sequence;
+  u->resolution_ = resolution;
+  u->scans_ = 1000;
+  u->voxels_ = voxels;
+  dds::allocSequence<dds_sequence_octet, uint8_t>(u->runs_, runs.size());
+  if (!runs.empty()) std::memcpy(u->runs_._buffer, runs.data(), runs.size());
+  w.write(*u);
+}
+
+/// Runs of one voxel (at the key of a point far from the house) with the given state.
+std::vector<uint8_t> oneVoxel(const OccupancyMap& map, VoxelState state) {
+  VoxelChangeSet c;
+  c.add(map.tree().coordToKey(octomap::point3d(300.f, 300.f, 50.f)), state);
+  return c.encode();
+}
+
+}  // namespace
+
+TEST_CASE("setState and clone: voxel states set one by one, deep copies, checked map messages", "[mapping][sync]") {
+  OccupancyMap map{smallMap()};
+  for (const PosedDepth& im : houseScan().images) map.integrate(im);  // free needs three misses
+  const OccupancyMap copy = map.clone();
+  CHECK(copy.scans() == map.scans());
+  CHECK(compare(map, copy).differing == 0);
+  CHECK(compare(map, copy).known_a > 10000);
+
+  // A free voxel inside a pruned block, an occupied one.
+  octomap::OcTreeKey in_block, occupied;
+  bool found_block = false, found_occupied = false;
+  for (auto it = map.tree().begin_leafs(), end = map.tree().end_leafs(); it != end; ++it) {
+    if (!found_block && it.getDepth() <= 15 && map.classify(*it) == VoxelState::kFree) {
+      in_block = it.getIndexKey();
+      found_block = true;
+    }
+    if (!found_occupied && it.getDepth() == 16 && map.classify(*it) == VoxelState::kOccupied) {
+      occupied = it.getKey();
+      found_occupied = true;
+    }
+  }
+  REQUIRE(found_block);
+  REQUIRE(found_occupied);
+
+  OccupancyMap edited = map.clone();
+  edited.setState(in_block, VoxelState::kUnknown);
+  CHECK(edited.state(in_block) == VoxelState::kUnknown);
+  CHECK(edited.observations(in_block) == 0);
+  CHECK(compare(map, edited).differing == 1);  // the rest of its block is still free
+  CHECK(map.state(in_block) == VoxelState::kFree);  // the clone was deep
+  edited.setState(in_block, VoxelState::kOccupied);
+  CHECK(edited.state(in_block) == VoxelState::kOccupied);
+  CHECK(edited.observations(in_block) == 1);
+  CHECK(compare(map, edited).differing == 1);
+  edited.setState(in_block, VoxelState::kFree);
+  CHECK(compare(map, edited).differing == 0);
+
+  edited.setState(occupied, VoxelState::kFree);
+  CHECK(edited.state(occupied) == VoxelState::kFree);
+  CHECK(edited.observations(occupied) == map.observations(occupied));  // kept
+  CHECK(compare(map, edited).differing == 1);
+  edited.setState(occupied, VoxelState::kOccupied);
+  CHECK(compare(map, edited).differing == 0);
+
+  // Every known voxel made unknown, one by one: an empty tree, not a root that still says "known".
+  OccupancyMap small{MapParams()};
+  const octomap::OcTreeKey k(32768, 32768, 32768);
+  small.setState(k, VoxelState::kOccupied);
+  CHECK(small.state(k) == VoxelState::kOccupied);
+  small.setState(k, VoxelState::kUnknown);
+  CHECK(small.tree().getRoot() == nullptr);
+  CHECK(small.tree().size() == 0);
+
+  // A map message round trip keeps every state; a malformed one is an InputError, not a crash.
+  dds::Owned<octomap_msgs_msg_dds__Octomap_> msg;
+  dds::toMsg(map, &*msg);
+  CHECK(compare(map, dds::fromMsg(*msg, smallMap())).differing == 0);
+  auto withData = [&](std::vector<uint8_t> data) {
+    dds::Owned<octomap_msgs_msg_dds__Octomap_> m;
+    dds::toMsg(map, &*m);
+    dds_free(m->data_._buffer);
+    dds::allocSequence<dds_sequence_octet, uint8_t>(m->data_, data.size());
+    if (!data.empty()) std::memcpy(m->data_._buffer, data.data(), data.size());
+    return dds::fromMsg(*m, smallMap());
+  };
+  CHECK_THROWS_AS(withData({0xFF, 0xFF}), InputError);        // eight inner children, no bytes for them
+  CHECK_THROWS_AS(withData(std::vector<uint8_t>(64, 0x03)), InputError);  // a chain deeper than 16 levels
+  CHECK_THROWS_AS(withData({0x01, 0x00, 0x00}), InputError);  // a byte after the tree
+  CHECK(withData({0x02, 0x00}).tree().size() == 2);           // one occupied child of the root
+}
+
+TEST_CASE("map sync: early and late joiners end with the service's voxel states", "[dds][sync]") {
+  constexpr dds_domainid_t kDomain = 181;
+  const InitialScan& scan = houseScan();
+  REQUIRE(scan.images.size() == 6);
+  const dds::Participant service_side(kDomain);
+  services::StatusPublisher status(service_side, "mapping");
+  // An update after every image (and, as the service is then always idle, a map).
+  const services::MappingOptions mo = mappingOptions(0);
+  services::MappingService mapping(service_side, status, mo);
+  const Running running(mapping);
+
+  const dds::Participant client(kDomain);
+  const services::OccupancyMapSync early(client);
+  REQUIRE(early.waitForService(10s));
+  REQUIRE(early.waitForMap(10s));  // the service's first map: nothing observed yet
+  CHECK(early.snapshot().sequence == 0);
+  Camera camera(client);
+  for (size_t i = 0; i < 3; ++i) camera.send(scan.images[i]);
+  {
+    const auto s = synced(early, 3);
+    requireSameStates(mapping.map(), *s.map, "early, 3 images");
+    CHECK(s.sequence == 3);
+  }
+
+  const dds::Participant later(kDomain);
+  const services::OccupancyMapSync late(later);
+  REQUIRE(late.waitForService(10s));
+  {
+    const auto s = synced(late, 3);  // from the latched map alone
+    requireSameStates(mapping.map(), *s.map, "late, 3 images");
+    CHECK(s.sequence == 3);
+  }
+  for (size_t i = 3; i < 6; ++i) camera.send(scan.images[i]);
+  for (const services::OccupancyMapSync* sync : {&early, &late}) {
+    const auto s = synced(*sync, 6);
+    requireSameStates(mapping.map(), *s.map, sync == &early ? "early, 6 images" : "late, 6 images");
+    CHECK(s.sequence == 6);
+    CHECK(sync->rejected() == 0);
+    // The comparison sees one voxel: a map with one voxel changed is not the same.
+    OccupancyMap changed = s.map->clone();
+    changed.setState(changed.tree().coordToKey(octomap::point3d(300.f, 300.f, 50.f)), VoxelState::kOccupied);
+    CHECK(compare(mapping.map(), changed).differing == 1);
+  }
+  CHECK(early.resyncs() == 0);  // it saw every update
+  // withMap: no copy, under the lock.
+  uint32_t seen = 0;
+  CHECK(early.withMap([&](const OccupancyMap& m, uint32_t sequence, uint32_t scans) {
+    seen = scans;
+    CHECK(sequence == 6);
+    CHECK(compare(mapping.map(), m).differing == 0);
+  }));
+  CHECK(seen == 6);
+}
+
+TEST_CASE("map sync: a lost update is a resync from the latched map", "[dds][sync]") {
+  constexpr dds_domainid_t kDomain = 182;
+  const InitialScan& scan = houseScan();
+  const dds::Participant service_side(kDomain);
+  services::StatusPublisher status(service_side, "mapping");
+  // Update 1 at the first image, the next 4 s later (the window for the sync to join in), maps
+  // only when the images have stopped for as long.
+  services::MappingOptions mo = mappingOptions(4);
+  mo.map_period_s = 100;
+  services::MappingService mapping(service_side, status, mo);
+  const Running running(mapping);
+
+  const dds::Participant client(kDomain);
+  const dds::Topic<UpdateMsg> update_topic(client, dds::topics::kOccupancyUpdates);
+  const dds::Reader<UpdateMsg> updates(client, update_topic, dds::Qos().history(100));
+  REQUIRE(updates.waitForMatch(1, 10s));
+  // The service's first map (update 0) before the first image: else that map may come with it.
+  const dds::Topic<octomap_msgs_msg_dds__Octomap_> map_topic(client, dds::topics::kOctomap);
+  const dds::Reader<octomap_msgs_msg_dds__Octomap_> maps(client, map_topic, dds::Qos(dds::Profile::kLatched));
+  REQUIRE(maps.waitForData(10s));
+  Camera camera(client);
+  camera.send(scan.images[0]);
+  uint32_t first = 0;
+  const auto deadline = std::chrono::steady_clock::now() + 60s;
+  while (!first && std::chrono::steady_clock::now() < deadline) {
+    updates.waitForData(100ms);
+    updates.take([&](const UpdateMsg& u, const dds_sample_info_t&) { first = u.sequence_; });
+  }
+  REQUIRE(first == 1);
+
+  // Joins after update 1 and before the next update and map: it starts from the latched map of
+  // the service's start (update 0), never receives update 1, and sees update 2 first.
+  const dds::Participant later(kDomain);
+  const services::OccupancyMapSync sync(later);
+  REQUIRE(sync.waitForService(3s));
+  REQUIRE(sync.waitForMap(1s));
+  INFO("the sync must join before the service's next map (4 s after update 1)");
+  REQUIRE(sync.snapshot().sequence == 0);
+  camera.send(scan.images[1]);
+  camera.send(scan.images[2]);
+  {
+    const auto s = synced(sync, 3);
+    CHECK(sync.resyncs() >= 1);
+    CHECK(s.sequence == 2);
+    requireSameStates(mapping.map(), *s.map, "after the resync");
+  }
+  // And it goes on from there with the updates.
+  camera.send(scan.images[3]);
+  {
+    const auto s = synced(sync, 4);
+    CHECK(s.sequence == 3);
+    requireSameStates(mapping.map(), *s.map, "after the resync, one more image");
+  }
+
+  CHECK(sync.rejected() == 0);
+}
+
+TEST_CASE("map sync: malformed updates are rejected, a stray one far ahead is dropped, the map stays the service's", "[dds][sync]") {
+  constexpr dds_domainid_t kDomain = 183;
+  const InitialScan& scan = houseScan();
+  const dds::Participant service_side(kDomain);
+  services::StatusPublisher status(service_side, "mapping");
+  const services::MappingOptions mo = mappingOptions(0);
+  services::MappingService mapping(service_side, status, mo);
+  const Running running(mapping);
+
+  const dds::Participant client(kDomain);
+  const services::OccupancyMapSync sync(client);
+  REQUIRE(sync.waitForService(10s));
+  Camera camera(client);
+  camera.send(scan.images[0]);
+  camera.send(scan.images[1]);
+  const uint32_t at = synced(sync, 2).sequence;
+  REQUIRE(at == 2);
+
+  const dds::Topic<UpdateMsg> update_topic(client, dds::topics::kOccupancyUpdates);
+  const dds::Writer<UpdateMsg> rogue(client, update_topic, dds::Qos());
+  REQUIRE(rogue.waitForMatch(1, 10s));
+  const double res = mapping.map().resolution();
+  const std::vector<uint8_t> one = oneVoxel(mapping.map(), VoxelState::kOccupied);
+  REQUIRE(one.size() >= 3);  // one run: gap, length - 1, state
+  std::vector<uint8_t> bad_state(one.begin(), one.end() - 1);
+  bad_state.push_back(7);
+  writeUpdate(rogue, 0, res, one, 1);                    // sequence 0
+  writeUpdate(rogue, at + 1, 2 * res, one, 1);           // another resolution
+  writeUpdate(rogue, at + 1, std::nan(""), one, 1);      // no resolution
+  writeUpdate(rogue, at + 1, res, {0x85}, 1);            // truncated runs (a varint's first byte)
+  writeUpdate(rogue, at + 1, res, std::vector<uint8_t>(one.begin(), one.end() - 1), 1);  // a run without its state
+  writeUpdate(rogue, at + 1, res, one, 3);               // says 3 voxels, holds 1
+  writeUpdate(rogue, at + 1, res, bad_state, 1);         // state 7
+  writeUpdate(rogue, at + 1, res, {}, 0);                // empty
+  writeUpdate(rogue, at + 1, res, {0x00, 0xFF, 0xFF, 0xFF, 0xFF, 0x0F, 0x02}, 1u << 31);  // too many voxels
+  constexpr size_t kRogue = 9;
+  const auto until = std::chrono::steady_clock::now() + 10s;
+  while (sync.rejected() < kRogue && std::chrono::steady_clock::now() < until) std::this_thread::sleep_for(10ms);
+  CHECK(sync.rejected() == kRogue);
+  CHECK(sync.resyncs() == 0);
+  {
+    const auto s = sync.snapshot();
+    CHECK(s.sequence == at);
+    requireSameStates(mapping.map(), *s.map, "after the rogue updates");
+  }
+  camera.send(scan.images[2]);
+  camera.send(scan.images[3]);
+  const auto s = synced(sync, 4);
+  CHECK(s.sequence == 4);
+  requireSameStates(mapping.map(), *s.map, "two images later");
+  CHECK(sync.rejected() == kRogue);
+  CHECK(sync.resyncs() == 0);
+
+  // A stray update far ahead in the sequence (a valid sample from another writer): a hole, never
+  // applied; the next latched map ends the resync and the sync goes on.
+  const size_t resyncs = sync.resyncs();
+  writeUpdate(rogue, 1000, mapping.map().resolution(), oneVoxel(mapping.map(), VoxelState::kOccupied), 1);
+  const auto until_hole = std::chrono::steady_clock::now() + 10s;
+  while (sync.resyncs() == resyncs && std::chrono::steady_clock::now() < until_hole)
+    std::this_thread::sleep_for(10ms);
+  CHECK(sync.resyncs() == resyncs + 1);
+  camera.send(scan.images[4]);
+  {
+    const auto s5 = synced(sync, 5);
+    CHECK(s5.sequence == 5);
+    requireSameStates(mapping.map(), *s5.map, "after a stray update");
+  }
+  camera.send(scan.images[5]);
+  {
+    const auto s6 = synced(sync, 6);
+    CHECK(s6.sequence == 6);
+    requireSameStates(mapping.map(), *s6.map, "after a stray update, one more image");
+  }
+  CHECK(sync.rejected() == kRogue);
+  CHECK(sync.resyncs() == resyncs + 1);  // one hole, one resync
+}
+
+TEST_CASE("mapping service: no occupancy update without a change, sequences contiguous", "[dds][sync]") {
+  constexpr dds_domainid_t kDomain = 184;
+  const InitialScan& scan = houseScan();
+  const dds::Participant service_side(kDomain);
+  services::StatusPublisher status(service_side, "mapping");
+  const services::MappingOptions mo = mappingOptions(0);
+  services::MappingService mapping(service_side, status, mo);
+  const Running running(mapping);
+
+  const dds::Participant client(kDomain);
+  const dds::Topic<UpdateMsg> update_topic(client, dds::topics::kOccupancyUpdates);
+  const dds::Reader<UpdateMsg> updates(client, update_topic, dds::Qos().history(100));
+  REQUIRE(updates.waitForMatch(1, 10s));
+  const services::OccupancyMapSync sync(client);
+  REQUIRE(sync.waitForService(10s));
+  std::vector<UpdateMsg> got;  // header strings and runs not kept
+  auto drain = [&] {
+    updates.take([&](const UpdateMsg& u, const dds_sample_info_t&) {
+      UpdateMsg copy = u;
+      copy.header_.frame_id_ = nullptr;
+      copy.runs_ = {};
+      got.push_back(copy);
+    });
+  };
+  Camera camera(client);
+  // The same image twice: the second changes no voxel's state (one more miss keeps a voxel that
+  // one miss made non-free non-free, one more hit keeps an occupied one occupied).
+  camera.send(scan.images[0]);
+  camera.send(scan.images[0]);
+  synced(sync, 2);  // the second scan's count comes with the latched map's sequence sample
+  drain();
+  camera.send(scan.images[1]);
+  const auto s = synced(sync, 3);
+  requireSameStates(mapping.map(), *s.map, "synced");
+  const auto until = std::chrono::steady_clock::now() + 5s;
+  while (got.size() < 2 && std::chrono::steady_clock::now() < until) {
+    updates.waitForData(100ms);
+    drain();
+  }
+  REQUIRE(got.size() == 2);
+  for (size_t i = 0; i < got.size(); ++i) {
+    CHECK(got[i].sequence_ == i + 1);
+    CHECK(got[i].voxels_ > 0);
+  }
+  CHECK(got[0].scans_ == 1);
+  CHECK(got[1].scans_ == 3);  // scan 2 made none
+  CHECK(s.sequence == 2);
+  CHECK(sync.resyncs() == 0);
+}
+
+TEST_CASE("map sync: a restarted mapping service's map replaces the sync's", "[dds][sync]") {
+  constexpr dds_domainid_t kDomain = 185;
+  const InitialScan& scan = houseScan();
+  const dds::Participant client(kDomain);
+  const services::OccupancyMapSync sync(client);
+  const services::MappingOptions mo = mappingOptions(0);
+  {
+    const dds::Participant service_side(kDomain);
+    services::StatusPublisher status(service_side, "mapping");
+    services::MappingService first(service_side, status, mo);
+    const Running running(first);
+    REQUIRE(sync.waitForService(10s));
+    Camera camera(client);
+    for (size_t i = 0; i < 3; ++i) camera.send(scan.images[i]);
+    CHECK(synced(sync, 3).sequence == 3);
+  }
+  // Another service (its sequence starts again at 0) on the same topics.
+  const dds::Participant service_side(kDomain);
+  services::StatusPublisher status(service_side, "mapping");
+  services::MappingService second(service_side, status, mo);
+  const Running running(second);
+  const auto until = std::chrono::steady_clock::now() + 20s;
+  while (sync.resyncs() == 0 && std::chrono::steady_clock::now() < until) std::this_thread::sleep_for(10ms);
+  REQUIRE(sync.resyncs() == 1);
+  CHECK(sync.snapshot().sequence == 0);
+  Camera camera(client);
+  camera.send(scan.images[3]);
+  camera.send(scan.images[4]);
+  const auto s = synced(sync, 2);
+  CHECK(s.sequence == 2);
+  requireSameStates(second.map(), *s.map, "the second service's");
+  CHECK(sync.resyncs() == 1);
+  CHECK(sync.rejected() == 0);
+}

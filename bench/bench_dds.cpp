@@ -173,7 +173,7 @@ int main(int argc, char** argv) {
     const pid_t server = spawn([&] {
       const dds::Participant p(domain);
       services::StatusPublisher status(p, "planner");
-      services::PlannerService s(p, status, services::PlannerOptions{/*local_scoring=*/true});
+      services::PlannerService s(p, status, services::PlannerOptions::localScoring());
       s.run(g_stop);
     });
     RoundTrips two;
@@ -187,7 +187,7 @@ int main(int argc, char** argv) {
   {
     const dds::Participant server_side(domain + 1);
     services::StatusPublisher status(server_side, "planner");
-    services::PlannerService s(server_side, status, services::PlannerOptions{/*local_scoring=*/true});
+    services::PlannerService s(server_side, status, services::PlannerOptions::localScoring());
     std::atomic<bool> stop{false};
     std::thread t([&] { s.run(stop); });
     RoundTrips one;

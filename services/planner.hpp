@@ -26,6 +26,12 @@ struct PlannerOptions {
   /// The site of live and saved maps (ROI, no-fly zones, flight space) where a request gives none.
   SiteOptions site;
   bool live = true;  ///< follow the mapping service's map, for map_source live
+  /// A planner that scores alone (tests, one-machine setups).
+  static PlannerOptions localScoring() {
+    PlannerOptions o;
+    o.local_scoring = true;
+    return o;
+  }
   template <class V>
   void fields(V&& v) {
     v(Field{"local_scoring", "local-scoring", "never use scoring workers"}, local_scoring);

@@ -208,7 +208,7 @@ TEST_CASE("ros_discovery_info lists each service's node with the gids of its rea
   // its endpoints too).
   auto mapping = std::make_unique<NodeThread>(graph, "mapping",
                                               service<services::MappingService>(p, "mapping", services::MappingOptions()));
-  auto planner = std::make_unique<NodeThread>(graph, "planner", service<services::PlannerService>(p, "planner", true, size_t(0)));
+  auto planner = std::make_unique<NodeThread>(graph, "planner", service<services::PlannerService>(p, "planner", services::PlannerOptions()));
   const std::string scoring_name = dds::toRosNodeName(services::instanceName("scoring"));
   auto scoring = std::make_unique<NodeThread>(graph, scoring_name, service<services::ScoringWorker>(p, "scoring", size_t(0)));
 

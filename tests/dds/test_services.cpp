@@ -146,7 +146,7 @@ TEST_CASE("malformed plan requests get an error reply naming the field, and the 
   constexpr dds_domainid_t kDomain = 43;
   const dds::Participant server_side(kDomain);
   services::StatusPublisher status(server_side, "planner");
-  services::PlannerService planner(server_side, status, services::PlannerOptions{/*local_scoring=*/true});
+  services::PlannerService planner(server_side, status, services::PlannerOptions::localScoring());
   const Running running(planner);
 
   const dds::Participant client_side(kDomain);

@@ -46,6 +46,15 @@ target_compile_definitions(test_dds_processes PRIVATE PLAN3D_BINARY_DIR="${CMAKE
 add_dependencies(test_dds_processes plan3d)
 catch_discover_tests(test_dds_processes PROPERTIES LABELS test_dds_processes
   ENVIRONMENT ${PLAN3D_LOOPBACK_DDS} SKIP_RETURN_CODE 77)
+# plan3d fly (the simulated drone) against the mapping service, as processes on loopback.
+if(PLAN3D_BUILD_DDS)
+  add_executable(test_fly dds/test_fly.cpp)
+  target_link_libraries(test_fly PRIVATE plan3d_test_main plan3d::pipeline plan3d::dds plan3d::warnings)
+  target_compile_definitions(test_fly PRIVATE PLAN3D_BINARY_DIR="${CMAKE_BINARY_DIR}")
+  add_dependencies(test_fly plan3d)
+  catch_discover_tests(test_fly PROPERTIES LABELS test_fly ENVIRONMENT ${PLAN3D_LOOPBACK_DDS})
+endif()
+plan3d_add_test(test_pipeline SOURCES pipeline/test_flight.cpp DEPS plan3d::pipeline)
 plan3d_add_test(test_io SOURCES io/test_colmap.cpp io/test_site.cpp DEPS plan3d::pipeline)
 
 # Real third-party scenes (../shared/scenes): one test per file, only when they are there.

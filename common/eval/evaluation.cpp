@@ -138,6 +138,18 @@ void EvalParams::check() const {
   camera.check("eval.camera");
 }
 
+void addStereoNoise(DepthImage& depth, double noise_per_m2, uint64_t seed) {
+  requireInRange(noise_per_m2, 0.0, 1.0, "depth_noise_per_m2");
+  if (noise_per_m2 == 0) return;
+  std::mt19937_64 rng(seed);
+  std::normal_distribution<double> unit(0.0, 1.0);
+  for (float& z : depth.depth_m) {
+    if (!(z > 0)) continue;
+    const double noisy = z + stereoDepthSigma(noise_per_m2, z) * unit(rng);
+    z = noisy > 0 ? static_cast<float>(noisy) : 0.f;
+  }
+}
+
 PointCloud fuseViews(const MeshRaycaster& scene, const std::vector<ViewPose>& views, const EvalParams& params,
                      size_t* raw_points) {
   params.check();
@@ -197,7 +209,7 @@ PointCloud fuseViews(const MeshRaycaster& scene, const std::vector<ViewPose>& vi
         const double cos_incidence = std::abs(normal.cast<double>().dot(ray / ray.norm()));
         if (cos_incidence < cos_max) continue;  // too grazing
         // Depth error sigma_z; the point moves by sigma_z * |ray| (the ray has z = 1).
-        const double sigma_z = f.noise_per_m2 * z * z / std::max(cos_incidence, 0.2);
+        const double sigma_z = stereoDepthSigma(f.noise_per_m2, z, cos_incidence);
         const double sigma_m = sigma_z * ray.norm();
         const double depth = f.noise_per_m2 > 0 ? z + sigma_z * unit(rng) : z;
         const Vec3 p = t.translation() + ray * depth;

@@ -5,6 +5,8 @@
 /// precision, recall and F-score at a distance threshold, both clouds resampled on a grid.
 
 #include <Eigen/Core>
+#include <algorithm>
+#include <cstdint>
 #include <string>
 #include <vector>
 
@@ -69,6 +71,18 @@ struct EvalParams {
     v(Field{"fusion", "", "fusion"}, fusion);
   }
 };
+
+/// Multi-view stereo's depth error (sigma of z, m) at depth z: noise_per_m2 * z^2, divided by
+/// max(cos(incidence), 0.2) (FusionParams::noise_per_m2). One model for the evaluation's fusion
+/// and the simulated drone's camera.
+inline double stereoDepthSigma(double noise_per_m2, double depth_m, double cos_incidence = 1.0) {
+  return noise_per_m2 * depth_m * depth_m / std::max(cos_incidence, 0.2);
+}
+
+/// Adds stereo-like noise to a depth image: every measured pixel's z gets Gaussian noise of sigma
+/// stereoDepthSigma(noise_per_m2, z) (the incidence is not known from depth alone: cos 1). A depth
+/// pushed to 0 or below becomes no measurement (0). Seeded: a seed gives the same draw on every run.
+void addStereoNoise(DepthImage& depth, double noise_per_m2, uint64_t seed);
 
 /// Depth images at the views, back-projected (within the distance and incidence limits) and
 /// fused: a point survives where at least min_views different images put a point in its cell or

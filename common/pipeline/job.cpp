@@ -49,6 +49,30 @@ ViewPose viewPoseOf(const Eigen::Isometry3d& world_from_camera) {
   return ViewPose::lookingAt(position, position + forward);
 }
 
+std::vector<ViewPose> initialPatternViews(const Job& job, const ScanOptions& options,
+                                          std::string* pattern_flown) {
+  options.check();
+  const Box3 roi = job.roi.bounds();
+  const double ground = job.scene.ground_z_m;
+  std::string pattern = options.pattern;
+  if (pattern == "auto") {
+    pattern = std::max(roi.size().x(), roi.size().y()) <= ScanOptions::kCircleMaxExtent_m ? "circle" : "meander";
+  }
+  if (pattern_flown) *pattern_flown = pattern;
+  if (pattern == "circle") {
+    CirclePattern p = CirclePattern::defaultFor(roi, ground);
+    p.views = options.views;
+    if (options.radius_m) p.radius_m = *options.radius_m;
+    if (options.altitude_m) p.altitude_m = *options.altitude_m;
+    return circleViews(roi, ground, p);
+  }
+  MeanderPattern p = MeanderPattern::defaultFor(roi, ground);
+  p.views = options.views;
+  if (options.extent_m) p.extent_x_m = p.extent_y_m = *options.extent_m;
+  if (options.altitude_m) p.altitude_m = *options.altitude_m;
+  return meanderViews(roi, ground, p);
+}
+
 InitialScan runInitialScan(const Job& job, const ScanOptions& options) {
   options.check();
   InitialScan scan;
@@ -60,25 +84,8 @@ InitialScan runInitialScan(const Job& job, const ScanOptions& options) {
     for (const PosedDepth& im : scan.images) scan.views.push_back(viewPoseOf(im.world_from_camera));
     return scan;
   }
-  const Box3 roi = job.roi.bounds();
-  const double ground = job.scene.ground_z_m;
-  std::string pattern = options.pattern;
-  if (pattern == "auto") {
-    pattern = std::max(roi.size().x(), roi.size().y()) <= ScanOptions::kCircleMaxExtent_m ? "circle" : "meander";
-  }
-  if (pattern == "circle") {
-    CirclePattern p = CirclePattern::defaultFor(roi, ground);
-    p.views = options.views;
-    if (options.radius_m) p.radius_m = *options.radius_m;
-    if (options.altitude_m) p.altitude_m = *options.altitude_m;
-    scan.views = circleViews(roi, ground, p);
-  } else {
-    MeanderPattern p = MeanderPattern::defaultFor(roi, ground);
-    p.views = options.views;
-    if (options.extent_m) p.extent_x_m = p.extent_y_m = *options.extent_m;
-    if (options.altitude_m) p.altitude_m = *options.altitude_m;
-    scan.views = meanderViews(roi, ground, p);
-  }
+  std::string pattern;
+  scan.views = initialPatternViews(job, options, &pattern);
   scan.source = "simulated " + pattern;
   const MeshRaycaster raycaster(job.scene.mesh);
   scan.images = simulateCapture(raycaster, options.camera.intrinsics(), scan.views);

@@ -78,6 +78,12 @@ struct InitialScan {
   std::vector<std::string> skipped;  ///< COLMAP images without depth maps
 };
 
+/// The views of the initial overhead pattern (circle or meander; `auto` resolved by the ROI's
+/// size), without rendering anything. `pattern`, if given, gets the pattern flown. Ignores
+/// options.colmap_workspace. Throws InputError for bad options.
+std::vector<ViewPose> initialPatternViews(const Job& job, const ScanOptions& options,
+                                          std::string* pattern = nullptr);
+
 /// Simulates the initial pattern over the scene, or reads the COLMAP workspace.
 InitialScan runInitialScan(const Job& job, const ScanOptions& options);
 

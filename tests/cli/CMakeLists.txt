@@ -103,4 +103,15 @@ if(PLAN3D_BUILD_DDS)
     serve scoring --site site.json)
   plan3d_cli_error_test(call_plan_bad_home "--home = 1,2,z: \"z\" is not a number"
     call plan --home 1,2,z --wait-service 0)
+  # plan3d fly refuses bad input before it joins the domain (no DDS traffic from these).
+  plan3d_cli_error_test(fly_missing_plan "plan = /nonexistent/p.json: no such file"
+    fly --scene builtin:house --plan /nonexistent/p.json)
+  plan3d_cli_error_test(fly_bad_rate "rate_hz = -1: must be within \\[0, 1000\\]" fly --rate-hz -1)
+  plan3d_cli_error_test(fly_bad_pattern "pattern = spiral: must be circle, meander or auto" fly --pattern spiral)
+  plan3d_cli_error_test(fly_plan_and_pattern "--pattern excludes --plan"
+    fly --plan /nonexistent/p.json --pattern circle)
+  plan3d_cli_error_test(fly_bad_depth_noise "depth_noise_per_m2 = -0.1: must be within" fly --depth-noise -0.1)
+  plan3d_cli_error_test(fly_bad_wait "wait_integrated_s = nan: must be a finite number" fly --wait-integrated nan)
+  plan3d_cli_error_test(echo_save_not_a_map "save = x.ot: only the octomap topic holds a map"
+    echo plan --save x.ot)
 endif()

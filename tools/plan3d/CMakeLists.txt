@@ -1,6 +1,6 @@
 file(GLOB PLAN3D_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
 if(NOT PLAN3D_BUILD_DDS)
-  list(REMOVE_ITEM PLAN3D_CLI_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/cmd_dds.cpp)
+  list(REMOVE_ITEM PLAN3D_CLI_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/cmd_dds.cpp ${CMAKE_CURRENT_SOURCE_DIR}/cmd_fly.cpp)
 endif()
 add_executable(plan3d ${PLAN3D_CLI_SOURCES})
 target_link_libraries(plan3d PRIVATE plan3d::pipeline CLI11::CLI11 plan3d::warnings)

@@ -40,5 +40,7 @@ void addPlanCommand(CLI::App& app);
 void addEvalCommand(CLI::App& app);
 void addBenchCommand(CLI::App& app);
 void addDdsCommands(CLI::App& app);
+/// plan3d fly: a simulated drone publishing depth images, camera info and poses (DDS).
+void addFlyCommand(CLI::App& app);
 
 }  // namespace plan3d::cli

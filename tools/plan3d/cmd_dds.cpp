@@ -1,10 +1,12 @@
 // plan3d serve | up | call | topics: the DDS services and their command-line client.
+#include <array>
 #include <atomic>
+#include <cmath>
 #include <csignal>
 #include <cstdio>
-#include <memory>
-#include <array>
 #include <map>
+#include <memory>
+#include <optional>
 #include <thread>
 
 #include "cli_common.hpp"
@@ -241,17 +243,20 @@ void addTopicsCommand(CLI::App& app) {
   });
 }
 
-// One summary line (and a JSON object) per sample of a known topic.
+double stampSeconds(const std_msgs_msg_dds__Header_& h) { return h.stamp_.sec_ + 1e-9 * h.stamp_.nanosec_; }
+
+// One summary line (and a JSON object) per sample of a known topic stamped at or after since_s.
 template <typename T>
 size_t echoTopic(const dds::Participant& p, const std::string& name, dds::Profile profile, size_t count,
-                 double timeout_s, const std::function<Json(const T&)>& summarize, Json* last) {
+                 double timeout_s, double since_s, const std::function<Json(const T&)>& summarize,
+                 Json* last) {
   const dds::Topic<T> topic(p, name);
   const dds::Reader<T> reader(p, topic, dds::Qos(profile));
   const auto deadline = std::chrono::steady_clock::now() + std::chrono::milliseconds(static_cast<int64_t>(timeout_s * 1000));
   size_t seen = 0;
   while (seen < count) {
     reader.take([&](const T& sample, const dds_sample_info_t&) {
-      if (seen >= count) return;
+      if (seen >= count || stampSeconds(sample.header_) < since_s) return;
       ++seen;
       *last = summarize(sample);
       std::printf("%s %s\n", name.c_str(), last->dump().c_str());
@@ -264,14 +269,14 @@ size_t echoTopic(const dds::Participant& p, const std::string& name, dds::Profil
   return seen;
 }
 
-double stampSeconds(const std_msgs_msg_dds__Header_& h) { return h.stamp_.sec_ + 1e-9 * h.stamp_.nanosec_; }
-
 void addEchoCommand(CLI::App& app) {
   struct EchoArgs {
     std::string topic;
     size_t count = 1;
     double timeout_s = 10;
     std::string json;
+    std::string save;
+    std::optional<double> since_s;
   };
   auto a = std::make_shared<EchoArgs>();
   CLI::App* cmd = app.add_subcommand("echo", "Print samples of a plan3d topic (a one-line JSON summary each)");
@@ -281,22 +286,43 @@ void addEchoCommand(CLI::App& app) {
   cmd->add_option("--count", a->count, "samples to print, then exit")->capture_default_str();
   cmd->add_option("--timeout", a->timeout_s, "give up after this many seconds")->capture_default_str();
   cmd->add_option("--json", a->json, "write the last sample's summary here");
+  cmd->add_option(
+      "--since", a->since_s,
+      "skip samples stamped before this time (s since the epoch, as the header's stamp; e.g. fly's "
+      "integrated_stamp_s)");
+  cmd->add_option("--save", a->save, "octomap: write the last map received to this .ot file (atomically)");
   cmd->callback([a] {
     std::string t = a->topic;
     if (t.rfind("rt/plan3d/", 0) == 0) t = t.substr(10);
+    if (!a->save.empty() && t != "octomap")
+      throw InputError("save", a->save, "only the octomap topic holds a map to save");
+    if (a->since_s) requireFinite(*a->since_s, "since");
+    const double since = a->since_s ? *a->since_s : -HUGE_VAL;
     const dds::Participant p;
     Json last;
     size_t n = 0;
     const std::string name = "rt/plan3d/" + t;
     using namespace dds;
     if (t == "octomap") {
-      n = echoTopic<octomap_msgs_msg_dds__Octomap_>(p, name, Profile::kLatched, a->count, a->timeout_s,
-          [](const octomap_msgs_msg_dds__Octomap_& m) {
-            return Json{{"stamp_s", stampSeconds(m.header_)}, {"frame", str(m.header_.frame_id_)}, {"id", str(m.id_)},
-                        {"binary", m.binary_}, {"resolution_m", m.resolution_}, {"bytes", m.data_._length}};
-          }, &last);
+      n = echoTopic<octomap_msgs_msg_dds__Octomap_>(
+          p, name, Profile::kLatched, a->count, a->timeout_s, since,
+          [save = a->save](const octomap_msgs_msg_dds__Octomap_& m) {
+            Json j{{"stamp_s", stampSeconds(m.header_)},
+                   {"frame", str(m.header_.frame_id_)},
+                   {"id", str(m.id_)},
+                   {"binary", m.binary_},
+                   {"resolution_m", m.resolution_},
+                   {"bytes", m.data_._length}};
+            if (!save.empty()) {
+              dds::fromMsg(m, MapParams()).save(save);  // through a temporary file and a rename
+              j["saved"] = save;
+            }
+            return j;
+          },
+          &last);
     } else if (t == "occupancy_updates") {
-      n = echoTopic<plan3d_msgs_msg_dds__OccupancyUpdate_>(p, name, Profile::kDefault, a->count, a->timeout_s,
+      n = echoTopic<plan3d_msgs_msg_dds__OccupancyUpdate_>(
+          p, name, Profile::kDefault, a->count, a->timeout_s, since,
           [](const plan3d_msgs_msg_dds__OccupancyUpdate_& m) {
             size_t by_state[3] = {0, 0, 0};
             const size_t voxels = VoxelChangeSet::decode(m.runs_._buffer, m.runs_._length, "occupancy_update.runs",
@@ -306,39 +332,50 @@ void addEchoCommand(CLI::App& app) {
             return Json{{"stamp_s", stampSeconds(m.header_)}, {"sequence", m.sequence_}, {"scans", m.scans_},
                         {"voxels", voxels}, {"run_bytes", m.runs_._length}, {"unknown", by_state[0]},
                         {"free", by_state[1]}, {"occupied", by_state[2]}};
-          }, &last);
+          },
+          &last);
     } else if (t == "graph") {
-      n = echoTopic<plan3d_msgs_msg_dds__CandidateGraph_>(p, name, Profile::kLatched, a->count, a->timeout_s,
+      n = echoTopic<plan3d_msgs_msg_dds__CandidateGraph_>(
+          p, name, Profile::kLatched, a->count, a->timeout_s, since,
           [](const plan3d_msgs_msg_dds__CandidateGraph_& m) {
             return Json{{"views", m.views_._length}, {"edges", m.edge_a_._length}, {"rrt_edges", m.rrt_edges_},
                         {"components", m.components_}, {"largest_component", m.largest_component_},
                         {"voxel_size_m", m.voxel_size_m_}, {"scoring_s", m.scoring_s_}, {"motions_s", m.motions_s_}};
-          }, &last);
+          },
+          &last);
     } else if (t == "plan") {
-      n = echoTopic<plan3d_msgs_msg_dds__Plan_>(p, name, Profile::kLatched, a->count, a->timeout_s,
+      n = echoTopic<plan3d_msgs_msg_dds__Plan_>(
+          p, name, Profile::kLatched, a->count, a->timeout_s, since,
           [](const plan3d_msgs_msg_dds__Plan_& m) {
             return Json{{"method", str(m.method_)}, {"status", str(m.status_)}, {"viewpoints", m.viewpoints_._length},
                         {"length_m", m.length_m_}, {"flight_time_s", m.flight_time_s_}, {"objective", m.objective_},
                         {"check_ok", m.check_ok_}};
-          }, &last);
+          },
+          &last);
     } else if (t == "path") {
-      n = echoTopic<nav_msgs_msg_dds__Path_>(p, name, Profile::kLatched, a->count, a->timeout_s,
+      n = echoTopic<nav_msgs_msg_dds__Path_>(
+          p, name, Profile::kLatched, a->count, a->timeout_s, since,
           [](const nav_msgs_msg_dds__Path_& m) {
             return Json{{"frame", str(m.header_.frame_id_)}, {"poses", m.poses_._length}};
-          }, &last);
+          },
+          &last);
     } else if (t == "progress") {
-      n = echoTopic<plan3d_msgs_msg_dds__Progress_>(p, name, Profile::kDefault, a->count, a->timeout_s,
+      n = echoTopic<plan3d_msgs_msg_dds__Progress_>(
+          p, name, Profile::kDefault, a->count, a->timeout_s, since,
           [](const plan3d_msgs_msg_dds__Progress_& m) {
             return Json{{"client", m.client_}, {"seq", m.seq_}, {"stage", str(m.stage_)}, {"fraction", m.fraction_},
                         {"views", m.views_}, {"objective", m.objective_}};
-          }, &last);
+          },
+          &last);
     } else if (t == "status") {
-      n = echoTopic<plan3d_msgs_msg_dds__ServiceStatus_>(p, name, Profile::kDefault, a->count, a->timeout_s,
+      n = echoTopic<plan3d_msgs_msg_dds__ServiceStatus_>(
+          p, name, Profile::kDefault, a->count, a->timeout_s, since,
           [](const plan3d_msgs_msg_dds__ServiceStatus_& m) {
             return Json{{"service", str(m.service_)}, {"instance", str(m.instance_)}, {"version", str(m.version_)},
                         {"alive", m.alive_}, {"load", m.load_}, {"handled", m.handled_},
                         {"last_error", str(m.last_error_)}};
-          }, &last);
+          },
+          &last);
     } else {
       throw InputError("topic", a->topic, "must be octomap, occupancy_updates, graph, plan, path, progress or status");
     }

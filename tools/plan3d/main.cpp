@@ -21,6 +21,7 @@ int main(int argc, char** argv) {
   plan3d::cli::addBenchCommand(app);
 #ifdef PLAN3D_WITH_DDS
   plan3d::cli::addDdsCommands(app);
+  plan3d::cli::addFlyCommand(app);
 #endif
   try {
     app.parse(argc, argv);

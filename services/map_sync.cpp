@@ -50,6 +50,7 @@ struct Received {
 struct LatchedMap {
   dds::Time stamp{};
   bool binary = false;
+  std::string id;  // OctoMap's tree type (a full map is read only as an OcTree)
   double resolution = 0;
   std::string data;
 };
@@ -156,6 +157,7 @@ void OccupancyMapSync::Impl::step() {
     LatchedMap l;
     l.stamp = m.header_.stamp_;
     l.binary = m.binary_;
+    l.id = dds::str(m.id_);
     l.resolution = m.resolution_;
     l.data = dds::toString(m.data_);
     latest_map = std::move(l);
@@ -312,11 +314,15 @@ void OccupancyMapSync::Impl::considerLatched() {
   } else if (resyncing) {
     // Closes the hole if it reaches the first pending update; an older map only after a while.
     take = pending.empty() || s.sequence + 1 >= pending.begin()->first || aged;
-  } else if (s.writer != used_writer || s.sequence < at) {
+  } else if (s.writer != used_writer) {
     take = counts = true;  // the mapping service started again (its sequence restarted)
-    log("map_sync", "latched map at update " + toText(s.sequence) + " (ours " + toText(at) + ") from " +
-                        (s.writer != used_writer ? "another writer" : "behind ours") +
-                        ": the mapping service restarted; re-reading it");
+    log("map_sync", "latched map at update " + toText(s.sequence) + " (ours " + toText(at) +
+                        ") from another writer: the mapping service restarted; re-reading it");
+  } else if (s.sequence < at) {
+    // A map of the same service that its later updates overtook (a map is megabytes, an update
+    // kilobytes): ours is newer already.
+    used_stamp = s.stamp;
+    return;
   } else if (s.sequence == at) {
     // The same map as ours (maps are exactly updates 1..N), perhaps with more scans that
     // changed nothing.
@@ -350,6 +356,7 @@ bool OccupancyMapSync::Impl::adopt(const LatchedMap& l, const MapSequence& s) {
   std::memset(&msg, 0, sizeof msg);
   msg.header_.stamp_ = l.stamp;
   msg.binary_ = l.binary;
+  msg.id_ = const_cast<char*>(l.id.c_str());  // a view, as the data below
   msg.resolution_ = l.resolution;
   // A view of the bytes (not released: they are l.data's).
   msg.data_._buffer = reinterpret_cast<uint8_t*>(const_cast<char*>(l.data.data()));

@@ -51,7 +51,8 @@ catch_discover_tests(test_dds_processes PROPERTIES LABELS test_dds_processes
 if(PLAN3D_BUILD_DDS)
   add_executable(test_fly dds/test_fly.cpp)
   target_link_libraries(test_fly PRIVATE plan3d_test_main plan3d::pipeline plan3d::dds plan3d::warnings)
-  target_compile_definitions(test_fly PRIVATE PLAN3D_BINARY_DIR="${CMAKE_BINARY_DIR}")
+  target_compile_definitions(test_fly PRIVATE PLAN3D_BINARY_DIR="${CMAKE_BINARY_DIR}"
+    PLAN3D_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   add_dependencies(test_fly plan3d)
   catch_discover_tests(test_fly PROPERTIES LABELS test_fly ENVIRONMENT ${PLAN3D_LOOPBACK_DDS})
 endif()

@@ -225,3 +225,70 @@ TEST_CASE("fly keeps its rate and flight clock, and without a mapping service fa
   CHECK(fly.at("publish_s").get<double>() >= 0.74);
   CHECK(fly.at("publish_s").get<double>() < 30);
 }
+
+namespace {
+
+// The whole loop over DDS, as a ground station runs it, with no service given the mesh: `plan3d up
+// --site`, the simulated drone's initial flight, a live plan, its flight, a re-plan from the
+// drone's position with the remaining budget and the flown views, and its flight.
+void liveLoop(const std::string& scene, int domain) {
+  const fs::path d = workDir("loop_" + scene, domain);
+  const std::vector<std::string> camera = {"--width", "120", "--height", "90", "--focal", "69"};
+  const std::vector<std::string> request = {"--candidates", "300", "--seed", "3", "--wait-service", "60",
+                                            "--timeout", "600"};
+  Process up({"up", "--site", std::string(PLAN3D_SOURCE_DIR) + "/deploy/sites/builtin_" + scene + ".json",
+              "--publish-period", "0.2", "--map-period", "1", "--candidates", "200", "--min-candidates", "100",
+              "--width", "120", "--height", "90", "--focal", "69"},
+             d / "up.log");
+  const std::string s = "builtin:" + scene;
+  run(with(with({"fly", "--scene", s, "--pattern", "circle", "--views", "10", "--rate-hz", "0", "--wait-integrated",
+                 "300"},
+                camera),
+           {"--json", (d / "fly0.json").string()}),
+      d / "fly0.log", 400);
+  run(with(with(with({"call", "plan", "--map", "live", "--budget", "150"}, request), camera),
+           {"--out", (d / "p1.json").string()}),
+      d / "call1.log", 700);
+  const Json p1 = readJson(d / "p1.json");
+  CHECK(p1.at("check").at("ok") == true);
+  CHECK(p1.at("map").at("source") == "live");
+  // The planner plans on the map its sync has when the request arrives: a request sent the moment
+  // the last image was integrated can miss the last update or two (known, see the issue note).
+  CHECK(p1.at("map").at("scans").get<size_t>() >= 5);
+  CHECK(p1.at("map").at("scans").get<size_t>() <= 10);
+  CHECK(p1.at("map").at("roi_voxels").at("occupied").get<size_t>() > 0);
+  run(with(with({"fly", "--scene", s, "--plan", (d / "p1.json").string(), "--rate-hz", "0", "--wait-integrated", "300"},
+                camera),
+           {"--json", (d / "fly1.json").string()}),
+      d / "fly1.log", 400);
+  const size_t flown1 = readJson(d / "fly1.json").at("images").get<size_t>();
+  run(with(with(with({"call", "plan", "--map", "live", "--flown", (d / "p1.json").string(), "--budget", "100"}, request),
+                camera),
+           {"--out", (d / "p2.json").string()}),
+      d / "call2.log", 700);
+  const Json p2 = readJson(d / "p2.json");
+  CHECK(p2.at("check").at("ok") == true);
+  // The first plan's images are in the map (but for the last update or two, as above).
+  CHECK(p2.at("map").at("scans").get<size_t>() >= 10 + flown1 / 2);
+  CHECK(p2.at("map").at("scans").get<size_t>() <= 10 + flown1);
+  CHECK(p2.at("length_m").get<double>() <= 100 + 1e-6);
+  // It starts where the first flight ended.
+  const Json& end1 = p1.at("viewpoints").back().at("position");
+  const Json& start2 = p2.at("viewpoints").front();
+  CHECK(start2.at("type") == "home");
+  for (int k = 0; k < 3; ++k) CHECK(start2.at("position")[k].get<double>() == Approx(end1[k].get<double>()).margin(1e-9));
+  run(with(with({"fly", "--scene", s, "--plan", (d / "p2.json").string(), "--rate-hz", "0", "--wait-integrated", "300"},
+                camera),
+           {"--json", (d / "fly2.json").string()}),
+      d / "fly2.log", 400);
+  CHECK(up.running());
+}
+
+}  // namespace
+
+TEST_CASE("the live loop over DDS on builtin:house: fly, plan live, fly, re-plan with the flown views, fly",
+          "[dds][processes][loop]") {
+  liveLoop("house", 64);
+}
+
+TEST_CASE("the live loop over DDS on builtin:courtyard", "[dds][processes][loop]") { liveLoop("courtyard", 65); }

@@ -245,7 +245,7 @@ TEST_CASE("setState and clone: voxel states set one by one, deep copies, checked
   CHECK(compare(map, dds::fromMsg(*msg, smallMap())).differing == 0);
   auto withData = [&](std::vector<uint8_t> data) {
     dds::Owned<octomap_msgs_msg_dds__Octomap_> m;
-    dds::toMsg(map, &*m);
+    dds::toBinaryMsg(map, &*m);
     dds_free(m->data_._buffer);
     dds::allocSequence<dds_sequence_octet, uint8_t>(m->data_, data.size());
     if (!data.empty()) std::memcpy(m->data_._buffer, data.data(), data.size());

@@ -257,9 +257,12 @@ TEST_CASE("ros_discovery_info lists each service's node with the gids of its rea
         std::set<std::string>{"rt/plan3d/depth/image", "rt/plan3d/depth/camera_info", "rt/plan3d/depth/pose",
                               "rt/plan3d/points", "rt/plan3d/points/origin"});
   CHECK(topicsOf(m->writers, writers) ==
-        std::set<std::string>{"rt/plan3d/octomap", "rt/plan3d/occupancy_updates", "rt/plan3d/status"});
-  CHECK(topicsOf(pl->readers, readers) == std::set<std::string>{"rq/plan3d/planRequest", "rt/plan3d/cancel",
-                                                                "rt/plan3d/status", "rt/plan3d/scoring/results"});
+        std::set<std::string>{"rt/plan3d/octomap", "rt/plan3d/octomap/sequence", "rt/plan3d/occupancy_updates",
+                              "rt/plan3d/status"});
+  // The planner follows the live map (its map sync's readers are its own).
+  CHECK(topicsOf(pl->readers, readers) ==
+        std::set<std::string>{"rq/plan3d/planRequest", "rt/plan3d/cancel", "rt/plan3d/status", "rt/plan3d/scoring/results",
+                              "rt/plan3d/octomap", "rt/plan3d/octomap/sequence", "rt/plan3d/occupancy_updates"});
   CHECK(topicsOf(pl->writers, writers) ==
         std::set<std::string>{"rr/plan3d/planReply", "rt/plan3d/progress", "rt/plan3d/plan", "rt/plan3d/path",
                               "rt/plan3d/plan_markers", "rt/plan3d/status", "rt/plan3d/scoring/jobs",
@@ -267,7 +270,7 @@ TEST_CASE("ros_discovery_info lists each service's node with the gids of its rea
   CHECK(topicsOf(sc->readers, readers) == std::set<std::string>{"rt/plan3d/scoring/jobs", "rt/plan3d/scoring/tasks"});
   CHECK(topicsOf(sc->writers, writers) == std::set<std::string>{"rt/plan3d/scoring/results", "rt/plan3d/status"});
   CHECK(pl->writers.size() == 8);  // one status writer per service, each in its own node
-  CHECK(m->writers.size() == 3);
+  CHECK(m->writers.size() == 4);
 
   // The writer's own view is the published one.
   const auto local = graph.nodes();

@@ -126,6 +126,7 @@ set_tests_properties(cli.map_for_graph PROPERTIES FIXTURES_SETUP pair_map)
 set_tests_properties(cli.graph_on_map PROPERTIES FIXTURES_REQUIRED pair_map FIXTURES_SETUP pair_graph)
 string(REPLACE ";" "|" rejected_args "plan;--map;${CLI_OUT}/pair/map.ot;--graph;${CLI_OUT}/pair/graph.bin;--no-fly;-100,-100,3,100,100,100;--out;${CLI_OUT}/rejected/plan.json")
 add_test(NAME cli.plan_failing_recheck_is_rejected COMMAND ${CMAKE_COMMAND}
-  -DCMD=${PLAN3D_CLI} "-DARGS=${rejected_args}" -DOUT=${CLI_OUT}/rejected -DPLAN=${CLI_OUT}/rejected/plan.json
-  -DREJECTED=${CLI_OUT}/rejected/plan.rejected.json -P ${CMAKE_CURRENT_SOURCE_DIR}/expect_rejected.cmake)
+  -DCMD=${PLAN3D_CLI} "-DARGS=${rejected_args}" "-DEXPECT=failed its safety recheck" -DOUT=${CLI_OUT}/rejected
+  -DPLAN=${CLI_OUT}/rejected/plan.json -DREJECTED=${CLI_OUT}/rejected/plan.rejected.json
+  -P ${CMAKE_CURRENT_SOURCE_DIR}/expect_failure.cmake)
 set_tests_properties(cli.plan_failing_recheck_is_rejected PROPERTIES LABELS cli FIXTURES_REQUIRED pair_graph)

@@ -7,6 +7,8 @@
 // over all of space (both trees walked together: every leaf of each).
 #include <catch2/catch.hpp>
 
+#include "running.hpp"
+
 #include <map>
 #include <thread>
 
@@ -25,19 +27,7 @@ namespace {
 
 using UpdateMsg = plan3d_msgs_msg_dds__OccupancyUpdate_;
 
-class Running {
- public:
-  template <typename S>
-  explicit Running(S& s) : thread_([this, &s] { s.run(stop_); }) {}
-  ~Running() {
-    stop_ = true;
-    thread_.join();
-  }
-
- private:
-  std::atomic<bool> stop_{false};
-  std::thread thread_;
-};
+using test::Running;
 
 const InitialScan& houseScan() {
   static const InitialScan scan = [] {

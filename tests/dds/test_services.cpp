@@ -2,6 +2,8 @@
 // can run them side by side): latched topics, malformed plan requests, distributed scoring.
 // Every wait is on a DDS condition (matching, data available), never a fixed sleep.
 #include <catch2/catch.hpp>
+
+#include "running.hpp"
 #include <cmath>
 #include <limits>
 #include <map>
@@ -28,19 +30,7 @@ using Request = plan3d_msgs_srv_dds__Plan_Request_;
 using Response = plan3d_msgs_srv_dds__Plan_Response_;
 
 /// Runs a service's run(stop) loop in a thread for the scope's lifetime.
-class Running {
- public:
-  template <typename S>
-  explicit Running(S& s) : thread_([this, &s] { s.run(stop_); }) {}
-  ~Running() {
-    stop_ = true;
-    thread_.join();
-  }
-
- private:
-  std::atomic<bool> stop_{false};
-  std::thread thread_;
-};
+using test::Running;
 
 /// A small, quick request on builtin:house (low-resolution camera, few candidates).
 services::PlanRequestOptions smallRequest() {

@@ -28,7 +28,7 @@ run_variant() {  # run_variant NAME BUDGET ITERATIONS
   for i in $(seq 1 "$n"); do
     local t0; t0=$(now)
     $plan3d call plan --map live --budget "$b" "${flown[@]}" --out "$d/plan$i.json" --timeout 1200 > "$d/call$i.log" 2>&1
-    echo "$v iteration $i: request to reply $(python3 -c "print(round($(now) - $t0, 1))") s" | tee -a "$d/times.txt"
+    python3 -c "print(round($(now) - $t0, 2))" >> "$d/reply_s.txt"
     $plan3d fly --scene "$scene" --plan "$d/plan$i.json" --rate-hz 0 --wait-integrated 600 > "$d/fly$i.log" 2>&1
     flown+=(--flown "$d/plan$i.json")
     plans+=(--plan "$d/plan$i.json")
@@ -46,17 +46,22 @@ rows = []
 for v, label in (("one_plan", f"one live plan of {budget} m"), ("two_halves", f"two iterations of {float(budget)/2:g} m")):
     e = json.load(open(f"{out}/{v}/eval.json"))
     plans = [json.load(open(f"{out}/{v}/plan{i}.json")) for i in (1, 2) if v == "two_halves" or i == 1]
-    times = open(f"{out}/{v}/times.txt").read().split()
+    times = [float(t) for t in open(f"{out}/{v}/reply_s.txt").read().split()]
     rows.append({"variant": label, "captures": sum(p["captures"] for p in plans),
                  "length_m": round(sum(p["length_m"] for p in plans), 1),
                  "objective": round(sum(p["objective"] for p in plans), 1),
                  "precision": round(e["precision"], 2), "recall": round(e["recall"], 2), "fscore": round(e["fscore"], 2),
-                 "reply_s": [float(t) for t in times if t.replace('.', '', 1).isdigit()]})
+                 "plan_objectives": [round(p["objective"], 1) for p in plans],
+                 "graph_sources": [p["map"]["graph_source"] for p in plans],
+                 "map_scans": [p["map"]["scans"] for p in plans],
+                 "reply_s": times})
 json.dump(rows, open(base + ".json", "w"), indent=1)
 md = f"Scene `{scene}`, live loop over DDS (no service given the mesh), budget {budget} m in all.\n\n"
-md += "| variant | captures | length (m) | objective (sum) | precision | recall | F-score | request to reply (s) |\n|---|---|---|---|---|---|---|---|\n"
+md += "| variant | captures | length (m) | objective per plan (sum) | precision | recall | F-score | request to reply (s) | graph |\n|---|---|---|---|---|---|---|---|---|\n"
 for r in rows:
-    md += f"| {r['variant']} | {r['captures']} | {r['length_m']} | {r['objective']} | {r['precision']} | {r['recall']} | {r['fscore']} | {', '.join(str(t) for t in r['reply_s'])} |\n"
+    per = " + ".join(str(o) for o in r["plan_objectives"])
+    md += (f"| {r['variant']} | {r['captures']} | {r['length_m']} | {per} ({r['objective']}) | {r['precision']} | "
+           f"{r['recall']} | {r['fscore']} | {', '.join(str(t) for t in r['reply_s'])} | {'; '.join(r['graph_sources'])} |\n")
 open(base + ".md", "w").write(md)
 print(md)
 PY

@@ -1,32 +1,97 @@
 #include "services/graph.hpp"
 
 #include <chrono>
+#include <filesystem>
 
 #include "core/error.hpp"
 #include "core/timer.hpp"
+#include "io/graph_file.hpp"
+#include "io/options_json.hpp"
 #include "services/dds/convert.hpp"
 
 namespace plan3d::services {
 
 using namespace std::chrono_literals;
 
+void GraphSettings::check() const {
+  graph.check();
+  camera.intrinsics().check("camera");
+  if (seeds.size() > OccupancyMapSync::kMaxPoses)
+    throw InputError("seeds", toText(seeds.size()) + " views", "at most " + toText(OccupancyMapSync::kMaxPoses));
+  for (size_t i = 0; i < seeds.size(); ++i) seeds[i].check("seeds[" + toText(i) + "]");
+}
+
+std::string GraphSettings::key() const { return optionsToJson(*this).dump(); }
+
+GraphSettings GraphSettings::fromKey(const std::string& json, const std::string& field) {
+  const Json j = Json::parse(json, nullptr, false);
+  if (j.is_discarded()) throw InputError(field, json.substr(0, 80), "is not JSON");
+  GraphSettings s;
+  optionsFromJson(j, s, field);
+  s.check();
+  return s;
+}
+
+namespace {
+void jsonDiff(const Json& a, const Json& b, const std::string& path, std::vector<std::string>& out, size_t max) {
+  if (out.size() >= max || a == b) return;
+  if (a.is_object() && b.is_object()) {
+    for (auto it = a.begin(); it != a.end(); ++it)
+      jsonDiff(it.value(), b.contains(it.key()) ? b[it.key()] : Json(), path + "." + it.key(), out, max);
+    for (auto it = b.begin(); it != b.end(); ++it)
+      if (!a.contains(it.key())) jsonDiff(Json(), it.value(), path + "." + it.key(), out, max);
+  } else if (a.is_array() && b.is_array() && a.size() == b.size()) {
+    for (size_t i = 0; i < a.size(); ++i) jsonDiff(a[i], b[i], path + "[" + toText(i) + "]", out, max);
+  } else {
+    out.push_back(path + " (" + a.dump().substr(0, 40) + " vs " + b.dump().substr(0, 40) + ")");
+  }
+}
+}  // namespace
+
+std::string GraphSettings::differences(const std::string& a, const std::string& b, size_t max) {
+  std::vector<std::string> out;
+  jsonDiff(Json::parse(a, nullptr, false), Json::parse(b, nullptr, false), "", out, max);
+  std::string s;
+  for (const std::string& d : out) s += (s.empty() ? "" : ", ") + d.substr(1);
+  return s;
+}
+
+std::unique_ptr<Preparation> GraphSettings::prepare(std::unique_ptr<OccupancyMap> map, const std::string& name) const {
+  PrepareOptions po;
+  po.site = site;
+  po.graph = graph;
+  po.scan.camera = camera;
+  auto prep = std::make_unique<Preparation>(po);
+  prep->useJob(loadSiteJob(site, name));  // a bad site fails here: no scene is loaded
+  prep->useScan(InitialScan{name, seeds, {}, {}});
+  prep->useMap(std::move(map));
+  return prep;
+}
+
+void GraphServiceOptions::check() const {
+  graph.check();
+  requireInRange(rebuild_fraction, 0.0, 1.0, "rebuild_fraction");
+  requireInRange(rebuild_quiet_s, 0.0, 3600.0, "rebuild_quiet_s");
+  if (keep_graphs < 1 || keep_graphs > 1000) throw InputError("keep_graphs", toText(keep_graphs), "must be within [1, 1000]");
+  if (!graph_dir.empty() && !std::filesystem::is_directory(graph_dir))
+    throw InputError("graph_dir", graph_dir, "is not a folder");
+}
+
 GraphService::GraphService(const dds::Participant& p, StatusPublisher& status, const GraphServiceOptions& o)
     : status_(status),
       options_(o),
       job_(loadSiteJob(o.site, "live map")),  // a bad or missing site fails here, at start: no scene is loaded
-      octomap_topic_(p, dds::topics::kOctomap),
+      sync_(p),
+      server_(p, dds::topics::kGraphService),
       graph_topic_(p, dds::topics::kGraph),
       markers_topic_(p, dds::topics::kCandidateMarkers),
-      octomaps_(p, octomap_topic_, dds::Qos(dds::Profile::kLatched)),
       graphs_(p, graph_topic_, dds::Qos(dds::Profile::kLatched)),
       markers_(p, markers_topic_, dds::Qos(dds::Profile::kLatched)) {
-  options_.graph.check();
+  options_.check();
 }
 
-void GraphService::build(std::unique_ptr<OccupancyMap> live) {
-  const OccupancyMap& map = *live;
-  if (map.tree().size() == 0) return;  // nothing observed yet: wait for data
-  // Enough change since the last build? Compare the ROI's voxel states.
+bool GraphService::changedEnough(const OccupancyMap& map) {
+  // Compare the ROI's voxel states with those of the last build on change.
   const VoxelGrid roi_grid = VoxelGrid::fromMap(map, job_.roi.bounds());
   std::vector<VoxelState> states(roi_grid.voxelCount());
   const Eigen::Vector3i n = roi_grid.dims();
@@ -36,57 +101,135 @@ void GraphService::build(std::unique_ptr<OccupancyMap> live) {
   if (!last_states_.empty() && last_states_.size() == states.size()) {
     size_t changed = 0;
     for (size_t i = 0; i < states.size(); ++i) changed += states[i] != last_states_[i];
-    if (changed < options_.rebuild_fraction * static_cast<double>(states.size())) return;
+    if (changed < options_.rebuild_fraction * static_cast<double>(states.size())) return false;
   }
+  last_states_ = std::move(states);
+  return true;
+}
+
+GraphService::Built GraphService::build(OccupancyMapSync::Snapshot snapshot, const std::string& key) {
   Stopwatch w;
-  PrepareOptions po;
-  po.site = options_.site;
-  po.graph = options_.graph;
-  po.scan.camera = options_.camera;
-  // A live map: no initial scan, so map normals unless a mesh file is set.
-  if (po.graph.normals == "initial-scan") po.graph.normals = "map";
-  Preparation prep(po);
-  prep.useJob(job_);
-  prep.useScan(InitialScan{"live map", {}, {}, {}});
-  prep.useMap(std::move(live));
-  const ViewpointGraph& g = prep.graph();
-  const GraphBuildStats& stats = prep.stats();
+  const GraphSettings settings = GraphSettings::fromKey(key, "graph settings");
+  Built b;
+  b.sequence = snapshot.sequence;
+  b.scans = snapshot.scans;
+  b.key = key;
+  std::unique_ptr<Preparation> prep = settings.prepare(std::move(snapshot.map), "live map");
+  const ViewpointGraph& g = prep->graph();
+  b.views = g.nodeCount();
+  b.edges = g.edges.size();
+  if (!options_.graph_dir.empty()) {
+    // Saved before it is announced: a planner told of it finds it whole (saveGraph is atomic).
+    const std::string name = "graph-" + toText(b.sequence) + "-" + toText(builds_ + 1) + ".bin";
+    saveGraph(g, (std::filesystem::path(options_.graph_dir) / name).string());
+    b.file = name;
+    saved_.push_back(name);
+    while (saved_.size() > options_.keep_graphs) {
+      std::error_code ec;
+      std::filesystem::remove(std::filesystem::path(options_.graph_dir) / saved_.front(), ec);
+      saved_.pop_front();
+    }
+  }
+  b.build_s = w.seconds();
+  const GraphBuildStats& stats = prep->stats();
   dds::Owned<plan3d_msgs_msg_dds__CandidateGraph_> msg;
   dds::toMsg(g, stats.scoring.seconds, stats.motions_s, &*msg);
+  msg->map_sequence_ = b.sequence;
+  msg->map_scans_ = b.scans;
+  msg->params_ = dds::dupString(b.key);
+  msg->file_ = dds::dupString(b.file);
   graphs_.write(*msg);
   dds::Owned<visualization_msgs_msg_dds__MarkerArray_> markers;
   dds::toMarkers(g, &*markers);
   markers_.write(*markers);
-  last_states_ = std::move(states);
+  last_ = b;
   ++builds_;
   status_.handled();
-  log("graph", "graph of " + toText(g.nodeCount()) + " candidates, " + toText(g.edges.size()) + " edges in " +
-                   toText(w.seconds()) + " s");
+  log("graph", "graph of " + toText(b.views) + " candidates, " + toText(b.edges) + " edges on map update " +
+                   toText(b.sequence) + " in " + toText(b.build_s) + " s");
+  return b;
+}
+
+void GraphService::answer(const Request& req, dds_instance_handle_t requester) {
+  dds::Owned<Response> r;
+  r->guid_ = req.guid_;
+  r->seq_ = req.seq_;
+  try {
+    const std::string key = dds::str(req.params_);
+    const GraphSettings settings = GraphSettings::fromKey(key, "request.params");
+    loadSiteJob(settings.site, "live map");  // the request's site, checked before any wait
+    // The requester's map may be ahead of ours by the updates in flight.
+    if (!sync_.waitForSequence(req.map_sequence_, 10s))
+      throw InputError("request.map_sequence", toText(req.map_sequence_),
+                       "the graph service's map has not reached this update within 10 s");
+    OccupancyMapSync::Snapshot snap = sync_.snapshot();
+    Built b;
+    if (last_ && last_->sequence == snap.sequence && last_->key == key) {
+      b = *last_;
+      r->reused_ = true;
+    } else {
+      if (last_ && last_->sequence == snap.sequence)
+        log("graph", "request " + toText(req.seq_) + ": other settings than the latest graph's: " +
+                         GraphSettings::differences(key, last_->key));
+      status_.setLoad(1.0);
+      b = build(std::move(snap), key);
+      status_.setLoad(0.0);
+    }
+    r->ok_ = true;
+    r->map_sequence_ = b.sequence;
+    r->map_scans_ = b.scans;
+    r->file_ = dds::dupString(b.file);
+    r->views_ = static_cast<uint32_t>(b.views);
+    r->edges_ = static_cast<uint32_t>(b.edges);
+    r->build_s_ = b.build_s;
+    r->error_ = dds::dupString("");
+  } catch (const std::exception& e) {
+    status_.setLoad(0.0);
+    status_.error(e.what());
+    log("graph", "request " + toText(req.seq_) + " refused: " + e.what());
+    r->ok_ = false;
+    r->error_ = dds::dupString(e.what());
+    r->file_ = dds::dupString("");
+  }
+  server_.reply(*r, requester);
 }
 
 void GraphService::run(const std::atomic<bool>& stop) {
-  log("graph", "waiting for maps on " + std::string(dds::topics::kOctomap));
+  log("graph", "waiting for maps on " + std::string(dds::topics::kOctomap) + " and requests on " +
+                   dds::topics::kGraphService);
+  GraphSettings own;
+  own.site = options_.site;
+  own.graph = options_.graph;
+  own.camera = options_.camera;
+  own.forLiveMap();
   while (!stop) {
-    std::unique_ptr<OccupancyMap> latest;
-    octomaps_.take([&](const octomap_msgs_msg_dds__Octomap_& m, const dds_sample_info_t&) {
-      try {
-        latest = std::make_unique<OccupancyMap>(dds::fromMsg(m, MapParams()));
-      } catch (const std::exception& e) {
-        status_.error(e.what());
-        log("graph", std::string("bad map: ") + e.what());
+    server_.takeRequests([&](const Request& req, dds_instance_handle_t requester) { answer(req, requester); });
+    // A new map update, and none since for rebuild_quiet_s: rebuild with our own settings if the
+    // ROI changed enough.
+    bool due = false;
+    const auto now = std::chrono::steady_clock::now();
+    sync_.withMap([&](const OccupancyMap& map, uint32_t sequence, uint32_t) {
+      if (!seen_sequence_ || sequence != *seen_sequence_) {
+        seen_sequence_ = sequence;
+        seen_at_ = now;
       }
+      if (sequence == checked_sequence_ || map.tree().size() == 0) return;
+      if (now - seen_at_ < std::chrono::duration<double>(options_.rebuild_quiet_s)) return;
+      checked_sequence_ = sequence;
+      due = changedEnough(map);
     });
-    if (latest) {
+    if (due) {
       status_.setLoad(1.0);
       try {
-        build(std::move(latest));
+        own.seeds = sync_.poses();
+        build(sync_.snapshot(), own.key());
       } catch (const std::exception& e) {
         status_.error(e.what());
         log("graph", std::string("graph failed: ") + e.what());
       }
       status_.setLoad(0.0);
     }
-    octomaps_.waitForData(200ms);
+    server_.waitForRequest(200ms);
   }
 }
 

@@ -3,6 +3,7 @@
 #include <cmath>
 #include <condition_variable>
 #include <cstring>
+#include <deque>
 #include <map>
 #include <optional>
 #include <string>
@@ -10,6 +11,7 @@
 
 #include "core/error.hpp"
 #include "mapping/voxel_changes.hpp"
+#include "pipeline/job.hpp"
 #include "services/dds/convert.hpp"
 #include "services/status.hpp"
 
@@ -21,6 +23,7 @@ namespace {
 
 using UpdateMsg = plan3d_msgs_msg_dds__OccupancyUpdate_;
 using OctomapMsg = octomap_msgs_msg_dds__Octomap_;
+using PoseMsg = geometry_msgs_msg_dds__PoseStamped_;
 using Clock = std::chrono::steady_clock;
 
 /// Updates the reader holds before the thread takes them: at the service's 1 Hz, minutes. A
@@ -85,6 +88,8 @@ struct OccupancyMapSync::Impl {
   dds::Reader<OctomapMsg> maps;
   dds::Reader<UpdateMsg> sequences;
   dds::Reader<UpdateMsg> updates;
+  dds::Topic<PoseMsg> pose_topic, origin_topic;
+  dds::Reader<PoseMsg> pose_reader, origin_reader;
   dds::Entity waitset, guard;
 
   // Shared with the callers (under mutex).
@@ -93,6 +98,8 @@ struct OccupancyMapSync::Impl {
   std::unique_ptr<OccupancyMap> map;
   uint32_t sequence = 0;
   uint32_t scans = 0;
+  std::deque<ViewPose> poses;  // newest last, at most kMaxPoses
+  Clock::time_point last_sample = Clock::now();  // when the thread last took a sample
   std::atomic<size_t> resyncs{0}, rejected{0};
 
   // The thread's own.
@@ -115,12 +122,16 @@ OccupancyMapSync::Impl::Impl(const dds::Participant& p, const MapParams& map_par
       update_topic(p, dds::topics::kOccupancyUpdates),
       maps(p, map_topic, dds::Qos(dds::Profile::kLatched)),
       sequences(p, sequence_topic, dds::Qos(dds::Profile::kLatched)),
-      updates(p, update_topic, dds::Qos(dds::Profile::kDefault).history(kUpdateHistory)) {
+      updates(p, update_topic, dds::Qos(dds::Profile::kDefault).history(kUpdateHistory)),
+      pose_topic(p, dds::topics::kDepthPose),
+      origin_topic(p, dds::topics::kPointsOrigin),
+      pose_reader(p, pose_topic, dds::Qos(dds::Profile::kDefault).history(kUpdateHistory)),
+      origin_reader(p, origin_topic, dds::Qos(dds::Profile::kDefault).history(kUpdateHistory)) {
   params.check();
   waitset = dds::Entity(dds::check(dds_create_waitset(p.get()), "create waitset"));
   guard = dds::Entity(dds::check(dds_create_guardcondition(p.get()), "create guard condition"));
   dds::check(dds_waitset_attach(waitset.get(), guard.get(), 0), "attach guard condition");
-  for (dds_entity_t r : {maps.get(), sequences.get(), updates.get()}) {
+  for (dds_entity_t r : {maps.get(), sequences.get(), updates.get(), pose_reader.get(), origin_reader.get()}) {
     // Read conditions are the readers' children: deleted with them.
     const dds_entity_t c = dds::check(dds_create_readcondition(r, DDS_ANY_STATE), "create read condition");
     dds::check(dds_waitset_attach(waitset.get(), c, 0), "attach read condition");
@@ -153,7 +164,24 @@ void OccupancyMapSync::Impl::reject(const std::string& what) {
 }
 
 void OccupancyMapSync::Impl::step() {
+  size_t taken = 0;
+  auto pose = [&](const char* field) {
+    return [&, field](const PoseMsg& m, const dds_sample_info_t&) {
+      ++taken;
+      try {
+        const ViewPose v = viewPoseOf(dds::poseFromMsg(m.pose_, field));
+        std::lock_guard<std::mutex> lock(mutex);
+        poses.push_back(v);
+        while (poses.size() > kMaxPoses) poses.pop_front();
+      } catch (const std::exception& e) {
+        reject(std::string(field) + ": " + e.what());
+      }
+    };
+  };
+  pose_reader.take(pose("depth pose"), kUpdateHistory);
+  origin_reader.take(pose("points origin"), kUpdateHistory);
   maps.take([&](const OctomapMsg& m, const dds_sample_info_t&) {
+    ++taken;
     LatchedMap l;
     l.stamp = m.header_.stamp_;
     l.binary = m.binary_;
@@ -164,6 +192,7 @@ void OccupancyMapSync::Impl::step() {
     pair_since.reset();
   });
   sequences.take([&](const UpdateMsg& s, const dds_sample_info_t& info) {
+    ++taken;
     if (!(s.resolution_ > 0) || !std::isfinite(s.resolution_)) {
       reject("octomap sequence sample: resolution " + toText(s.resolution_) + " must be positive");
       return;
@@ -173,9 +202,12 @@ void OccupancyMapSync::Impl::step() {
   });
   // Every update there is, then the latched pair: updates written before a map are applied
   // before the map is considered.
-  while (updates.take([&](const UpdateMsg& u, const dds_sample_info_t&) { receive(u); }, 16) > 0) {
-  }
+  while (updates.take([&](const UpdateMsg& u, const dds_sample_info_t&) { receive(u); }, 16) > 0) ++taken;
   considerLatched();
+  if (taken > 0) {  // after applying them: quiet means applied
+    std::lock_guard<std::mutex> lock(mutex);
+    last_sample = Clock::now();
+  }
 }
 
 void OccupancyMapSync::Impl::receive(const UpdateMsg& u) {
@@ -407,6 +439,34 @@ bool OccupancyMapSync::waitForMap(std::chrono::milliseconds timeout) const {
 bool OccupancyMapSync::waitForScans(uint32_t scans, std::chrono::milliseconds timeout) const {
   std::unique_lock<std::mutex> lock(impl_->mutex);
   return impl_->changed.wait_for(lock, timeout, [&] { return impl_->map != nullptr && impl_->scans >= scans; });
+}
+
+bool OccupancyMapSync::waitForSequence(uint32_t sequence, std::chrono::milliseconds timeout) const {
+  std::unique_lock<std::mutex> lock(impl_->mutex);
+  return impl_->changed.wait_for(lock, timeout,
+                                 [&] { return impl_->map != nullptr && impl_->sequence >= sequence; });
+}
+
+bool OccupancyMapSync::waitForQuiet(std::chrono::milliseconds quiet, std::chrono::milliseconds at_most) const {
+  const auto until = Clock::now() + at_most;
+  while (true) {
+    Clock::time_point last;
+    {
+      std::lock_guard<std::mutex> lock(impl_->mutex);
+      last = impl_->last_sample;
+    }
+    const auto now = Clock::now();
+    // Samples the thread has not taken yet count as not quiet.
+    const bool waiting = impl_->updates.hasData() || impl_->maps.hasData() || impl_->sequences.hasData();
+    if (!waiting && now - last >= quiet) return true;
+    if (now >= until) return false;
+    std::this_thread::sleep_for(std::min<Clock::duration>(20ms, until - now));
+  }
+}
+
+std::vector<ViewPose> OccupancyMapSync::poses() const {
+  std::lock_guard<std::mutex> lock(impl_->mutex);
+  return {impl_->poses.begin(), impl_->poses.end()};
 }
 
 OccupancyMapSync::Snapshot OccupancyMapSync::snapshot() const {

@@ -27,6 +27,7 @@
 #include <memory>
 #include <mutex>
 #include <thread>
+#include <vector>
 
 #include "mapping/occupancy_map.hpp"
 #include "services/dds/types.hpp"
@@ -57,8 +58,18 @@ class OccupancyMapSync {
   bool waitForMap(std::chrono::milliseconds timeout) const;
   /// Blocks until the map has integrated at least `scans` scans (or the timeout).
   bool waitForScans(uint32_t scans, std::chrono::milliseconds timeout) const;
+  /// Blocks until the map has applied update `sequence` or a later one (or the timeout).
+  bool waitForSequence(uint32_t sequence, std::chrono::milliseconds timeout) const;
+  /// Blocks until no sample has come for `quiet` (what the mapping service had to send is in the
+  /// map), or for at most `at_most` while samples keep coming; true if it went quiet.
+  bool waitForQuiet(std::chrono::milliseconds quiet, std::chrono::milliseconds at_most) const;
   /// A copy of the current map, its update sequence and scan count.
   Snapshot snapshot() const;
+  /// Where the sensor was for the images and point clouds the mapping service was sent
+  /// (rt/plan3d/depth/pose, rt/plan3d/points/origin), oldest first, at most kMaxPoses (the
+  /// newest). Known-free places the drone has flown: where a live map's candidates grow from.
+  std::vector<ViewPose> poses() const;
+  static constexpr size_t kMaxPoses = 4096;
   /// Runs f on the current map under the lock (no copy); false if there is no map yet.
   bool withMap(const std::function<void(const OccupancyMap&, uint32_t sequence, uint32_t scans)>& f) const;
   /// Latched-map re-reads after a gap, and updates rejected as malformed (both counted).

@@ -4,6 +4,7 @@
 #include "core/timer.hpp"
 #include <filesystem>
 
+#include "io/graph_file.hpp"
 #include "io/options_json.hpp"
 #include "services/map_sync.hpp"
 #include "services/dds/convert.hpp"
@@ -17,6 +18,9 @@ PlannerService::PlannerService(const dds::Participant& p, StatusPublisher& statu
       status_(status),
       options_(options),
       server_(p, dds::topics::kPlanService),
+      graph_client_(p, dds::topics::kGraphService),
+      graph_topic_(p, dds::topics::kGraph),
+      graphs_(p, graph_topic_, dds::Qos(dds::Profile::kLatched)),
       progress_topic_(p, dds::topics::kProgress),
       cancel_topic_(p, dds::topics::kCancel),
       plan_topic_(p, dds::topics::kPlan),
@@ -27,6 +31,7 @@ PlannerService::PlannerService(const dds::Participant& p, StatusPublisher& statu
       plans_(p, plan_topic_, dds::Qos(dds::Profile::kLatched)),
       paths_(p, path_topic_, dds::Qos(dds::Profile::kLatched)),
       markers_(p, markers_topic_, dds::Qos(dds::Profile::kLatched)) {
+  options_.check();
   if (!options_.local_scoring) {
     monitor_ = std::make_unique<StatusMonitor>(p);
     coordinator_ = std::make_unique<ScoringCoordinator>(p, *monitor_, options_.wait_workers);
@@ -143,23 +148,101 @@ SiteOptions requestSite(const SiteOptions& planner, const SiteOptions& request) 
   return s;
 }
 
-// A map file named by a request: inside the data folder, and there.
-std::string mapInDataDir(const std::string& data_dir, const std::string& name) {
+// A file named over the network: directly inside `dir`, and there.
+std::string fileInFolder(const std::string& dir_name, const std::string& name, const std::string& field,
+                         const std::string& folder) {
   namespace fs = std::filesystem;
-  if (data_dir.empty())
-    throw InputError("request.map_file", name, "this planner has no data folder (plan3d serve planner --data-dir)");
   std::error_code ec;
-  const fs::path dir = fs::weakly_canonical(data_dir, ec);
+  const fs::path dir = fs::weakly_canonical(dir_name, ec);
   const fs::path file = fs::weakly_canonical(dir / name, ec);
-  if (ec || file.parent_path() != dir) throw InputError("request.map_file", name, "is not in the data folder");
-  if (!fs::is_regular_file(file, ec)) throw InputError("request.map_file", name, "no such map in the data folder");
+  if (ec || name.empty() || file.parent_path() != dir) throw InputError(field, name, "is not in the " + folder);
+  if (!fs::is_regular_file(file, ec)) throw InputError(field, name, "no such file in the " + folder);
   return file.string();
 }
 
+// A map file named by a request: inside the data folder, and there.
+std::string mapInDataDir(const std::string& data_dir, const std::string& name) {
+  if (data_dir.empty())
+    throw InputError("request.map_file", name, "this planner has no data folder (plan3d serve planner --data-dir)");
+  return fileInFolder(data_dir, name, "request.map_file", "data folder");
+}
+
+std::chrono::milliseconds toMs(double s) { return std::chrono::milliseconds(static_cast<int64_t>(s * 1000)); }
+
 }  // namespace
 
-std::unique_ptr<Preparation> PlannerService::prepare(const PlanRequestOptions& request, ReplyInfo* info) {
+void PlannerOptions::check() const {
+  requireInRange(graph_timeout_s, 0.0, 86400.0, "graph_timeout_s");
+  requireInRange(live_quiet_s, 0.0, 60.0, "live_quiet_s");
+  requireInRange(live_wait_s, 0.0, 3600.0, "live_wait_s");
+  if (!graph_dir.empty() && !std::filesystem::is_directory(graph_dir))
+    throw InputError("graph_dir", graph_dir, "is not a folder");
+}
+
+std::string PlannerService::graphFromService(const std::string& key, OccupancyMapSync::Snapshot& snapshot,
+                                             const Job& job, std::string* why) {
+  // The latest graph on the topic: built on this map update with these settings already?
+  std::string file;
+  graphs_.take([&](const plan3d_msgs_msg_dds__CandidateGraph_& g, const dds_sample_info_t&) {
+    latest_graph_ = {g.map_sequence_, dds::str(g.params_), dds::str(g.file_)};
+  });
+  if (latest_graph_ && latest_graph_->sequence == snapshot.sequence && latest_graph_->params == key &&
+      !latest_graph_->file.empty()) {
+    *why = "the latest on " + std::string(dds::topics::kGraph);
+    return latest_graph_->file;
+  }
+  if (latest_graph_ && latest_graph_->sequence == snapshot.sequence) {
+    // Same map, other settings: say which, so an operator can align them.
+    log("planner", "request " + toText(job.seq) + ": the graph service's latest graph has other settings: " +
+                       GraphSettings::differences(key, latest_graph_->params));
+  }
+  // Else ask for it: the graph service builds it on its map (at least at our update).
+  if (!graph_client_.waitForService(0ms)) {
+    *why = "no graph service";
+    return "";
+  }
+  dds::Owned<plan3d_msgs_srv_dds__Graph_Request_> req;
+  req->params_ = dds::dupString(key);
+  req->map_sequence_ = snapshot.sequence;
+  const int64_t seq = graph_client_.send(*req);
+  const auto until = std::chrono::steady_clock::now() + toMs(options_.graph_timeout_s);
+  bool got = false, ok = false;
+  uint32_t sequence = 0;
+  std::string error;
+  while (!got && !job.cancel && std::chrono::steady_clock::now() < until) {
+    got = graph_client_.waitForReply(seq, 200ms, [&](const plan3d_msgs_srv_dds__Graph_Response_& r) {
+      ok = r.ok_;
+      error = dds::str(r.error_);
+      file = dds::str(r.file_);
+      sequence = r.map_sequence_;
+    });
+  }
+  if (!got) {
+    *why = job.cancel ? "cancelled" : "the graph service did not answer within " + toText(options_.graph_timeout_s) + " s";
+    return "";
+  }
+  if (!ok || file.empty()) {
+    *why = ok ? "the graph service saves no graphs (its --graph-dir)" : "the graph service refused: " + error;
+    return "";
+  }
+  if (sequence != snapshot.sequence) {
+    // Built on a later update (ours was behind): plan on that one.
+    live_->waitForSequence(sequence, 5s);
+    OccupancyMapSync::Snapshot later = live_->snapshot();
+    if (later.sequence != sequence) {
+      *why = "built on map update " + toText(sequence) + ", the planner's map is at " + toText(later.sequence);
+      return "";
+    }
+    snapshot = std::move(later);
+  }
+  *why = "built on request";
+  return file;
+}
+
+std::unique_ptr<Preparation> PlannerService::prepare(const Job& job, ReplyInfo* info) {
+  const PlanRequestOptions& request = job.options;
   info->map_source = enumName(request.map_source);
+  info->graph_source = "built";
   if (request.map_source == MapSource::kScene) {
     auto prep = std::make_unique<Preparation>(request.prepare);
     if (coordinator_) prep->make_scorer = [this](Preparation& p) { return coordinator_->scorerFor(p); };
@@ -168,30 +251,72 @@ std::unique_ptr<Preparation> PlannerService::prepare(const PlanRequestOptions& r
   // A real site: no scene mesh, the request's or the planner's site, normals from the map.
   PrepareOptions o = request.prepare;
   o.site = requestSite(options_.site, request.prepare.site);
-  if (o.graph.normals == "initial-scan") o.graph.normals = "map";
-  // Candidates grow from where the drone has flown (else from random known-free positions).
-  if (o.graph.seeds.empty()) o.graph.seeds = request.plan.flown;
+  GraphSettings settings;
+  settings.site = o.site;
+  settings.graph = o.graph;
+  settings.camera = o.scan.camera;
+  settings.forLiveMap();
+  const Job* live_job = request.map_source == MapSource::kLive ? &job : nullptr;
+  const std::string name = live_job ? "live map" : "map " + request.map_file;
+  if (live_job && !live_)
+    throw InputError("request.map_source", "live", "this planner does not follow the live map (--no-live)");
+  if (!live_job) o.map_file = mapInDataDir(options_.data_dir, request.map_file);  // before the site: the map first
+  const plan3d::Job site_job = loadSiteJob(o.site, name);
+  // Captured views are scored where they were taken: inside the planning volume.
+  const Box3 volume = planningBounds(site_job);
+  for (size_t i = 0; i < request.plan.flown.size(); ++i)
+    if (!volume.contains(request.plan.flown[i].position_m))
+      throw InputError("request.flown[" + toText(i) + "].position",
+                       toText(request.plan.flown[i].position_m.x()) + "," + toText(request.plan.flown[i].position_m.y()) +
+                           "," + toText(request.plan.flown[i].position_m.z()),
+                       "is outside the site's planning volume");
   std::unique_ptr<OccupancyMap> map;
-  std::string name;
-  if (request.map_source == MapSource::kLive) {
-    if (!live_) throw InputError("request.map_source", "live", "this planner does not follow the live map (--no-live)");
+  std::string graph_file, why;
+  if (live_job) {
+    // A mapping service is there but its map is still on its way (a planner just started): wait for it.
+    if (!live_->hasMap() && live_->waitForService(0ms)) live_->waitForMap(toMs(options_.live_wait_s));
+    // What the drone has just sent goes in first.
+    if (!live_->waitForQuiet(toMs(options_.live_quiet_s), toMs(options_.live_wait_s)))
+      log("planner", "the live map kept changing for " + toText(options_.live_wait_s) + " s: planning on it as it is");
     OccupancyMapSync::Snapshot s = live_->snapshot();
     if (!s.map || s.map->tree().size() == 0)
       throw InputError("request.map_source", "live",
                        "no map from the mapping service yet: no depth image or point cloud has arrived");
+    // Candidates grow from where the drone has flown (known free), and from the views it captured.
+    settings.seeds = live_->poses();
+    for (const ViewPose& v : request.plan.flown)
+      if (settings.seeds.size() < OccupancyMapSync::kMaxPoses) settings.seeds.push_back(v);
+    // Built from what the key says, as the graph service builds it.
+    const std::string key = settings.key();
+    settings = GraphSettings::fromKey(key, "graph settings");
+    if (!options_.graph_dir.empty()) graph_file = graphFromService(key, s, job, &why);
     info->map_sequence = s.sequence;
     info->map_scans = s.scans;
     map = std::move(s.map);
-    name = "live map";
   } else {
-    o.map_file = mapInDataDir(options_.data_dir, request.map_file);
-    name = "map " + request.map_file;
+    settings.seeds = request.plan.flown;
   }
+  o.graph = settings.graph;
   auto prep = std::make_unique<Preparation>(o);
   if (coordinator_) prep->make_scorer = [this](Preparation& p) { return coordinator_->scorerFor(p); };
-  prep->useJob(loadSiteJob(o.site, name));
-  prep->useScan(InitialScan{name, {}, {}, {}});
+  prep->useJob(site_job);
+  prep->useScan(InitialScan{name, settings.seeds, {}, {}});
   if (map) prep->useMap(std::move(map));
+  info->graph_source = "built";
+  if (!graph_file.empty()) {
+    try {
+      prep->useGraph(loadGraph(fileInFolder(options_.graph_dir, graph_file, "graph.file", "graph folder")),
+                     "the graph service's " + graph_file);
+      info->graph_source = "graph service (map update " + toText(info->map_sequence) + ", " + why + ")";
+    } catch (const std::exception& e) {
+      why = e.what();
+      graph_file.clear();
+    }
+  }
+  if (graph_file.empty() && !options_.graph_dir.empty() && live_job) {
+    info->graph_source = "built (not the graph service's: " + why + ")";
+    log("planner", "request " + toText(job.seq) + ": building the graph: " + why);
+  }
   return prep;
 }
 
@@ -218,7 +343,7 @@ void PlannerService::planningThread() {
     try {
       ReplyInfo info;
       progress(*job, "map and graph", 0.0, 0, 0);
-      std::unique_ptr<Preparation> prepared = prepare(job->options, &info);
+      std::unique_ptr<Preparation> prepared = prepare(*job, &info);
       prepared->graph();
       progress(*job, "plan", 0.5, 0, 0);
       PlannerControl control;
@@ -232,12 +357,18 @@ void PlannerService::planningThread() {
       const PlanJobResult r = planJob(*prepared, job->options.plan, control);
       info.options_json = optionsToJson(job->options).dump();
       info.roi_counts = prepared->map().counts(prepared->job().roi);
-      info.graph_source = prepared->graphLoaded() ? "file" : "built";
       progress(*job, "done", 1.0, r.plan.captures(), r.plan.objective);
-      if (!r.check_errors.empty()) {
+      // No plan at all (no start view, a budget too small to leave it) is an error reply too.
+      const bool no_plan = r.plan.status == PlanStatus::kInvalidStart || r.plan.status == PlanStatus::kBudgetTooSmall;
+      if (!r.check_errors.empty() || no_plan) {
         // A plan that fails its safety recheck never leaves: the reply says why, and nothing goes
         // on the plan, path or marker topics (an autopilot bridge flies what is there).
         std::string why = "the plan failed its safety recheck:";
+        if (no_plan)
+          why = r.plan.status == PlanStatus::kInvalidStart
+                    ? "no plan: status invalid_start (" + toText(prepared->graph().nodeCount()) +
+                          " candidate views; no start view with a path out of it in known free space)"
+                    : "no plan: status budget_too_small (the budget cannot reach a first view and back)";
         for (const std::string& e : r.check_errors) why += " " + e + ";";
         status_.error(why);
         log("planner", "request " + toText(job->seq) + ": " + why);

@@ -8,10 +8,13 @@
 #include <deque>
 #include <memory>
 #include <mutex>
+#include <optional>
 #include <thread>
 
 #include "services/dds/service.hpp"
 #include "services/dds/types.hpp"
+#include "services/graph.hpp"
+#include "services/map_sync.hpp"
 #include "services/requests.hpp"
 #include "services/scoring.hpp"
 #include "services/status.hpp"
@@ -26,6 +29,17 @@ struct PlannerOptions {
   /// The site of live and saved maps (ROI, no-fly zones, flight space) where a request gives none.
   SiteOptions site;
   bool live = true;  ///< follow the mapping service's map, for map_source live
+  /// Where the graph service saves its graphs (its --graph-dir): a live request plans on the
+  /// graph service's graph of the same map update and settings instead of building it; empty:
+  /// the planner builds every graph itself.
+  std::string graph_dir;
+  /// How long a live request waits for the graph service's graph (built on request) (s).
+  double graph_timeout_s = 600;
+  /// Before a live plan, wait until no map sample came for this long (s): the images the drone
+  /// has just sent are in the map. Above the mapping service's publish period (1 s by default).
+  double live_quiet_s = 1.5;
+  double live_wait_s = 10;  ///< but at most this long while samples keep coming (s)
+  void check() const;
   /// A planner that scores alone (tests, one-machine setups).
   static PlannerOptions localScoring() {
     PlannerOptions o;
@@ -41,10 +55,17 @@ struct PlannerOptions {
     v(Field{"data_dir", "data-dir", "folder of the maps a request may name (map_source file)"}, data_dir);
     v(Field{"site", "", "site of live and saved maps"}, site);
     v(Field{"live", "no-live", "do not follow the mapping service's map (no map_source live)"}, live);
+    v(Field{"graph_dir", "graph-dir",
+            "the graph service's graph folder: plan live requests on its graphs instead of building them"},
+      graph_dir);
+    v(Field{"graph_timeout_s", "graph-timeout", "wait this long for the graph service's graph (s)"}, graph_timeout_s);
+    v(Field{"live_quiet_s", "live-quiet",
+            "before a live plan, wait until no map sample came for this long (s)"},
+      live_quiet_s);
+    v(Field{"live_wait_s", "live-wait", "but at most this long while samples keep coming (s)"}, live_wait_s);
   }
 };
 
-class OccupancyMapSync;
 
 class PlannerService {
  public:
@@ -75,7 +96,11 @@ class PlannerService {
              const Plan* plan, const std::vector<std::string>* check_errors, double compute_s,
              const ReplyInfo& info);
   /// The request's stages, on the map its source names (throws InputError for a bad source).
-  std::unique_ptr<Preparation> prepare(const PlanRequestOptions& request, ReplyInfo* info);
+  std::unique_ptr<Preparation> prepare(const Job& job, ReplyInfo* info);
+  /// The graph service's graph file for `settings` on the map `snapshot` (which may move on to
+  /// the update the graph was built on); "" if there is none (then the planner builds it).
+  std::string graphFromService(const std::string& key, OccupancyMapSync::Snapshot& snapshot, const Job& job,
+                               std::string* why);
   void progress(const Job& job, const std::string& stage, double fraction, size_t views, double objective);
   void planningThread();
   void reap(std::unique_ptr<Preparation> done);
@@ -84,9 +109,17 @@ class PlannerService {
   StatusPublisher& status_;
   PlannerOptions options_;
   std::unique_ptr<OccupancyMapSync> live_;
+  struct LatestGraph {
+    uint32_t sequence = 0;
+    std::string params, file;
+  };
+  std::optional<LatestGraph> latest_graph_;  // the graph service's latest graph (rt/plan3d/graph)
   std::unique_ptr<StatusMonitor> monitor_;
   std::unique_ptr<ScoringCoordinator> coordinator_;
   dds::ServiceServer<Request, Response> server_;
+  dds::ServiceClient<plan3d_msgs_srv_dds__Graph_Request_, plan3d_msgs_srv_dds__Graph_Response_> graph_client_;
+  dds::Topic<plan3d_msgs_msg_dds__CandidateGraph_> graph_topic_;
+  dds::Reader<plan3d_msgs_msg_dds__CandidateGraph_> graphs_;
   dds::Topic<plan3d_msgs_msg_dds__Progress_> progress_topic_;
   dds::Topic<plan3d_msgs_msg_dds__Cancel_> cancel_topic_;
   dds::Topic<plan3d_msgs_msg_dds__Plan_> plan_topic_;

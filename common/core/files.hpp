@@ -16,4 +16,17 @@ void writeFileAtomic(const std::string& path, const std::function<void(std::ostr
 /// Reads a whole file; throws InputError (field `what`) if it is missing or unreadable.
 std::string readFile(const std::string& path, const std::string& what = "input file");
 
+/// A private folder (mkdtemp under $TMPDIR or /tmp), removed with everything in it when destroyed.
+class TempFolder {
+ public:
+  explicit TempFolder(const std::string& prefix);
+  ~TempFolder();
+  TempFolder(const TempFolder&) = delete;
+  TempFolder& operator=(const TempFolder&) = delete;
+  const std::string& path() const { return path_; }
+
+ private:
+  std::string path_;
+};
+
 }  // namespace plan3d

@@ -31,6 +31,8 @@ PLAN3D_DDS_TYPE(plan3d_msgs_msg_dds__ScoringTask_);
 PLAN3D_DDS_TYPE(plan3d_msgs_msg_dds__ScoringResult_);
 PLAN3D_DDS_TYPE(plan3d_msgs_srv_dds__Plan_Request_);
 PLAN3D_DDS_TYPE(plan3d_msgs_srv_dds__Plan_Response_);
+PLAN3D_DDS_TYPE(plan3d_msgs_srv_dds__Graph_Request_);
+PLAN3D_DDS_TYPE(plan3d_msgs_srv_dds__Graph_Response_);
 
 /// Topic names (ROS 2 names: topic /x/y is DDS topic rt/x/y; service /x is rq/xRequest + rr/xReply).
 namespace topics {
@@ -56,6 +58,7 @@ constexpr const char* kScoringJobs = "rt/plan3d/scoring/jobs";
 constexpr const char* kScoringTasks = "rt/plan3d/scoring/tasks";
 constexpr const char* kScoringResults = "rt/plan3d/scoring/results";
 constexpr const char* kPlanService = "plan3d/plan";  ///< rq/plan3d/planRequest, rr/plan3d/planReply
+constexpr const char* kGraphService = "plan3d/graph";  ///< rq/plan3d/graphRequest, rr/plan3d/graphReply
 }  // namespace topics
 
 }  // namespace plan3d::dds

@@ -233,12 +233,22 @@ namespace {
 // drone's position with the remaining budget and the flown views, and its flight.
 void liveLoop(const std::string& scene, int domain) {
   const fs::path d = workDir("loop_" + scene, domain);
-  const std::vector<std::string> camera = {"--width", "120", "--height", "90", "--focal", "69"};
-  const std::vector<std::string> request = {"--candidates", "300", "--seed", "3", "--wait-service", "60",
-                                            "--timeout", "600"};
-  Process up({"up", "--site", std::string(PLAN3D_SOURCE_DIR) + "/deploy/sites/builtin_" + scene + ".json",
-              "--publish-period", "0.2", "--map-period", "1", "--candidates", "200", "--min-candidates", "100",
-              "--width", "120", "--height", "90", "--focal", "69"},
+  // Small images keep the test fast, but each ray must still clear the space it crosses: at
+  // 120 x 90 px the rays of the courtyard's wider circle are ~0.5 m apart at the far wall, more than
+  // a 0.2 m voxel, and leave no drone-sized box known free (no candidate). 240 x 180 clears it.
+  const std::vector<std::string> camera =
+      scene == "house" ? std::vector<std::string>{"--width", "120", "--height", "90", "--focal", "69"}
+                       : std::vector<std::string>{"--width", "240", "--height", "180", "--focal", "138"};
+  // The graph settings of `up`'s graph service: a request with them can plan on its graphs.
+  const std::vector<std::string> graph = {"--candidates", "200", "--min-candidates", "100"};
+  const std::vector<std::string> request = with(graph, {"--wait-service", "60", "--timeout", "600"});
+  Process up(with(with({"up", "--site", std::string(PLAN3D_SOURCE_DIR) + "/deploy/sites/builtin_" + scene + ".json",
+              // Its graphs are built on request only: on two cores a build on every map change
+              // mid-flight takes the cores the mapping service needs (tests/dds/test_processes.cpp
+              // covers the graph built on change and reused).
+              "--publish-period", "0.2", "--map-period", "1", "--live-quiet", "0.6", "--rebuild-quiet", "3000"},
+                       graph),
+                  camera),
              d / "up.log");
   const std::string s = "builtin:" + scene;
   run(with(with({"fly", "--scene", s, "--pattern", "circle", "--views", "10", "--rate-hz", "0", "--wait-integrated",
@@ -252,10 +262,11 @@ void liveLoop(const std::string& scene, int domain) {
   const Json p1 = readJson(d / "p1.json");
   CHECK(p1.at("check").at("ok") == true);
   CHECK(p1.at("map").at("source") == "live");
-  // The planner plans on the map its sync has when the request arrives: a request sent the moment
-  // the last image was integrated can miss the last update or two (known, see the issue note).
-  CHECK(p1.at("map").at("scans").get<size_t>() >= 1);
-  CHECK(p1.at("map").at("scans").get<size_t>() <= 10);
+  // The planner waits until the map is quiet: every image the drone sent is in it.
+  CHECK(p1.at("map").at("scans").get<size_t>() == 10);
+  // Planned on the graph service's graph of that map update, not built again.
+  CHECK(p1.at("map").at("graph_source").get<std::string>().rfind("graph service (map update " +
+                                                                  std::to_string(p1.at("map").at("sequence").get<size_t>()), 0) == 0);
   REQUIRE(p1.at("captures").get<size_t>() > 0);
   CHECK(p1.at("map").at("roi_voxels").at("occupied").get<size_t>() > 0);
   run(with(with({"fly", "--scene", s, "--plan", (d / "p1.json").string(), "--rate-hz", "0", "--wait-integrated", "300"},
@@ -269,9 +280,9 @@ void liveLoop(const std::string& scene, int domain) {
       d / "call2.log", 700);
   const Json p2 = readJson(d / "p2.json");
   CHECK(p2.at("check").at("ok") == true);
-  // The first plan's images are in the map (but for the last update or two, as above).
-  CHECK(p2.at("map").at("scans").get<size_t>() > p1.at("map").at("scans").get<size_t>());
-  CHECK(p2.at("map").at("scans").get<size_t>() <= 10 + flown1);
+  // The first plan's images are in the map.
+  CHECK(p2.at("map").at("scans").get<size_t>() == 10 + flown1);
+  CHECK(p2.at("map").at("graph_source").get<std::string>().rfind("graph service", 0) == 0);
   CHECK(p2.at("length_m").get<double>() <= 100 + 1e-6);
   // It starts where the first flight ended.
   const Json& end1 = p1.at("viewpoints").back().at("position");
@@ -292,6 +303,7 @@ TEST_CASE("the live loop over DDS on builtin:house: fly, plan live, fly, re-plan
   liveLoop("house", 64);
 }
 
-// Not yet on builtin:courtyard: from a 10-view circle at 120 x 90 px the live map has no
-// known-free position for a candidate (0 candidates, invalid_start): a live map needs seeds from
-// the poses the mapping service received (see the issue note).
+TEST_CASE("the live loop over DDS on builtin:courtyard: fly, plan live, fly, re-plan with the flown views, fly",
+          "[dds][processes][loop]") {
+  liveLoop("courtyard", 65);
+}

@@ -78,7 +78,7 @@ TEST_CASE("a plan requested from the planner process equals plan3d plan's", "[dd
   CHECK(planner.running());
 }
 
-TEST_CASE("the mapping process's latched map reaches a late joiner, and the graph service builds on it", "[dds][processes]") {
+TEST_CASE("the mapping process's latched map reaches a late joiner, the graph service builds on it, the planner plans on its graph", "[dds][processes]") {
   const fs::path d = workDir("mapping", 52);
   run({"map", "--scene", "builtin:house", "--views", "8", "--width", "160", "--height", "120", "--focal", "92",
        "--out", (d / "house.ot").string(), "--json", (d / "map.json").string()},
@@ -96,15 +96,40 @@ TEST_CASE("the mapping process's latched map reaches a late joiner, and the grap
 
   // The graph service builds candidates from the map it receives and latches them.
   // The site's ROI (here the house's default one): the graph service loads no scene.
-  Process graph({"serve", "graph", "--roi", "-7.5,-8,0.2,14,5.5,10.3", "--candidates", "200", "--min-candidates", "100",
-                 "--width", "120", "--height", "90", "--focal", "69"},
-                d / "graph.log");
+  const fs::path graphs = d / "graphs";
+  fs::create_directories(graphs);
+  const std::vector<std::string> settings = {"--roi", "-7.5,-8,0.2,14,5.5,10.3", "--candidates", "200",
+                                             "--min-candidates", "100", "--width", "120", "--height", "90",
+                                             "--focal", "69"};
+  Process graph(with({"serve", "graph", "--graph-dir", graphs.string()}, settings), d / "graph.log");
   run({"echo", "graph", "--timeout", "300", "--json", (d / "graph.json").string()}, d / "echo_graph.log");
   const Json g = readJson(d / "graph.json");
   CHECK(g.at("views").get<size_t>() > 50);
   CHECK(g.at("edges").get<size_t>() > 0);
+
+  // A planner with the same graph folder plans a live request with the graph service's settings
+  // on that very graph (no build), and one with other settings on a graph built on request.
+  Process planner({"serve", "planner", "--local-scoring", "--graph-dir", graphs.string(), "--live-quiet", "0.2"},
+                  d / "planner.log");
+  run(with(with({"call", "plan", "--map", "live", "--budget", "80", "--wait-service", "60", "--timeout", "600"}, settings),
+           {"--out", (d / "same.json").string()}),
+      d / "call_same.log");
+  const Json same = readJson(d / "same.json");
+  CHECK(same.at("check").at("ok") == true);
+  CHECK(same.at("map").at("graph_source") == "graph service (map update 0, the latest on rt/plan3d/graph)");
+  CHECK(same.at("captures").get<size_t>() > 0);
+  std::vector<std::string> other_settings = settings;
+  other_settings[3] = "150";  // --candidates
+  run(with(with({"call", "plan", "--map", "live", "--budget", "80", "--wait-service", "60", "--timeout", "600"},
+                other_settings),
+           {"--out", (d / "other.json").string()}),
+      d / "call_other.log");
+  const Json other = readJson(d / "other.json");
+  CHECK(other.at("map").at("graph_source") == "graph service (map update 0, built on request)");
+  CHECK(other.at("captures").get<size_t>() > 0);
   CHECK(graph.running());
   CHECK(mapping.running());
+  CHECK(planner.running());
 }
 
 TEST_CASE("scoring workers in other processes give the same plan as one, and a lost worker's share is redone",

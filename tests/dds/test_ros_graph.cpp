@@ -262,14 +262,17 @@ TEST_CASE("ros_discovery_info lists each service's node with the gids of its rea
   // The planner follows the live map (its map sync's readers are its own).
   CHECK(topicsOf(pl->readers, readers) ==
         std::set<std::string>{"rq/plan3d/planRequest", "rt/plan3d/cancel", "rt/plan3d/status", "rt/plan3d/scoring/results",
-                              "rt/plan3d/octomap", "rt/plan3d/octomap/sequence", "rt/plan3d/occupancy_updates"});
+                              "rt/plan3d/octomap", "rt/plan3d/octomap/sequence", "rt/plan3d/occupancy_updates",
+                              "rt/plan3d/depth/pose", "rt/plan3d/points/origin", "rt/plan3d/graph",
+                              "rr/plan3d/graphReply"});
   CHECK(topicsOf(pl->writers, writers) ==
         std::set<std::string>{"rr/plan3d/planReply", "rt/plan3d/progress", "rt/plan3d/plan", "rt/plan3d/path",
+                              "rq/plan3d/graphRequest",
                               "rt/plan3d/plan_markers", "rt/plan3d/status", "rt/plan3d/scoring/jobs",
                               "rt/plan3d/scoring/tasks"});
   CHECK(topicsOf(sc->readers, readers) == std::set<std::string>{"rt/plan3d/scoring/jobs", "rt/plan3d/scoring/tasks"});
   CHECK(topicsOf(sc->writers, writers) == std::set<std::string>{"rt/plan3d/scoring/results", "rt/plan3d/status"});
-  CHECK(pl->writers.size() == 8);  // one status writer per service, each in its own node
+  CHECK(pl->writers.size() == 9);  // one status writer per service, each in its own node
   CHECK(m->writers.size() == 4);
 
   // The writer's own view is the published one.

@@ -405,6 +405,62 @@ TEST_CASE("the plan service request has the rmw_cyclonedds request layout (guid,
   CHECK(decoded->flown_._buffer[0].pitch_deg_ == -30.0);
 }
 
+TEST_CASE("the graph service call and the graph's new members have the rmw_cyclonedds layout", "[dds][wire]") {
+  const Participant p(kDomain);
+  Owned<plan3d_msgs_srv_dds__Graph_Request_> r;
+  r->guid_ = 7;
+  r->seq_ = 3;
+  const std::string params = R"({"camera":{"width_px":120}})";
+  r->params_ = dupString(params);
+  r->map_sequence_ = 12;
+  CdrBytes e;
+  e.put<uint64_t>(7).put<int64_t>(3).str(params).put<uint32_t>(12);
+  std::vector<uint8_t> rmw = e.bytes();
+  Owned<plan3d_msgs_srv_dds__Graph_Request_> decoded;
+  requireSameWire(serialize(p, *r, "rq/wire/graphRequest", &rmw, &*decoded), e.bytes());
+  CHECK(std::string(decoded->params_) == params);
+  CHECK(decoded->map_sequence_ == 12);
+
+  Owned<plan3d_msgs_srv_dds__Graph_Response_> a;
+  a->guid_ = 7;
+  a->seq_ = 3;
+  a->ok_ = true;
+  a->error_ = dupString("");
+  a->map_sequence_ = 13;
+  a->map_scans_ = 20;
+  a->file_ = dupString("graph-13-2.bin");
+  a->views_ = 500;
+  a->edges_ = 2000;
+  a->build_s_ = 4.5;
+  a->reused_ = true;
+  CdrBytes ea;
+  ea.put<uint64_t>(7).put<int64_t>(3).put<uint8_t>(1).str("").put<uint32_t>(13).put<uint32_t>(20);
+  ea.str("graph-13-2.bin").put<uint32_t>(500).put<uint32_t>(2000).put(4.5).put<uint8_t>(1);
+  rmw = ea.bytes();
+  Owned<plan3d_msgs_srv_dds__Graph_Response_> da;
+  requireSameWire(serialize(p, *a, "rr/wire/graphReply", &rmw, &*da), ea.bytes());
+  CHECK(std::string(da->file_) == "graph-13-2.bin");
+  CHECK(da->reused_);
+
+  // CandidateGraph: the members after motions_s_ (an empty graph otherwise).
+  Owned<plan3d_msgs_msg_dds__CandidateGraph_> g;
+  g->header_.frame_id_ = dupString("world");
+  g->map_sequence_ = 13;
+  g->map_scans_ = 20;
+  g->params_ = dupString(params);
+  g->file_ = dupString("graph-13-2.bin");
+  CdrBytes eg;
+  eg.put<int32_t>(0).put<uint32_t>(0).str("world");  // header: stamp, frame
+  for (int i = 0; i < 5; ++i) eg.put<uint32_t>(0);   // views, information, edges a/b/length: empty
+  eg.put<uint32_t>(0).put<uint32_t>(0).put<uint32_t>(0).put(0.0).put<uint32_t>(0).put<uint32_t>(0).put(0.0).put(0.0);
+  eg.put<uint32_t>(13).put<uint32_t>(20).str(params).str("graph-13-2.bin");
+  rmw = eg.bytes();
+  Owned<plan3d_msgs_msg_dds__CandidateGraph_> dg;
+  requireSameWire(serialize(p, *g, "rt/wire/graph", &rmw, &*dg), eg.bytes());
+  CHECK(dg->map_sequence_ == 13);
+  CHECK(std::string(dg->params_) == params);
+}
+
 TEST_CASE("topic and type names follow ROS 2's mapping", "[dds][wire]") {
   CHECK(std::string(geometry_msgs_msg_dds__PoseStamped__desc.m_typename) == "geometry_msgs::msg::dds_::PoseStamped_");
   CHECK(std::string(octomap_msgs_msg_dds__Octomap__desc.m_typename) == "octomap_msgs::msg::dds_::Octomap_");
@@ -542,16 +598,19 @@ TEST_CASE("the ROS 2 package's .msg and .srv files match the IDL member by membe
     ++checked;
   }
   CHECK(checked == 14);
-  const std::string srv = readText(root + "/idl/ros2/plan3d_msgs/srv/Plan.srv");
-  const size_t split = srv.find("\n---");
-  REQUIRE(split != std::string::npos);
-  // rmw_cyclonedds puts its 16-byte header in front of both halves.
-  std::vector<std::pair<std::string, std::string>> request = {{"uint64", "guid_"}, {"int64", "seq_"}};
-  std::vector<std::pair<std::string, std::string>> response = request;
-  for (const auto& f : msgFields(srv.substr(0, split))) request.push_back(f);
-  for (const auto& f : msgFields(srv.substr(split + 4))) response.push_back(f);
-  CHECK(request == idlFields(idl, "Plan_Request_"));
-  CHECK(response == idlFields(idl, "Plan_Response_"));
+  for (const std::string service : {"Plan", "Graph"}) {
+    INFO(service << ".srv");
+    const std::string srv = readText(root + "/idl/ros2/plan3d_msgs/srv/" + service + ".srv");
+    const size_t split = srv.find("\n---");
+    REQUIRE(split != std::string::npos);
+    // rmw_cyclonedds puts its 16-byte header in front of both halves.
+    std::vector<std::pair<std::string, std::string>> request = {{"uint64", "guid_"}, {"int64", "seq_"}};
+    std::vector<std::pair<std::string, std::string>> response = request;
+    for (const auto& f : msgFields(srv.substr(0, split))) request.push_back(f);
+    for (const auto& f : msgFields(srv.substr(split + 4))) response.push_back(f);
+    CHECK(request == idlFields(idl, service + "_Request_"));
+    CHECK(response == idlFields(idl, service + "_Response_"));
+  }
 }
 
 TEST_CASE("rmw_dds_common's .msg files (Humble) match idl/ros/rmw_dds_common.idl member by member", "[dds][wire][ros]") {

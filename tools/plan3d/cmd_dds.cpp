@@ -102,13 +102,20 @@ void addUpCommand(CLI::App& app) {
             "`plan3d call plan --map live` plans on what the drone has sent");
   bindFields(*cmd, a->mapping);
   bindFields(*cmd, a->graph);
-  bindFields(*cmd, a->planner, {"data_dir"});
+  bindFields(*cmd, a->planner, {"data_dir", "graph_timeout_s", "live_quiet_s", "live_wait_s"});
   cmd->callback([a] {
     installStop();
     const dds::Participant p;
     dds::RosGraph graph(p);  // one participant: all three nodes in its ros_discovery_info
     a->planner.local_scoring = true;  // one machine: the planner scores itself
     a->planner.site = a->graph.site;  // one site for the graph service and the planner
+    // One graph folder: the planner plans on the graph service's graphs (a private one if none given).
+    std::optional<TempFolder> graphs;
+    if (a->graph.graph_dir.empty()) {
+      graphs.emplace("plan3d-graphs");
+      a->graph.graph_dir = graphs->path();
+    }
+    a->planner.graph_dir = a->graph.graph_dir;
     std::vector<std::thread> threads;
     std::atomic<int> failed{0};
     for (const char* s : {"mapping", "graph", "planner"}) {

@@ -10,6 +10,6 @@ find_package(octomap_msgs REQUIRED)
 rosidl_generate_interfaces(${PROJECT_NAME}
   msg/ViewPose.msg msg/Region.msg msg/CandidateGraph.msg msg/PlanViewpoint.msg msg/Segment.msg msg/Plan.msg
   msg/Progress.msg msg/Cancel.msg msg/ServiceStatus.msg msg/OccupancyUpdate.msg msg/ScoringJob.msg
-  msg/ScoringTask.msg msg/ScoredView.msg msg/ScoringResult.msg srv/Plan.srv
+  msg/ScoringTask.msg msg/ScoredView.msg msg/ScoringResult.msg srv/Plan.srv srv/Graph.srv
   DEPENDENCIES std_msgs geometry_msgs octomap_msgs)
 ament_package()

@@ -47,6 +47,18 @@ target_compile_definitions(test_dds_processes PRIVATE PLAN3D_BINARY_DIR="${CMAKE
 add_dependencies(test_dds_processes plan3d)
 catch_discover_tests(test_dds_processes PROPERTIES LABELS test_dds_processes
   ENVIRONMENT ${PLAN3D_LOOPBACK_DDS} SKIP_RETURN_CODE 77)
+# DDS Security (deploy/security, tools/make-security) with real processes on loopback; needs openssl.
+find_program(PLAN3D_OPENSSL openssl)
+if(PLAN3D_BUILD_DDS AND PLAN3D_OPENSSL)
+  add_executable(test_dds_security dds/test_security.cpp)
+  target_link_libraries(test_dds_security PRIVATE plan3d_test_main plan3d::io plan3d::warnings)
+  target_compile_definitions(test_dds_security PRIVATE PLAN3D_BINARY_DIR="${CMAKE_BINARY_DIR}"
+    PLAN3D_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  add_dependencies(test_dds_security plan3d)
+  catch_discover_tests(test_dds_security PROPERTIES LABELS test_dds_security ENVIRONMENT ${PLAN3D_LOOPBACK_DDS})
+else()
+  message(STATUS "No DDS or no openssl: DDS Security tests (test_dds_security) not registered")
+endif()
 # plan3d fly (the simulated drone) against the mapping service, as processes on loopback.
 if(PLAN3D_BUILD_DDS)
   add_executable(test_fly dds/test_fly.cpp)

@@ -19,11 +19,17 @@ namespace plan3d::dds {
 
 class Error : public std::runtime_error {
  public:
-  Error(const std::string& what, dds_return_t rc)
-      : std::runtime_error(what + ": " + dds_strretcode(rc)), rc_(rc) {}
+  Error(const std::string& what, dds_return_t rc) : std::runtime_error(message(what, rc)), rc_(rc) {}
   dds_return_t code() const { return rc_; }
 
  private:
+  static std::string message(const std::string& what, dds_return_t rc) {
+    std::string m = what + ": " + dds_strretcode(rc);
+    // On a secured domain (docs/DDS.md, "DDS Security") this is the access-control plugin's answer.
+    if (rc == DDS_RETCODE_NOT_ALLOWED_BY_SECURITY)
+      m += " (this participant's identity is not granted it by the domain's DDS Security permissions)";
+    return m;
+  }
   dds_return_t rc_;
 };
 
@@ -151,7 +157,7 @@ template <typename T>
 class Writer : public Entity {
  public:
   Writer(const Participant& p, const Topic<T>& t, const Qos& qos)
-      : Entity(check(dds_create_writer(p.get(), t.get(), qos.get(), nullptr), "create writer")) {
+      : Entity(check(dds_create_writer(p.get(), t.get(), qos.get(), nullptr), ("create writer on " + t.name()).c_str())) {
     check(dds_set_status_mask(get(), DDS_PUBLICATION_MATCHED_STATUS), "writer status mask");
     detail::endpointCreated(get(), false);
   }
@@ -169,7 +175,7 @@ template <typename T>
 class Reader : public Entity {
  public:
   Reader(const Participant& p, const Topic<T>& t, const Qos& qos)
-      : Entity(check(dds_create_reader(p.get(), t.get(), qos.get(), nullptr), "create reader")) {
+      : Entity(check(dds_create_reader(p.get(), t.get(), qos.get(), nullptr), ("create reader on " + t.name()).c_str())) {
     check(dds_set_status_mask(get(), DDS_SUBSCRIPTION_MATCHED_STATUS | DDS_DATA_AVAILABLE_STATUS), "reader status mask");
     detail::endpointCreated(get(), true);
   }

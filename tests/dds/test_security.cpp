@@ -1,0 +1,137 @@
+// DDS Security with real processes (docs/DDS.md, "DDS Security"): each test case makes a new
+// station's material with tools/make-security (a CA, certificates, signed governance and
+// permissions) and runs `plan3d` processes with an identity's configuration after loopback.xml in
+// CYCLONEDDS_URI, as a user does. Each test case has its own ROS_DOMAIN_ID.
+#include <catch2/catch.hpp>
+#include <regex>
+#include <string>
+#include <vector>
+
+#include "process.hpp"
+
+using namespace plan3d::test;
+using plan3d::Json;
+
+namespace {
+
+const std::string kLoopback = "file://" + std::string(PLAN3D_SOURCE_DIR) + "/deploy/cyclonedds/loopback.xml";
+
+/// A station's material in d/name, made by tools/make-security.
+fs::path makeStation(const fs::path& d, const std::string& name) {
+  const fs::path dir = d / name;
+  const std::string command = std::string(PLAN3D_SOURCE_DIR) + "/tools/make-security " + dir.string() +
+                              " --station " + name + " > " + (d / (name + ".log")).string() + " 2>&1";
+  INFO(command);
+  REQUIRE(std::system(command.c_str()) == 0);
+  REQUIRE(fs::exists(dir / "permissions.p7s"));
+  return dir;
+}
+
+/// The prefix that runs plan3d as `identity` of the station in `dir` (security after loopback).
+std::vector<std::string> as(const fs::path& dir, const std::string& identity) {
+  return {"env", "CYCLONEDDS_URI=" + kLoopback + ",file://" + (dir / identity / "cyclonedds.xml").string()};
+}
+
+/// plan3d run to its end (no exit code required); returns {exit code, output}.
+std::pair<int, std::string> attempt(const std::vector<std::string>& args, const fs::path& log,
+                                    const std::vector<std::string>& prefix = {}, int timeout_s = 120) {
+  Process p(args, log, prefix);
+  REQUIRE(p.waitExit(std::chrono::seconds(timeout_s)));
+  return {p.exitCode(), p.output()};
+}
+
+// A small real plan (as in test_processes.cpp).
+const std::vector<std::string> kCallJob = {"--scene", "builtin:house", "--budget", "150", "--candidates", "300",
+                                           "--views", "10", "--width", "120", "--height", "90", "--focal", "69",
+                                           "--seed", "3", "--timeout", "600"};
+
+bool listsTopic(const std::string& topics_output, const std::string& topic) {
+  return topics_output.find("\n" + topic + " ") != std::string::npos;
+}
+
+}  // namespace
+
+TEST_CASE("on a secured domain, a participant without a certificate sees none of plan3d's topics",
+          "[dds][processes][security]") {
+  const fs::path d = workDir("security_unauthenticated", 171);
+  const fs::path station = makeStation(d, "st171");
+  Process planner({"serve", "planner", "--local-scoring"}, d / "planner.log", as(station, "planner"));
+
+  // An authenticated viewer discovers the planner's endpoints (so the planner is up and visible
+  // to those the governance lets in). `topics` listens for a fixed time: retry until it has them.
+  std::string seen;
+  for (int i = 0; i < 20 && !listsTopic(seen, "rt/plan3d/status"); ++i)
+    seen = run({"topics", "--seconds", "2"}, d / "topics_viewer.log", 60, as(station, "viewer"));
+  INFO("viewer's plan3d topics:\n" << seen);
+  REQUIRE(listsTopic(seen, "rt/plan3d/status"));
+  CHECK(listsTopic(seen, "rq/plan3d/planRequest"));
+  CHECK(listsTopic(seen, "rt/plan3d/plan"));
+
+  // The same domain, loopback.xml only: no endpoint of plan3d's, no sample, no service.
+  const std::string plain = run({"topics", "--seconds", "4"}, d / "topics_plain.log");
+  INFO("unauthenticated participant's topics:\n" << plain);
+  CHECK(plain.find("plan3d") == std::string::npos);
+  CHECK(plain.find("ros_discovery_info") == std::string::npos);
+  const auto [echo_code, echo_out] = attempt({"echo", "status", "--timeout", "4"}, d / "echo_plain.log");
+  INFO(echo_out);
+  CHECK(echo_code != 0);  // no status sample reached it, though the planner sends one a second
+  const auto [call_code, call_out] =
+      attempt({"call", "plan", "--scene", "builtin:house", "--wait-service", "4"}, d / "call_plain.log");
+  INFO(call_out);
+  CHECK(call_code != 0);
+  CHECK(call_out.find("no planning service") != std::string::npos);
+
+  // A certificate of another station's CA (same station name, same identity) does not get in either.
+  const fs::path rogue = makeStation(d / "other", "st171");
+  const auto [rogue_code, rogue_out] = attempt(
+      {"call", "plan", "--scene", "builtin:house", "--wait-service", "6"}, d / "call_rogue.log", as(rogue, "operator"));
+  INFO(rogue_out);
+  CHECK(rogue_code != 0);
+  CHECK(rogue_out.find("no planning service") != std::string::npos);
+  CHECK(planner.running());
+
+  // Control: without security, the same `topics` does see a planner's topics (on its own domain).
+  setenv("ROS_DOMAIN_ID", "172", 1);
+  Process open_planner({"serve", "planner", "--local-scoring"}, d / "open_planner.log");
+  std::string open_seen;
+  for (int i = 0; i < 20 && !listsTopic(open_seen, "rt/plan3d/status"); ++i)
+    open_seen = run({"topics", "--seconds", "2"}, d / "topics_open.log");
+  CHECK(listsTopic(open_seen, "rt/plan3d/status"));
+}
+
+TEST_CASE("on a secured domain, a viewer cannot request a plan and an operator gets one", "[dds][processes][security]") {
+  const fs::path d = workDir("security_permissions", 173);
+  const fs::path station = makeStation(d, "st173");
+  Process planner({"serve", "planner", "--local-scoring"}, d / "planner.log", as(station, "planner"));
+
+  // The viewer's grant has no rq/plan3d/planRequest: its participant may not even make the topic.
+  const auto [viewer_code, viewer_out] =
+      attempt(with({"call", "plan"}, with(kCallJob, {"--wait-service", "30", "--out", (d / "viewer.json").string()})),
+              d / "call_viewer.log", as(station, "viewer"));
+  INFO("viewer's call:\n" << viewer_out);
+  CHECK(viewer_code != 0);
+  CHECK(viewer_out.find("rq/plan3d/planRequest") != std::string::npos);
+  CHECK(viewer_out.find("DDS Security permissions") != std::string::npos);
+  CHECK_FALSE(fs::exists(d / "viewer.json"));
+
+  // The operator's grant has it: a real plan comes back and passes its recheck.
+  const std::string out =
+      run(with({"call", "plan"}, with(kCallJob, {"--wait-service", "60", "--out", (d / "operator.json").string()})),
+          d / "call_operator.log", 600, as(station, "operator"));
+  CHECK(out.find("recheck ok") != std::string::npos);
+  const Json plan = readJson(d / "operator.json");
+  CHECK(plan.at("viewpoints").size() > 1);
+  CHECK(plan.at("length_m").get<double>() > 0);
+
+  // The planner saw one request only (the operator's); the viewer's never reached it.
+  const std::string log = planner.output();
+  INFO("planner log:\n" << log);
+  CHECK(std::regex_search(log, std::regex("request [0-9]+: [0-9]+ views")));
+  CHECK(log.find("refused") == std::string::npos);
+
+  // A viewer may read what the planner publishes: the latched plan.
+  run({"echo", "plan", "--timeout", "30", "--json", (d / "echo.json").string()}, d / "echo_viewer.log", 60,
+      as(station, "viewer"));
+  CHECK(readJson(d / "echo.json").at("viewpoints").get<size_t>() == plan.at("viewpoints").size());
+  CHECK(planner.running());
+}

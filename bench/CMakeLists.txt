@@ -10,4 +10,5 @@ plan3d_add_bench(bench_scoring plan3d::pipeline plan3d::scoring plan3d::viewpoin
 target_compile_definitions(bench_scoring PRIVATE PLAN3D_SHARED_DIR_DEFAULT="${PLAN3D_SHARED_DIR}")
 plan3d_add_bench(bench_planner plan3d::pipeline)
 plan3d_add_bench(bench_dds plan3d::services)
-target_compile_definitions(bench_dds PRIVATE PLAN3D_SHARED_DIR_DEFAULT="${PLAN3D_SHARED_DIR}")
+target_compile_definitions(bench_dds PRIVATE PLAN3D_SHARED_DIR_DEFAULT="${PLAN3D_SHARED_DIR}"
+  PLAN3D_SOURCE_DIR="${PROJECT_SOURCE_DIR}" PLAN3D_BINARY_DIR="${CMAKE_BINARY_DIR}")

@@ -1,7 +1,9 @@
 // DDS benchmark (issue 6), measured in one run:
 //  1. plan request round trip beyond compute, client and planning service in separate processes
 //     (and, for comparison, in one process): refused requests (transport + validation only) and
-//     real small plans (round trip minus the service's own compute time);
+//     real small plans (round trip minus the service's own compute time); the same two processes
+//     again with DDS Security (docs/DDS.md, "DDS Security": the planner's and an operator's
+//     identity after the network configuration in CYCLONEDDS_URI), side by side;
 //  2. occupancy updates on the largest shared scene (Munich): the initial scan's depth images are
 //     published as sensor_msgs Image + CameraInfo + PoseStamped to a mapping service in another
 //     process; every OccupancyUpdate and the latched Octomap are received and their wire size
@@ -9,6 +11,8 @@
 //
 //   CYCLONEDDS_URI=file://$PWD/deploy/cyclonedds/loopback.xml build/bin/bench_dds
 //       [--requests N] [--plans N] [--scene FILE|builtin:NAME] [--image-period S] [--domain D]
+//       [--security DIR] [--parts roundtrip,updates]
+// --security: a station made by tools/make-security (default: a new one in the build folder).
 #include <dds/ddsi/ddsi_serdata.h>
 #include <signal.h>
 #include <sys/wait.h>
@@ -18,6 +22,7 @@
 #include <csignal>
 #include <atomic>
 #include <cstdio>
+#include <cstdlib>
 #include <cstring>
 #include <filesystem>
 #include <string>
@@ -128,6 +133,21 @@ void printRoundTrips(const char* where, const RoundTrips& r) {
 
 std::string defaultScene() { return bench::largestSharedScene(); }
 
+/// A new station's security material (tools/make-security) in the build folder.
+std::string makeStation() {
+  const std::filesystem::path dir = std::filesystem::path(PLAN3D_BINARY_DIR) / "bench_out" / "security";
+  std::filesystem::remove_all(dir);
+  const std::string command = std::string(PLAN3D_SOURCE_DIR) + "/tools/make-security " + dir.string() +
+                              " --station bench >/dev/null";
+  if (std::system(command.c_str()) != 0) throw std::runtime_error("failed: " + command);
+  return dir.string();
+}
+
+/// CYCLONEDDS_URI for `identity` of the station in dir: its security after the network settings.
+std::string securedUri(const std::string& base, const std::string& dir, const std::string& identity) {
+  return (base.empty() ? "" : base + ",") + "file://" + dir + "/" + identity + "/cyclonedds.xml";
+}
+
 /// The CDR size of a taken sample, and the sample itself.
 template <typename T>
 size_t takeWithSize(const dds::Reader<T>& r, dds::Owned<T>* sample) {
@@ -145,7 +165,7 @@ size_t takeWithSize(const dds::Reader<T>& r, dds::Owned<T>* sample) {
 int main(int argc, char** argv) {
   int requests = 200, plans = 5;
   double image_period_s = 0.5;
-  std::string scene;
+  std::string scene, security_dir, parts = "roundtrip,updates";
   int domain = 60;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
@@ -158,48 +178,83 @@ int main(int argc, char** argv) {
     else if (a == "--scene") scene = next();
     else if (a == "--image-period") image_period_s = std::stod(next());
     else if (a == "--domain") domain = std::stoi(next());
+    else if (a == "--security") security_dir = next();
+    else if (a == "--parts") parts = next();
     else {
       std::fprintf(stderr, "unknown option %s\n", a.c_str());
       return 2;
     }
   }
-  if (scene.empty()) scene = defaultScene();
+  const bool roundtrip = parts.find("roundtrip") != std::string::npos;
+  const bool updates = parts.find("updates") != std::string::npos;
+  if (!roundtrip && !updates) throw std::invalid_argument("--parts: '" + parts + "' names neither roundtrip nor updates");
+  if (scene.empty() && updates) scene = defaultScene();
   const char* uri = std::getenv("CYCLONEDDS_URI");
+  const std::string base_uri = uri ? uri : "";
   std::printf("bench_dds: domain %d, CYCLONEDDS_URI=%s\n", domain, uri ? uri : "(Cyclone default)");
 
   // ---------------------------------------------------------------- 1. request round trip
-  std::printf("plan request round trip (plan3d/plan):\n");
-  {
-    const pid_t server = spawn([&] {
-      const dds::Participant p(domain);
-      services::StatusPublisher status(p, "planner");
-      services::PlannerService s(p, status, services::PlannerOptions::localScoring());
-      s.run(g_stop);
-    });
-    RoundTrips two;
+  if (roundtrip) {
+    if (security_dir.empty()) security_dir = makeStation();
+    const int secured_domain = domain + 10;
+    std::printf("plan request round trip (plan3d/plan); secured: station %s, domain %d\n", security_dir.c_str(),
+                secured_domain);
     {
-      const dds::Participant p(domain);
-      two = measureRoundTrips(p, requests, plans);
+      // Both servers start before this process has any DDS entity. Each domain reads CYCLONEDDS_URI
+      // when it is created, so the secured ones get the identity's security configuration.
+      const pid_t server = spawn([&] {
+        const dds::Participant p(domain);
+        services::StatusPublisher status(p, "planner");
+        services::PlannerService s(p, status, services::PlannerOptions::localScoring());
+        s.run(g_stop);
+      });
+      const pid_t secured_server = spawn([&] {
+        setenv("CYCLONEDDS_URI", securedUri(base_uri, security_dir, "planner").c_str(), 1);
+        const dds::Participant p(secured_domain);
+        services::StatusPublisher status(p, "planner");
+        services::PlannerService s(p, status, services::PlannerOptions::localScoring());
+        s.run(g_stop);
+      });
+      RoundTrips two, secured;
+      {
+        const dds::Participant p(domain);
+        two = measureRoundTrips(p, requests, plans);
+      }
+      {
+        // A plain participant would not find the secured planner (measureRoundTrips would throw).
+        setenv("CYCLONEDDS_URI", securedUri(base_uri, security_dir, "operator").c_str(), 1);
+        const dds::Participant p(secured_domain);
+        secured = measureRoundTrips(p, requests, plans);
+      }
+      if (uri) setenv("CYCLONEDDS_URI", base_uri.c_str(), 1);
+      else unsetenv("CYCLONEDDS_URI");
+      stopChild(server);
+      stopChild(secured_server);
+      printRoundTrips("two processes:", two);
+      printRoundTrips("two, DDS Security:", secured);
+      std::printf("  DDS Security costs: refused request %+.2f ms median (x%.2f), plan overhead %+.2f ms median\n",
+                  percentile(secured.refused_ms, 0.5) - percentile(two.refused_ms, 0.5),
+                  percentile(secured.refused_ms, 0.5) / std::max(1e-9, percentile(two.refused_ms, 0.5)),
+                  percentile(secured.plan_overhead_ms, 0.5) - percentile(two.plan_overhead_ms, 0.5));
     }
-    stopChild(server);
-    printRoundTrips("two processes:", two);
-  }
-  {
-    const dds::Participant server_side(domain + 1);
-    services::StatusPublisher status(server_side, "planner");
-    services::PlannerService s(server_side, status, services::PlannerOptions::localScoring());
-    std::atomic<bool> stop{false};
-    std::thread t([&] { s.run(stop); });
-    RoundTrips one;
     {
-      const dds::Participant p(domain + 1);
-      one = measureRoundTrips(p, requests, 0);
+      const dds::Participant server_side(domain + 1);
+      services::StatusPublisher status(server_side, "planner");
+      services::PlannerService s(server_side, status, services::PlannerOptions::localScoring());
+      std::atomic<bool> stop{false};
+      std::thread t([&] { s.run(stop); });
+      RoundTrips one;
+      {
+        const dds::Participant p(domain + 1);
+        one = measureRoundTrips(p, requests, 0);
+      }
+      stop = true;
+      t.join();
+      printRoundTrips("one process:", one);
     }
-    stop = true;
-    t.join();
-    printRoundTrips("one process:", one);
+    std::printf("  goal: overhead under 5 ms on loopback\n");
   }
-  std::printf("  goal: overhead under 5 ms on loopback\n");
+  if (!updates) return 0;
 
   // ------------------------------------------------------------ 2. occupancy updates
   Job job = loadJob([&] {

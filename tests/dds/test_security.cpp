@@ -2,8 +2,15 @@
 // station's material with tools/make-security (a CA, certificates, signed governance and
 // permissions) and runs `plan3d` processes with an identity's configuration after loopback.xml in
 // CYCLONEDDS_URI, as a user does. Each test case has its own ROS_DOMAIN_ID.
+#include <fnmatch.h>
+
 #include <catch2/catch.hpp>
+#include <algorithm>
+#include <fstream>
+#include <map>
 #include <regex>
+#include <set>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -49,7 +56,87 @@ bool listsTopic(const std::string& topics_output, const std::string& topic) {
   return topics_output.find("\n" + topic + " ") != std::string::npos;
 }
 
+std::string readText(const fs::path& p) {
+  std::ifstream in(p);
+  REQUIRE(in.good());
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+/// Every DDS topic plan3d uses, read from the source that names them (so a new one is seen here).
+std::set<std::string> plan3dTopics() {
+  const std::string src = std::string(PLAN3D_SOURCE_DIR) + "/services/dds/";
+  std::set<std::string> topics;
+  const std::regex constant("constexpr const char\\* k\\w+ = \"([^\"]+)\"");
+  for (const char* file : {"types.hpp", "ros_graph.hpp"}) {
+    const std::string text = readText(src + file);
+    for (std::sregex_iterator m(text.begin(), text.end(), constant), end; m != end; ++m) {
+      const std::string name = (*m)[1];
+      if (name.rfind("rt/", 0) == 0 || name == "ros_discovery_info") {
+        topics.insert(name);
+      } else if (std::regex_match(name, std::regex("[a-z0-9_]+/[A-Za-z0-9_]+"))) {  // a service: request, reply
+        topics.insert("rq/" + name + "Request");
+        topics.insert("rr/" + name + "Reply");
+      }
+    }
+  }
+  return topics;
+}
+
 }  // namespace
+
+TEST_CASE("the security templates cover exactly plan3d's topics", "[dds][security]") {
+  const std::set<std::string> topics = plan3dTopics();
+  REQUIRE(topics.count("rq/plan3d/planRequest") == 1);
+  REQUIRE(topics.count("rt/plan3d/scoring/results") == 1);
+  REQUIRE(topics.size() > 20);
+
+  // Governance: each topic falls under a topic rule (otherwise Cyclone refuses it on a secured domain).
+  const std::string governance = readText(std::string(PLAN3D_SOURCE_DIR) + "/deploy/security/governance.xml");
+  std::vector<std::string> rules;
+  const std::regex rule("<topic_expression>([^<]+)</topic_expression>");
+  for (std::sregex_iterator m(governance.begin(), governance.end(), rule), end; m != end; ++m) rules.push_back((*m)[1]);
+  for (const auto& t : topics) {
+    INFO("topic " << t);
+    CHECK(std::any_of(rules.begin(), rules.end(), [&](const std::string& r) { return fnmatch(r.c_str(), t.c_str(), 0) == 0; }));
+  }
+
+  // Permissions: every topic has a writer and a reader role; every granted topic exists.
+  const std::string permissions = readText(std::string(PLAN3D_SOURCE_DIR) + "/deploy/security/permissions.xml");
+  std::map<std::string, std::set<std::string>> published, subscribed;  // topic -> roles
+  const std::regex grant("<grant name=\"plan3d_(\\w+)\">([\\s\\S]*?)</grant>");
+  const std::regex section("<(publish|subscribe)><topics>([\\s\\S]*?)</topics>");
+  const std::regex topic("<topic>([^<]+)</topic>");
+  std::set<std::string> roles;
+  for (std::sregex_iterator g(permissions.begin(), permissions.end(), grant), end; g != end; ++g) {
+    const std::string role = (*g)[1], body = (*g)[2];
+    roles.insert(role);
+    CHECK(body.find("<subject_name>CN=plan3d-" + role + ",O=@STATION@</subject_name>") != std::string::npos);
+    CHECK(body.find("<default>DENY</default>") != std::string::npos);
+    for (std::sregex_iterator sec(body.begin(), body.end(), section); sec != end; ++sec) {
+      const std::string kind = (*sec)[1], list = (*sec)[2];
+      for (std::sregex_iterator t(list.begin(), list.end(), topic); t != end; ++t) {
+        INFO("grant " << role << " " << kind << " " << (*t)[1]);
+        CHECK(topics.count((*t)[1]) == 1);
+        (kind == "publish" ? published : subscribed)[(*t)[1]].insert(role);
+      }
+    }
+  }
+  CHECK(roles == std::set<std::string>{"mapping", "graph", "planner", "scoring", "station", "operator", "viewer", "drone"});
+  for (const auto& t : topics) {
+    INFO("topic " << t);
+    CHECK(!published[t].empty());
+    CHECK(!subscribed[t].empty());
+  }
+  // The rules the issue names: who may ask for plans and cancel them, who may forge results or maps.
+  CHECK(published["rq/plan3d/planRequest"] == std::set<std::string>{"operator"});
+  CHECK(published["rt/plan3d/cancel"] == std::set<std::string>{"operator"});
+  CHECK(published["rt/plan3d/scoring/results"] == std::set<std::string>{"scoring"});
+  CHECK(published["rt/plan3d/octomap"] == (std::set<std::string>{"mapping", "station"}));
+  CHECK(published["rt/plan3d/path"] == (std::set<std::string>{"planner", "station"}));
+  CHECK(subscribed["rq/plan3d/planRequest"] == (std::set<std::string>{"planner", "station"}));
+}
 
 TEST_CASE("on a secured domain, a participant without a certificate sees none of plan3d's topics",
           "[dds][processes][security]") {

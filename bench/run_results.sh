@@ -4,6 +4,7 @@
 # ./tools/demo builds one). Takes hours on 2 cores; each part can run alone:
 #   bench/run_results.sh planner   # objective vs budget, every scene
 #   bench/run_results.sh eval      # plan3d bench (P / R / F), every scene
+#   bench/run_results.sh dds       # plan request round trips, plain and with DDS Security (docs/DDS.md)
 set -euo pipefail
 cd "$(dirname "${BASH_SOURCE[0]}")/.."
 shared=${PLAN3D_SHARED_DIR:-../shared}
@@ -25,4 +26,10 @@ if [ "$what" = eval ] || [ "$what" = all ]; then
     build/bin/plan3d bench --scene "$s" --budget-m "$budget" --milp-time 120 --chart-milp-time 10 --out "docs/results/bench/$(name "$s")" |
       tee "docs/results/bench/$(name "$s").txt"
   done
+fi
+if [ "$what" = dds ] || [ "$what" = all ]; then
+  # Round trips only (the occupancy-update part needs the shared Munich scene and takes minutes).
+  mkdir -p docs/results/dds
+  CYCLONEDDS_URI=file://$PWD/deploy/cyclonedds/loopback.xml build/bin/bench_dds --parts roundtrip |
+    tee docs/results/dds/roundtrip.txt
 fi

@@ -25,6 +25,7 @@ const std::string kLoopback = "file://" + std::string(PLAN3D_SOURCE_DIR) + "/dep
 
 /// A station's material in d/name, made by tools/make-security.
 fs::path makeStation(const fs::path& d, const std::string& name) {
+  fs::create_directories(d);
   const fs::path dir = d / name;
   const std::string command = std::string(PLAN3D_SOURCE_DIR) + "/tools/make-security " + dir.string() +
                               " --station " + name + " > " + (d / (name + ".log")).string() + " 2>&1";
@@ -200,6 +201,42 @@ TEST_CASE("on a secured domain, a viewer cannot request a plan and an operator g
   CHECK(viewer_out.find("rq/plan3d/planRequest") != std::string::npos);
   CHECK(viewer_out.find("DDS Security permissions") != std::string::npos);
   CHECK_FALSE(fs::exists(d / "viewer.json"));
+
+  // A viewer that grants itself the request topic: its own permissions document, signed by a CA
+  // of its own (another station's). Its participant accepts it; the planner, which checks a
+  // peer's permissions against the station's CA, does not, so the viewer finds no service.
+  const fs::path rogue = makeStation(d / "other", "st173");
+  {
+    std::string forged = readText(station / "permissions.xml");
+    const std::string grant = "<grant name=\"plan3d_viewer\">";
+    const size_t at = forged.find("<publish><topics>", forged.find(grant));
+    REQUIRE(at != std::string::npos);
+    forged.insert(at + std::string("<publish><topics>").size(), "\n          <topic>rq/plan3d/planRequest</topic>");
+    const size_t sub = forged.find("<subscribe><topics>", at);
+    REQUIRE(sub != std::string::npos);
+    forged.insert(sub + std::string("<subscribe><topics>").size(), "\n          <topic>rr/plan3d/planReply</topic>");
+    std::ofstream(d / "forged.xml") << forged;
+    const std::string sign = "openssl smime -sign -text -in " + (d / "forged.xml").string() + " -signer " +
+                             (rogue / "ca.pem").string() + " -inkey " + (rogue / "private" / "ca_key.pem").string() +
+                             " -out " + (d / "forged.p7s").string();
+    REQUIRE(std::system(sign.c_str()) == 0);
+    std::string config = readText(station / "viewer" / "cyclonedds.xml");
+    config = std::regex_replace(config, std::regex("file:[^<]*/permissions.p7s"), "file:" + (d / "forged.p7s").string());
+    // The permissions CA signs the governance too: the forger's CA needs its own (same) governance.
+    config = std::regex_replace(config, std::regex("file:[^<]*/governance.p7s"), "file:" + (rogue / "governance.p7s").string());
+    config = std::regex_replace(config, std::regex("<PermissionsCA>file:[^<]*</PermissionsCA>"),
+                                "<PermissionsCA>file:" + (rogue / "ca.pem").string() + "</PermissionsCA>");
+    std::ofstream(d / "forged_viewer.xml") << config;
+  }
+  const auto [forged_code, forged_out] = attempt(
+      with({"call", "plan"}, with(kCallJob, {"--wait-service", "10", "--out", (d / "forged.json").string()})),
+      d / "call_forged.log", {"env", "CYCLONEDDS_URI=" + kLoopback + ",file://" + (d / "forged_viewer.xml").string()});
+  INFO("self-permitted viewer's call:\n" << forged_out);
+  CHECK(forged_code != 0);
+  CHECK(forged_out.find("no planning service") != std::string::npos);
+  CHECK_FALSE(fs::exists(d / "forged.json"));
+  // The refusal is the planner's check of the peer's signed permissions (Cyclone 0.10's log line).
+  CHECK(planner.output().find("permissions from plugin") != std::string::npos);
 
   // The operator's grant has it: a real plan comes back and passes its recheck.
   const std::string out =

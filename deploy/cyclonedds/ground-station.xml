@@ -2,7 +2,9 @@
 <!-- A ground station on a LAN: pick the interface and list the other hosts (scoring workers,
      operator laptops) as unicast peers; multicast off for Wi-Fi friendliness.
      Set PLAN3D_IFACE and PLAN3D_PEER before use, e.g.
-       PLAN3D_IFACE=eth0 PLAN3D_PEER=192.168.1.20 CYCLONEDDS_URI=file://.../ground-station.xml -->
+       PLAN3D_IFACE=eth0 PLAN3D_PEER=192.168.1.20 CYCLONEDDS_URI=file://.../ground-station.xml
+     DDS Security: append an identity's configuration made by tools/make-security,
+       ...ground-station.xml,file://DIR/IDENTITY/cyclonedds.xml (docs/DDS.md, "DDS Security"). -->
 <CycloneDDS xmlns="https://cdds.io/config">
   <Domain Id="any">
     <General>

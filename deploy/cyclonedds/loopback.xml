@@ -1,6 +1,8 @@
 <?xml version="1.0" encoding="UTF-8" ?>
 <!-- One machine: loopback only, no multicast, peers found by unicast on 127.0.0.1.
-     export CYCLONEDDS_URI=file://$PWD/deploy/cyclonedds/loopback.xml -->
+     export CYCLONEDDS_URI=file://$PWD/deploy/cyclonedds/loopback.xml
+     DDS Security: append an identity's configuration made by tools/make-security,
+       ...loopback.xml,file://DIR/IDENTITY/cyclonedds.xml (docs/DDS.md, "DDS Security"). -->
 <CycloneDDS xmlns="https://cdds.io/config">
   <Domain Id="any">
     <General>

@@ -187,10 +187,13 @@ TEST_CASE("on a secured domain, a participant without a certificate sees none of
   CHECK(listsTopic(open_seen, "rt/plan3d/status"));
 }
 
-TEST_CASE("on a secured domain, a viewer cannot request a plan and an operator gets one", "[dds][processes][security]") {
+TEST_CASE("on a secured domain, a viewer cannot request a plan and an operator gets one (scored by a worker)",
+          "[dds][processes][security]") {
   const fs::path d = workDir("security_permissions", 173);
   const fs::path station = makeStation(d, "st173");
-  Process planner({"serve", "planner", "--local-scoring"}, d / "planner.log", as(station, "planner"));
+  // Distributed scoring: the scoring topics pass between the planner's and a worker's identities.
+  Process worker({"serve", "scoring"}, d / "worker.log", as(station, "scoring"));
+  Process planner({"serve", "planner", "--wait-workers", "1"}, d / "planner.log", as(station, "planner"));
 
   // The viewer's grant has no rq/plan3d/planRequest: its participant may not even make the topic.
   const auto [viewer_code, viewer_out] =
@@ -258,4 +261,56 @@ TEST_CASE("on a secured domain, a viewer cannot request a plan and an operator g
       as(station, "viewer"));
   CHECK(readJson(d / "echo.json").at("viewpoints").get<size_t>() == plan.at("viewpoints").size());
   CHECK(planner.running());
+  CHECK(worker.output().find("ready in") != std::string::npos);  // the worker scored the plan's views
+}
+
+TEST_CASE("tools/make-security makes a whole station or refuses, naming the option and the value", "[dds][security]") {
+  const fs::path d = workDir("security_script", 174);
+  const std::string script = std::string(PLAN3D_SOURCE_DIR) + "/tools/make-security ";
+  auto refused = [&](const std::string& args, const std::string& message) {
+    const std::string command = script + args + " > " + (d / "refused.log").string() + " 2>&1";
+    INFO(command);
+    CHECK(std::system(command.c_str()) != 0);
+    const std::string out = readText(d / "refused.log");
+    INFO(out);
+    CHECK(out.find(message) != std::string::npos);
+  };
+  refused((d / "a").string() + " --station a,b", "--station: 'a,b'");
+  refused((d / "a").string() + " --station a/b", "--station: 'a/b'");
+  refused((d / "a").string() + " --domains 0-232", "--domains: '0-232'");
+  refused((d / "a").string() + " --domains 9-3", "--domains: '9-3'");
+  refused((d / "a").string() + " --days 0", "--days: '0'");
+  refused((d / "a").string() + " --plugin-dir /nonexistent", "--plugin-dir: '/nonexistent'");
+  refused(std::string(PLAN3D_SOURCE_DIR) + "/deploy/security/keys", "is in the source tree");
+  CHECK_FALSE(fs::exists(d / "a"));  // nothing made by a refused run
+  CHECK_FALSE(fs::exists(std::string(PLAN3D_SOURCE_DIR) + "/deploy/security/keys"));
+
+  const fs::path station = makeStation(d, "st174");
+  refused(station.string(), "exists and is not empty");
+  // Private keys for their owner only; no placeholder left; each certificate's subject is its grant's.
+  const std::string permissions = readText(station / "permissions.xml");
+  CHECK(permissions.find('@') == std::string::npos);
+  CHECK(readText(station / "governance.xml").find('@') == std::string::npos);
+  CHECK((fs::status(station / "private" / "ca_key.pem").permissions() & fs::perms::all) ==
+        (fs::perms::owner_read | fs::perms::owner_write));
+  for (const char* id : {"mapping", "graph", "planner", "scoring", "station", "operator", "viewer", "drone"}) {
+    INFO("identity " << id);
+    CHECK((fs::status(station / id / "key.pem").permissions() & fs::perms::all) ==
+          (fs::perms::owner_read | fs::perms::owner_write));
+    CHECK(readText(station / id / "cyclonedds.xml").find('@') == std::string::npos);
+    CHECK(permissions.find("<subject_name>CN=plan3d-" + std::string(id) + ",O=st174</subject_name>") != std::string::npos);
+    const std::string subject = "openssl x509 -noout -subject -in " + (station / id / "cert.pem").string() + " > " +
+                                (d / "subject.txt").string();
+    REQUIRE(std::system(subject.c_str()) == 0);
+    CHECK(readText(d / "subject.txt") == "subject=O = st174, CN = plan3d-" + std::string(id) + "\n");
+    const std::string verify = "openssl verify -CAfile " + (station / "ca.pem").string() + " " +
+                               (station / id / "cert.pem").string() + " > /dev/null";
+    CHECK(std::system(verify.c_str()) == 0);
+  }
+  // The signed documents verify against the station's CA (as Cyclone checks them).
+  for (const char* doc : {"governance", "permissions"}) {
+    const std::string verify = "openssl smime -verify -text -in " + (station / (std::string(doc) + ".p7s")).string() +
+                               " -CAfile " + (station / "ca.pem").string() + " > /dev/null 2>&1";
+    CHECK(std::system(verify.c_str()) == 0);
+  }
 }

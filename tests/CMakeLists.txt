@@ -55,7 +55,8 @@ if(PLAN3D_BUILD_DDS AND PLAN3D_OPENSSL)
   target_compile_definitions(test_dds_security PRIVATE PLAN3D_BINARY_DIR="${CMAKE_BINARY_DIR}"
     PLAN3D_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   add_dependencies(test_dds_security plan3d)
-  catch_discover_tests(test_dds_security PROPERTIES LABELS test_dds_security ENVIRONMENT ${PLAN3D_LOOPBACK_DDS})
+  catch_discover_tests(test_dds_security PROPERTIES LABELS test_dds_security ENVIRONMENT ${PLAN3D_LOOPBACK_DDS}
+    SKIP_RETURN_CODE 77)
 else()
   message(STATUS "No DDS or no openssl: DDS Security tests (test_dds_security) not registered")
 endif()

@@ -1,6 +1,7 @@
 #pragma once
-// What the process tests share (test_processes.cpp, test_fly.cpp): plan3d run as a child process
-// with its output in a log file, a fresh work folder per test case with its own ROS_DOMAIN_ID.
+// What the process tests share (test_processes.cpp, test_fly.cpp, test_security.cpp): plan3d run as
+// a child process with its output in a log file, a fresh work folder per test case with its own
+// ROS_DOMAIN_ID, two hosts made of network namespaces.
 #include <fcntl.h>
 #include <signal.h>
 #include <sys/wait.h>
@@ -122,5 +123,43 @@ inline Json readJson(const fs::path& p) {
   REQUIRE(in.good());
   return Json::parse(in);
 }
+
+/// Two network namespaces joined by a veth pair: two hosts on one machine.
+class TwoHosts {
+ public:
+  TwoHosts() {
+    const std::string id = std::to_string(getpid() % 100000);
+    ns_[0] = "p3d_a_" + id;
+    ns_[1] = "p3d_b_" + id;
+    veth_[0] = "p3da" + id;
+    veth_[1] = "p3db" + id;
+    ok_ = sh("ip netns add " + ns_[0]) && sh("ip netns add " + ns_[1]) &&
+          sh("ip link add " + veth_[0] + " type veth peer name " + veth_[1]);
+    for (int h = 0; ok_ && h < 2; ++h) {
+      const std::string in = "ip -n " + ns_[h] + " ";
+      ok_ = sh("ip link set " + veth_[h] + " netns " + ns_[h]) &&
+            sh(in + "addr add " + address(h) + "/24 dev " + veth_[h]) && sh(in + "link set " + veth_[h] + " up") &&
+            sh(in + "link set lo up");
+    }
+  }
+  ~TwoHosts() {
+    for (int h = 0; h < 2; ++h) sh("ip netns del " + ns_[h] + " 2>/dev/null");  // takes the veth pair with it
+  }
+  bool ok() const { return ok_; }
+  static std::string address(int h) { return h == 0 ? "10.231.77.1" : "10.231.77.2"; }
+  /// Runs plan3d on host h with deploy/cyclonedds/ground-station.xml: its veth, the other host as peer.
+  /// @param more_config a configuration to put after it in CYCLONEDDS_URI (e.g. an identity's security)
+  std::vector<std::string> on(int h, const std::string& more_config = "") const {
+    return {"ip", "netns", "exec", ns_[h], "env",
+            "CYCLONEDDS_URI=file://" + std::string(PLAN3D_SOURCE_DIR) + "/deploy/cyclonedds/ground-station.xml" +
+                (more_config.empty() ? "" : ",file://" + more_config),
+            "PLAN3D_IFACE=" + veth_[h], "PLAN3D_PEER=" + address(1 - h)};
+  }
+
+ private:
+  static bool sh(const std::string& c) { return std::system((c + " >/dev/null 2>&1").c_str()) == 0; }
+  std::string ns_[2], veth_[2];
+  bool ok_ = false;
+};
 
 }  // namespace plan3d::test

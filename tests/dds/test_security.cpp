@@ -3,9 +3,12 @@
 // permissions) and runs `plan3d` processes with an identity's configuration after loopback.xml in
 // CYCLONEDDS_URI, as a user does. Each test case has its own ROS_DOMAIN_ID.
 #include <fnmatch.h>
+#include <unistd.h>
 
 #include <catch2/catch.hpp>
 #include <algorithm>
+#include <cstdio>
+#include <cstdlib>
 #include <fstream>
 #include <map>
 #include <regex>
@@ -313,4 +316,33 @@ TEST_CASE("tools/make-security makes a whole station or refuses, naming the opti
                                " -CAfile " + (station / "ca.pem").string() + " > /dev/null 2>&1";
     CHECK(std::system(verify.c_str()) == 0);
   }
+}
+
+TEST_CASE("secured over ground-station.xml: planner on one host, operator and scoring worker on another (veth)",
+          "[dds][processes][security][netns]") {
+  const fs::path d = workDir("security_two_hosts", 175);
+  const TwoHosts hosts;
+  if (geteuid() != 0 || !hosts.ok()) {
+    // Needs root and `ip netns` (iproute2); CTest reports exit code 77 as skipped.
+    std::fprintf(stderr, "SKIPPED: cannot create network namespaces here (root and iproute2 needed)\n");
+    std::exit(77);
+  }
+  const fs::path station = makeStation(d, "st175");
+  auto config = [&](const char* identity) { return (station / identity / "cyclonedds.xml").string(); };
+  // 1400-byte datagrams (ground-station.xml) with signed and encrypted submessages.
+  Process planner({"serve", "planner", "--wait-workers", "1"}, d / "planner.log", hosts.on(0, config("planner")));
+  Process worker({"serve", "scoring"}, d / "worker.log", hosts.on(1, config("scoring")));
+  run(with({"call", "plan"}, with(kCallJob, {"--wait-service", "60", "--out", (d / "called.json").string()})),
+      d / "call.log", 600, hosts.on(1, config("operator")));
+  const Json plan = readJson(d / "called.json");
+  CHECK(plan.at("viewpoints").size() > 1);
+  CHECK(worker.output().find("ready in") != std::string::npos);  // the worker on host b scored
+  // A participant without security on host b finds no service on host a.
+  const auto [code, out] = attempt({"call", "plan", "--scene", "builtin:house", "--wait-service", "5"},
+                                   d / "call_plain.log", hosts.on(1));
+  INFO(out);
+  CHECK(code != 0);
+  CHECK(out.find("no planning service") != std::string::npos);
+  planner.stop();
+  worker.stop();
 }

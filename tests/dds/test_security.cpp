@@ -285,7 +285,9 @@ TEST_CASE("tools/make-security makes a whole station or refuses, naming the opti
   refused((d / "a").string() + " --days 0", "--days: '0'");
   refused((d / "a").string() + " --plugin-dir /nonexistent", "--plugin-dir: '/nonexistent'");
   refused(std::string(PLAN3D_SOURCE_DIR) + "/deploy/security/keys", "is in the source tree");
+  refused("'" + (d / "a,b").string() + "'", "DIR: '" + (d / "a,b").string() + "'");
   CHECK_FALSE(fs::exists(d / "a"));  // nothing made by a refused run
+  CHECK_FALSE(fs::exists(d / "a,b"));
   CHECK_FALSE(fs::exists(std::string(PLAN3D_SOURCE_DIR) + "/deploy/security/keys"));
 
   const fs::path station = makeStation(d, "st174");

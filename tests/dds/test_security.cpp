@@ -146,10 +146,12 @@ TEST_CASE("on a secured domain, a participant without a certificate sees none of
           "[dds][processes][security]") {
   const fs::path d = workDir("security_unauthenticated", 171);
   const fs::path station = makeStation(d, "st171");
-  Process planner({"serve", "planner", "--local-scoring"}, d / "planner.log", as(station, "planner"));
+  // The ground station in one process (mapping, graph, planner on one participant): the station's grant.
+  Process ground({"up", "--site", std::string(PLAN3D_SOURCE_DIR) + "/deploy/sites/builtin_house.json", "--max-range", "40"},
+                 d / "up.log", as(station, "station"));
 
-  // An authenticated viewer discovers the planner's endpoints (so the planner is up and visible
-  // to those the governance lets in). `topics` listens for a fixed time: retry until it has them.
+  // An authenticated viewer discovers the station's endpoints (so it is up and visible to those
+  // the governance lets in). `topics` listens for a fixed time: retry until it has them.
   std::string seen;
   for (int i = 0; i < 20 && !listsTopic(seen, "rt/plan3d/status"); ++i)
     seen = run({"topics", "--seconds", "2"}, d / "topics_viewer.log", 60, as(station, "viewer"));
@@ -157,6 +159,18 @@ TEST_CASE("on a secured domain, a participant without a certificate sees none of
   REQUIRE(listsTopic(seen, "rt/plan3d/status"));
   CHECK(listsTopic(seen, "rq/plan3d/planRequest"));
   CHECK(listsTopic(seen, "rt/plan3d/plan"));
+  CHECK(listsTopic(seen, "rt/plan3d/depth/image"));
+  CHECK(listsTopic(seen, "rt/plan3d/graph"));
+
+  // A drone (plan3d fly as the drone identity) sends depth images into the secured mapping
+  // service and sees them integrated; a viewer then reads the map.
+  run({"fly", "--scene", "builtin:house", "--pattern", "circle", "--views", "3", "--width", "80", "--height", "60",
+       "--focal", "46", "--rate-hz", "0", "--wait-integrated", "120", "--json", (d / "fly.json").string()},
+      d / "fly.log", 300, as(station, "drone"));
+  CHECK(readJson(d / "fly.json").at("integrated") == 3);
+  run({"echo", "octomap", "--timeout", "60", "--json", (d / "octomap.json").string()}, d / "echo_map.log", 120,
+      as(station, "viewer"));
+  CHECK(readJson(d / "octomap.json").at("bytes").get<size_t>() > 1000);
 
   // The same domain, loopback.xml only: no endpoint of plan3d's, no sample, no service.
   const std::string plain = run({"topics", "--seconds", "4"}, d / "topics_plain.log");
@@ -165,7 +179,7 @@ TEST_CASE("on a secured domain, a participant without a certificate sees none of
   CHECK(plain.find("ros_discovery_info") == std::string::npos);
   const auto [echo_code, echo_out] = attempt({"echo", "status", "--timeout", "4"}, d / "echo_plain.log");
   INFO(echo_out);
-  CHECK(echo_code != 0);  // no status sample reached it, though the planner sends one a second
+  CHECK(echo_code != 0);  // no status sample reached it, though each service sends one a second
   const auto [call_code, call_out] =
       attempt({"call", "plan", "--scene", "builtin:house", "--wait-service", "4"}, d / "call_plain.log");
   INFO(call_out);
@@ -179,7 +193,9 @@ TEST_CASE("on a secured domain, a participant without a certificate sees none of
   INFO(rogue_out);
   CHECK(rogue_code != 0);
   CHECK(rogue_out.find("no planning service") != std::string::npos);
-  CHECK(planner.running());
+  // The station refused its certificate in the handshake (Cyclone 0.10's log line).
+  CHECK(ground.output().find("Certificate not valid") != std::string::npos);
+  CHECK(ground.running());
 
   // Control: without security, the same `topics` does see a planner's topics (on its own domain).
   setenv("ROS_DOMAIN_ID", "172", 1);

@@ -133,6 +133,16 @@ void printRoundTrips(const char* where, const RoundTrips& r) {
 
 std::string defaultScene() { return bench::largestSharedScene(); }
 
+/// The 1-minute load average (/proc/loadavg), or -1: the machine is shared, so say how busy it was.
+double loadAverage() {
+  double load = -1;
+  if (FILE* f = std::fopen("/proc/loadavg", "r")) {
+    if (std::fscanf(f, "%lf", &load) != 1) load = -1;
+    std::fclose(f);
+  }
+  return load;
+}
+
 /// A new station's security material (tools/make-security) in the build folder.
 std::string makeStation() {
   const std::filesystem::path dir = std::filesystem::path(PLAN3D_BINARY_DIR) / "bench_out" / "security";
@@ -191,7 +201,8 @@ int main(int argc, char** argv) {
   if (scene.empty() && updates) scene = defaultScene();
   const char* uri = std::getenv("CYCLONEDDS_URI");
   const std::string base_uri = uri ? uri : "";
-  std::printf("bench_dds: domain %d, CYCLONEDDS_URI=%s\n", domain, uri ? uri : "(Cyclone default)");
+  std::printf("bench_dds: domain %d, CYCLONEDDS_URI=%s, %u hardware threads, load average %.2f\n", domain,
+              uri ? uri : "(Cyclone default)", std::thread::hardware_concurrency(), loadAverage());
 
   // ---------------------------------------------------------------- 1. request round trip
   if (roundtrip) {
@@ -252,7 +263,7 @@ int main(int argc, char** argv) {
       t.join();
       printRoundTrips("one process:", one);
     }
-    std::printf("  goal: overhead under 5 ms on loopback\n");
+    std::printf("  goal: overhead under 5 ms on loopback; load average now %.2f\n", loadAverage());
   }
   if (!updates) return 0;
 

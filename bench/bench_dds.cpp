@@ -195,21 +195,22 @@ int main(int argc, char** argv) {
       return 2;
     }
   }
-  const bool roundtrip = parts.find("roundtrip") != std::string::npos;
-  const bool updates = parts.find("updates") != std::string::npos;
-  if (!roundtrip && !updates) throw std::invalid_argument("--parts: '" + parts + "' names neither roundtrip nor updates");
-  if (scene.empty() && updates) scene = defaultScene();
+  const bool run_roundtrip = parts.find("roundtrip") != std::string::npos;
+  const bool run_updates = parts.find("updates") != std::string::npos;
+  if (!run_roundtrip && !run_updates)
+    throw std::invalid_argument("--parts: '" + parts + "' names neither roundtrip nor updates");
+  if (scene.empty() && run_updates) scene = defaultScene();
   const char* uri = std::getenv("CYCLONEDDS_URI");
   const std::string base_uri = uri ? uri : "";
   std::printf("bench_dds: domain %d, CYCLONEDDS_URI=%s, %u hardware threads, load average %.2f\n", domain,
               uri ? uri : "(Cyclone default)", std::thread::hardware_concurrency(), loadAverage());
 
   // ---------------------------------------------------------------- 1. request round trip
-  if (roundtrip) {
+  if (run_roundtrip) {
     if (security_dir.empty()) security_dir = makeStation();
     const int secured_domain = domain + 10;
-    std::printf("plan request round trip (plan3d/plan); secured: station %s, domain %d\n", security_dir.c_str(),
-                secured_domain);
+    std::printf("plan request round trip (plan3d/plan); secured: station %s, domain %d\n",
+                security_dir.c_str(), secured_domain);
     {
       // Both servers start before this process has any DDS entity. Each domain reads CYCLONEDDS_URI
       // when it is created, so the secured ones get the identity's security configuration.
@@ -243,7 +244,8 @@ int main(int argc, char** argv) {
       stopChild(secured_server);
       printRoundTrips("two processes:", two);
       printRoundTrips("two, DDS Security:", secured);
-      std::printf("  DDS Security costs: refused request %+.2f ms median (x%.2f), plan overhead %+.2f ms median\n",
+      std::printf("  DDS Security costs: refused request %+.2f ms median (x%.2f), plan overhead %+.2f ms "
+                  "median\n",
                   percentile(secured.refused_ms, 0.5) - percentile(two.refused_ms, 0.5),
                   percentile(secured.refused_ms, 0.5) / std::max(1e-9, percentile(two.refused_ms, 0.5)),
                   percentile(secured.plan_overhead_ms, 0.5) - percentile(two.plan_overhead_ms, 0.5));
@@ -265,7 +267,7 @@ int main(int argc, char** argv) {
     }
     std::printf("  goal: overhead under 5 ms on loopback; load average now %.2f\n", loadAverage());
   }
-  if (!updates) return 0;
+  if (!run_updates) return 0;
 
   // ------------------------------------------------------------ 2. occupancy updates
   Job job = loadJob([&] {

@@ -157,7 +157,8 @@ template <typename T>
 class Writer : public Entity {
  public:
   Writer(const Participant& p, const Topic<T>& t, const Qos& qos)
-      : Entity(check(dds_create_writer(p.get(), t.get(), qos.get(), nullptr), ("create writer on " + t.name()).c_str())) {
+      : Entity(check(dds_create_writer(p.get(), t.get(), qos.get(), nullptr),
+                     ("create writer on " + t.name()).c_str())) {
     check(dds_set_status_mask(get(), DDS_PUBLICATION_MATCHED_STATUS), "writer status mask");
     detail::endpointCreated(get(), false);
   }
@@ -175,7 +176,8 @@ template <typename T>
 class Reader : public Entity {
  public:
   Reader(const Participant& p, const Topic<T>& t, const Qos& qos)
-      : Entity(check(dds_create_reader(p.get(), t.get(), qos.get(), nullptr), ("create reader on " + t.name()).c_str())) {
+      : Entity(check(dds_create_reader(p.get(), t.get(), qos.get(), nullptr),
+                     ("create reader on " + t.name()).c_str())) {
     check(dds_set_status_mask(get(), DDS_SUBSCRIPTION_MATCHED_STATUS | DDS_DATA_AVAILABLE_STATUS), "reader status mask");
     detail::endpointCreated(get(), true);
   }

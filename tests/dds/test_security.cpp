@@ -5,8 +5,8 @@
 #include <fnmatch.h>
 #include <unistd.h>
 
-#include <catch2/catch.hpp>
 #include <algorithm>
+#include <catch2/catch.hpp>
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>
@@ -52,9 +52,15 @@ std::pair<int, std::string> attempt(const std::vector<std::string>& args, const 
 }
 
 // A small real plan (as in test_processes.cpp).
-const std::vector<std::string> kCallJob = {"--scene", "builtin:house", "--budget", "150", "--candidates", "300",
-                                           "--views", "10", "--width", "120", "--height", "90", "--focal", "69",
-                                           "--seed", "3", "--timeout", "600"};
+const std::vector<std::string> kCallJob = {"--scene",      "builtin:house",
+                                           "--budget",     "150",
+                                           "--candidates", "300",
+                                           "--views",      "10",
+                                           "--width",      "120",
+                                           "--height",     "90",
+                                           "--focal",      "69",
+                                           "--seed",       "3",
+                                           "--timeout",    "600"};
 
 bool listsTopic(const std::string& topics_output, const std::string& topic) {
   return topics_output.find("\n" + topic + " ") != std::string::npos;
@@ -79,7 +85,8 @@ std::set<std::string> plan3dTopics() {
       const std::string name = (*m)[1];
       if (name.rfind("rt/", 0) == 0 || name == "ros_discovery_info") {
         topics.insert(name);
-      } else if (std::regex_match(name, std::regex("[a-z0-9_]+/[A-Za-z0-9_]+"))) {  // a service: request, reply
+      } else if (std::regex_match(name,
+                                  std::regex("[a-z0-9_]+/[A-Za-z0-9_]+"))) {  // a service: request, reply
         topics.insert("rq/" + name + "Request");
         topics.insert("rr/" + name + "Reply");
       }
@@ -100,14 +107,17 @@ TEST_CASE("the security templates cover exactly plan3d's topics", "[dds][securit
   const std::string governance = readText(std::string(PLAN3D_SOURCE_DIR) + "/deploy/security/governance.xml");
   std::vector<std::string> rules;
   const std::regex rule("<topic_expression>([^<]+)</topic_expression>");
-  for (std::sregex_iterator m(governance.begin(), governance.end(), rule), end; m != end; ++m) rules.push_back((*m)[1]);
+  for (std::sregex_iterator m(governance.begin(), governance.end(), rule), end; m != end; ++m)
+    rules.push_back((*m)[1]);
   for (const auto& t : topics) {
     INFO("topic " << t);
-    CHECK(std::any_of(rules.begin(), rules.end(), [&](const std::string& r) { return fnmatch(r.c_str(), t.c_str(), 0) == 0; }));
+    CHECK(std::any_of(rules.begin(), rules.end(),
+                      [&](const std::string& r) { return fnmatch(r.c_str(), t.c_str(), 0) == 0; }));
   }
 
   // Permissions: every topic has a writer and a reader role; every granted topic exists.
-  const std::string permissions = readText(std::string(PLAN3D_SOURCE_DIR) + "/deploy/security/permissions.xml");
+  const std::string permissions =
+      readText(std::string(PLAN3D_SOURCE_DIR) + "/deploy/security/permissions.xml");
   std::map<std::string, std::set<std::string>> published, subscribed;  // topic -> roles
   const std::regex grant("<grant name=\"plan3d_(\\w+)\">([\\s\\S]*?)</grant>");
   const std::regex section("<(publish|subscribe)><topics>([\\s\\S]*?)</topics>");
@@ -127,7 +137,8 @@ TEST_CASE("the security templates cover exactly plan3d's topics", "[dds][securit
       }
     }
   }
-  CHECK(roles == std::set<std::string>{"mapping", "graph", "planner", "scoring", "station", "operator", "viewer", "drone"});
+  CHECK(roles == std::set<std::string>{"mapping", "graph", "planner", "scoring", "station", "operator",
+                                       "viewer", "drone"});
   for (const auto& t : topics) {
     INFO("topic " << t);
     CHECK(!published[t].empty());
@@ -147,7 +158,8 @@ TEST_CASE("on a secured domain, a participant without a certificate sees none of
   const fs::path d = workDir("security_unauthenticated", 171);
   const fs::path station = makeStation(d, "st171");
   // The ground station in one process (mapping, graph, planner on one participant): the station's grant.
-  Process ground({"up", "--site", std::string(PLAN3D_SOURCE_DIR) + "/deploy/sites/builtin_house.json", "--max-range", "40"},
+  Process ground({"up", "--site", std::string(PLAN3D_SOURCE_DIR) + "/deploy/sites/builtin_house.json",
+                  "--max-range", "40"},
                  d / "up.log", as(station, "station"));
 
   // An authenticated viewer discovers the station's endpoints (so it is up and visible to those
@@ -164,12 +176,13 @@ TEST_CASE("on a secured domain, a participant without a certificate sees none of
 
   // A drone (plan3d fly as the drone identity) sends depth images into the secured mapping
   // service and sees them integrated; a viewer then reads the map.
-  run({"fly", "--scene", "builtin:house", "--pattern", "circle", "--views", "3", "--width", "80", "--height", "60",
-       "--focal", "46", "--rate-hz", "0", "--wait-integrated", "120", "--json", (d / "fly.json").string()},
+  run({"fly", "--scene", "builtin:house", "--pattern", "circle", "--views", "3", "--width", "80", "--height",
+       "60", "--focal", "46", "--rate-hz", "0", "--wait-integrated", "120", "--json",
+       (d / "fly.json").string()},
       d / "fly.log", 300, as(station, "drone"));
   CHECK(readJson(d / "fly.json").at("integrated") == 3);
-  run({"echo", "octomap", "--timeout", "60", "--json", (d / "octomap.json").string()}, d / "echo_map.log", 120,
-      as(station, "viewer"));
+  run({"echo", "octomap", "--timeout", "60", "--json", (d / "octomap.json").string()}, d / "echo_map.log",
+      120, as(station, "viewer"));
   CHECK(readJson(d / "octomap.json").at("bytes").get<size_t>() > 1000);
 
   // The same domain, loopback.xml only: no endpoint of plan3d's, no sample, no service.
@@ -180,6 +193,7 @@ TEST_CASE("on a secured domain, a participant without a certificate sees none of
   const auto [echo_code, echo_out] = attempt({"echo", "status", "--timeout", "4"}, d / "echo_plain.log");
   INFO(echo_out);
   CHECK(echo_code != 0);  // no status sample reached it, though each service sends one a second
+  CHECK(echo_out.find("0 of 1 samples") != std::string::npos);
   const auto [call_code, call_out] =
       attempt({"call", "plan", "--scene", "builtin:house", "--wait-service", "4"}, d / "call_plain.log");
   INFO(call_out);
@@ -188,8 +202,9 @@ TEST_CASE("on a secured domain, a participant without a certificate sees none of
 
   // A certificate of another station's CA (same station name, same identity) does not get in either.
   const fs::path rogue = makeStation(d / "other", "st171");
-  const auto [rogue_code, rogue_out] = attempt(
-      {"call", "plan", "--scene", "builtin:house", "--wait-service", "6"}, d / "call_rogue.log", as(rogue, "operator"));
+  const auto [rogue_code, rogue_out] =
+      attempt({"call", "plan", "--scene", "builtin:house", "--wait-service", "6"}, d / "call_rogue.log",
+              as(rogue, "operator"));
   INFO(rogue_out);
   CHECK(rogue_code != 0);
   CHECK(rogue_out.find("no planning service") != std::string::npos);
@@ -215,9 +230,9 @@ TEST_CASE("on a secured domain, a viewer cannot request a plan and an operator g
   Process planner({"serve", "planner", "--wait-workers", "1"}, d / "planner.log", as(station, "planner"));
 
   // The viewer's grant has no rq/plan3d/planRequest: its participant may not even make the topic.
-  const auto [viewer_code, viewer_out] =
-      attempt(with({"call", "plan"}, with(kCallJob, {"--wait-service", "30", "--out", (d / "viewer.json").string()})),
-              d / "call_viewer.log", as(station, "viewer"));
+  const auto [viewer_code, viewer_out] = attempt(
+      with({"call", "plan"}, with(kCallJob, {"--wait-service", "30", "--out", (d / "viewer.json").string()})),
+      d / "call_viewer.log", as(station, "viewer"));
   INFO("viewer's call:\n" << viewer_out);
   CHECK(viewer_code != 0);
   CHECK(viewer_out.find("rq/plan3d/planRequest") != std::string::npos);
@@ -233,26 +248,32 @@ TEST_CASE("on a secured domain, a viewer cannot request a plan and an operator g
     const std::string grant = "<grant name=\"plan3d_viewer\">";
     const size_t at = forged.find("<publish><topics>", forged.find(grant));
     REQUIRE(at != std::string::npos);
-    forged.insert(at + std::string("<publish><topics>").size(), "\n          <topic>rq/plan3d/planRequest</topic>");
+    forged.insert(at + std::string("<publish><topics>").size(),
+                  "\n          <topic>rq/plan3d/planRequest</topic>");
     const size_t sub = forged.find("<subscribe><topics>", at);
     REQUIRE(sub != std::string::npos);
-    forged.insert(sub + std::string("<subscribe><topics>").size(), "\n          <topic>rr/plan3d/planReply</topic>");
+    forged.insert(sub + std::string("<subscribe><topics>").size(),
+                  "\n          <topic>rr/plan3d/planReply</topic>");
     std::ofstream(d / "forged.xml") << forged;
     const std::string sign = "openssl smime -sign -text -in " + (d / "forged.xml").string() + " -signer " +
-                             (rogue / "ca.pem").string() + " -inkey " + (rogue / "private" / "ca_key.pem").string() +
-                             " -out " + (d / "forged.p7s").string();
+                             (rogue / "ca.pem").string() + " -inkey " +
+                             (rogue / "private" / "ca_key.pem").string() + " -out " +
+                             (d / "forged.p7s").string();
     REQUIRE(std::system(sign.c_str()) == 0);
     std::string config = readText(station / "viewer" / "cyclonedds.xml");
-    config = std::regex_replace(config, std::regex("file:[^<]*/permissions.p7s"), "file:" + (d / "forged.p7s").string());
+    config = std::regex_replace(config, std::regex("file:[^<]*/permissions.p7s"),
+                                "file:" + (d / "forged.p7s").string());
     // The permissions CA signs the governance too: the forger's CA needs its own (same) governance.
-    config = std::regex_replace(config, std::regex("file:[^<]*/governance.p7s"), "file:" + (rogue / "governance.p7s").string());
+    config = std::regex_replace(config, std::regex("file:[^<]*/governance.p7s"),
+                                "file:" + (rogue / "governance.p7s").string());
     config = std::regex_replace(config, std::regex("<PermissionsCA>file:[^<]*</PermissionsCA>"),
                                 "<PermissionsCA>file:" + (rogue / "ca.pem").string() + "</PermissionsCA>");
     std::ofstream(d / "forged_viewer.xml") << config;
   }
   const auto [forged_code, forged_out] = attempt(
       with({"call", "plan"}, with(kCallJob, {"--wait-service", "10", "--out", (d / "forged.json").string()})),
-      d / "call_forged.log", {"env", "CYCLONEDDS_URI=" + kLoopback + ",file://" + (d / "forged_viewer.xml").string()});
+      d / "call_forged.log",
+      {"env", "CYCLONEDDS_URI=" + kLoopback + ",file://" + (d / "forged_viewer.xml").string()});
   INFO("self-permitted viewer's call:\n" << forged_out);
   CHECK(forged_code != 0);
   CHECK(forged_out.find("no planning service") != std::string::npos);
@@ -262,7 +283,8 @@ TEST_CASE("on a secured domain, a viewer cannot request a plan and an operator g
 
   // The operator's grant has it: a real plan comes back and passes its recheck.
   const std::string out =
-      run(with({"call", "plan"}, with(kCallJob, {"--wait-service", "60", "--out", (d / "operator.json").string()})),
+      run(with({"call", "plan"},
+               with(kCallJob, {"--wait-service", "60", "--out", (d / "operator.json").string()})),
           d / "call_operator.log", 600, as(station, "operator"));
   CHECK(out.find("recheck ok") != std::string::npos);
   const Json plan = readJson(d / "operator.json");
@@ -283,7 +305,8 @@ TEST_CASE("on a secured domain, a viewer cannot request a plan and an operator g
   CHECK(worker.output().find("ready in") != std::string::npos);  // the worker scored the plan's views
 }
 
-TEST_CASE("tools/make-security makes a whole station or refuses, naming the option and the value", "[dds][security]") {
+TEST_CASE("tools/make-security makes a whole station or refuses, naming the option and the value",
+          "[dds][security]") {
   const fs::path d = workDir("security_script", 174);
   const std::string script = std::string(PLAN3D_SOURCE_DIR) + "/tools/make-security ";
   auto refused = [&](const std::string& args, const std::string& message) {
@@ -314,14 +337,16 @@ TEST_CASE("tools/make-security makes a whole station or refuses, naming the opti
   CHECK(readText(station / "governance.xml").find('@') == std::string::npos);
   CHECK((fs::status(station / "private" / "ca_key.pem").permissions() & fs::perms::all) ==
         (fs::perms::owner_read | fs::perms::owner_write));
-  for (const char* id : {"mapping", "graph", "planner", "scoring", "station", "operator", "viewer", "drone"}) {
+  for (const char* id :
+       {"mapping", "graph", "planner", "scoring", "station", "operator", "viewer", "drone"}) {
     INFO("identity " << id);
     CHECK((fs::status(station / id / "key.pem").permissions() & fs::perms::all) ==
           (fs::perms::owner_read | fs::perms::owner_write));
     CHECK(readText(station / id / "cyclonedds.xml").find('@') == std::string::npos);
-    CHECK(permissions.find("<subject_name>CN=plan3d-" + std::string(id) + ",O=st174</subject_name>") != std::string::npos);
-    const std::string subject = "openssl x509 -noout -subject -in " + (station / id / "cert.pem").string() + " > " +
-                                (d / "subject.txt").string();
+    CHECK(permissions.find("<subject_name>CN=plan3d-" + std::string(id) + ",O=st174</subject_name>") !=
+          std::string::npos);
+    const std::string subject = "openssl x509 -noout -subject -in " + (station / id / "cert.pem").string() +
+                                " > " + (d / "subject.txt").string();
     REQUIRE(std::system(subject.c_str()) == 0);
     CHECK(readText(d / "subject.txt") == "subject=O = st174, CN = plan3d-" + std::string(id) + "\n");
     const std::string verify = "openssl verify -CAfile " + (station / "ca.pem").string() + " " +
@@ -330,14 +355,16 @@ TEST_CASE("tools/make-security makes a whole station or refuses, naming the opti
   }
   // The signed documents verify against the station's CA (as Cyclone checks them).
   for (const char* doc : {"governance", "permissions"}) {
-    const std::string verify = "openssl smime -verify -text -in " + (station / (std::string(doc) + ".p7s")).string() +
-                               " -CAfile " + (station / "ca.pem").string() + " > /dev/null 2>&1";
+    const std::string verify = "openssl smime -verify -text -in " +
+                               (station / (std::string(doc) + ".p7s")).string() + " -CAfile " +
+                               (station / "ca.pem").string() + " > /dev/null 2>&1";
     CHECK(std::system(verify.c_str()) == 0);
   }
 }
 
-TEST_CASE("secured over ground-station.xml: planner on one host, operator and scoring worker on another (veth)",
-          "[dds][processes][security][netns]") {
+TEST_CASE(
+    "secured over ground-station.xml: planner on one host, operator and scoring worker on another (veth)",
+    "[dds][processes][security][netns]") {
   const fs::path d = workDir("security_two_hosts", 175);
   const TwoHosts hosts;
   if (geteuid() != 0 || !hosts.ok()) {
@@ -348,7 +375,8 @@ TEST_CASE("secured over ground-station.xml: planner on one host, operator and sc
   const fs::path station = makeStation(d, "st175");
   auto config = [&](const char* identity) { return (station / identity / "cyclonedds.xml").string(); };
   // 1400-byte datagrams (ground-station.xml) with signed and encrypted submessages.
-  Process planner({"serve", "planner", "--wait-workers", "1"}, d / "planner.log", hosts.on(0, config("planner")));
+  Process planner({"serve", "planner", "--wait-workers", "1"}, d / "planner.log",
+                  hosts.on(0, config("planner")));
   Process worker({"serve", "scoring"}, d / "worker.log", hosts.on(1, config("scoring")));
   run(with({"call", "plan"}, with(kCallJob, {"--wait-service", "60", "--out", (d / "called.json").string()})),
       d / "call.log", 600, hosts.on(1, config("operator")));

@@ -30,6 +30,6 @@ fi
 if [ "$what" = dds ] || [ "$what" = all ]; then
   # Round trips only (the occupancy-update part needs the shared Munich scene and takes minutes).
   mkdir -p docs/results/dds
-  CYCLONEDDS_URI=file://$PWD/deploy/cyclonedds/loopback.xml build/bin/bench_dds --parts roundtrip |
+  CYCLONEDDS_URI=file://$PWD/deploy/cyclonedds/loopback.xml build/bin/bench_dds --parts roundtrip --plans 10 |
     tee docs/results/dds/roundtrip.txt
 fi

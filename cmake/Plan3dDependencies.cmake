@@ -24,6 +24,11 @@ target_link_libraries(plan3d_ompl INTERFACE ${PLAN3D_OMPL_LIBRARY} Eigen3::Eigen
 # COIN-OR CBC (MILP baselines) through pkg-config.
 pkg_check_modules(CBC REQUIRED IMPORTED_TARGET cbc osi-clp)
 
+# Geodesy and GIS: GeographicLib (the ENU frame) through pkg-config (its Debian CMake module
+# sets variables only), GDAL/OGR (site polygons, PROJ for projected CRSs) through its config.
+pkg_check_modules(GEOGRAPHICLIB REQUIRED IMPORTED_TARGET geographiclib)
+find_package(GDAL 3.6 CONFIG REQUIRED)
+
 # Octomap targets carry no namespace; wrap them once.
 add_library(plan3d_octomap INTERFACE)
 add_library(plan3d::octomap ALIAS plan3d_octomap)

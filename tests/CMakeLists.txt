@@ -58,6 +58,10 @@ if(PLAN3D_BUILD_DDS)
 endif()
 plan3d_add_test(test_pipeline SOURCES pipeline/test_flight.cpp DEPS plan3d::pipeline)
 plan3d_add_test(test_io SOURCES io/test_colmap.cpp io/test_site.cpp DEPS plan3d::pipeline)
+# Geo: GDAL/OGR reads the exports back, GeographicLib's geodesics check the frame.
+plan3d_add_test(test_geo SOURCES geo/test_enu.cpp geo/test_geo_site.cpp geo/test_mission.cpp geo/test_colmap_geo.cpp
+  DEPS plan3d::pipeline GDAL::GDAL)
+target_include_directories(test_geo PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 
 # Real third-party scenes (../shared/scenes): one test per file, only when they are there.
 file(GLOB PLAN3D_SHARED_SCENES ${PLAN3D_SHARED_DIR}/scenes/*.obj)

@@ -6,6 +6,7 @@ PLAN3D_APT_PACKAGES=(
   libeigen3-dev libtbb-dev libembree-dev liboctomap-dev libompl-dev libassimp-dev
   nlohmann-json3-dev libcli11-dev libspdlog-dev libnanoflann-dev coinor-libcbc-dev libpng-dev
   cyclonedds-dev cyclonedds-tools catch2 iproute2
+  libgdal-dev gdal-bin libgeographiclib-dev
 )
 
 plan3d_install_deps() {

@@ -43,6 +43,24 @@ Json toJson(const FlightSpace& s) {
           {"no_fly", zones}};
 }
 
+Json toJson(const GeoOrigin& o) {
+  return {{"latitude_deg", o.latitude_deg}, {"longitude_deg", o.longitude_deg}, {"height_m", o.height_m}};
+}
+
+GeoOrigin geoOriginFromJson(const Json& j, const std::string& field) {
+  if (!j.is_object()) throw InputError(field, j.dump(), "must be {\"latitude_deg\", \"longitude_deg\", \"height_m\"}");
+  for (auto it = j.begin(); it != j.end(); ++it) {
+    if (it.key() != "latitude_deg" && it.key() != "longitude_deg" && it.key() != "height_m")
+      throw InputError(field + "." + it.key(), "present", "unknown field (known: latitude_deg, longitude_deg, height_m)");
+  }
+  GeoOrigin o;
+  o.latitude_deg = numberAt(member(j, "latitude_deg", field), field + ".latitude_deg");
+  o.longitude_deg = numberAt(member(j, "longitude_deg", field), field + ".longitude_deg");
+  o.height_m = j.contains("height_m") ? numberAt(j["height_m"], field + ".height_m") : 0.0;
+  o.check(field);
+  return o;
+}
+
 Json toJson(const VoxelCounts& c) {
   return {{"free", c.free}, {"occupied", c.occupied}, {"unknown", c.unknown}, {"total", c.total()}};
 }
@@ -97,10 +115,11 @@ ViewPose viewPoseFromJson(const Json& j, const std::string& field) {
 Site siteFromJson(const Json& j, const std::string& field) {
   if (!j.is_object()) throw InputError(field, j.dump().substr(0, 80), "must be a JSON object");
   for (auto it = j.begin(); it != j.end(); ++it) {
-    if (it.key() != "roi" && it.key() != "no_fly" && it.key() != "flight_space")
-      throw InputError(field + "." + it.key(), "present", "unknown field (known: roi, no_fly, flight_space)");
+    if (it.key() != "roi" && it.key() != "no_fly" && it.key() != "flight_space" && it.key() != "origin")
+      throw InputError(field + "." + it.key(), "present", "unknown field (known: origin, roi, no_fly, flight_space)");
   }
   Site site;
+  if (j.contains("origin")) site.origin = geoOriginFromJson(j["origin"], field + ".origin");
   if (j.contains("roi")) {
     site.has_roi = true;
     site.roi = regionFromJson(j["roi"], field + ".roi");
@@ -118,6 +137,12 @@ Site siteFromJson(const Json& j, const std::string& field) {
     if (fs.contains("box")) {
       site.has_flight_bounds = true;
       site.flight_bounds = boxFromJson(fs["box"], f + ".box");
+    }
+    if (fs.contains("area")) {
+      const Region area = regionFromJson(fs["area"], f + ".area");
+      if (area.kind != Region::Kind::kPrism)
+        throw InputError(f + ".area", fs["area"].dump().substr(0, 80), "must be a polygon with z_min and z_max");
+      site.flight_area = area.prism;
     }
     if (fs.contains("ground_z_m")) site.ground_z_m = numberAt(fs["ground_z_m"], f + ".ground_z_m");
     if (fs.contains("min_altitude_m")) {

@@ -7,6 +7,7 @@
 #include <string>
 
 #include "core/camera.hpp"
+#include "core/geodetic.hpp"
 #include "core/geometry.hpp"
 #include "mapping/occupancy_map.hpp"
 
@@ -37,9 +38,19 @@ struct Site {
   bool has_min_altitude = false;
   double min_altitude_m = 0;
   std::optional<double> ground_z_m;  ///< the ground's height (altitudes are above it); default: the scene's
+  /// The flight area (a prism: footprint and floor/ceiling); the flight bounds are its bounds
+  /// (within flight_bounds if both are given).
+  std::optional<PolygonPrism> flight_area;
+  /// Where the local frame (ENU, m) sits on WGS84; needed by the geographic forms and the exports.
+  std::optional<GeoOrigin> origin;
 };
 
-/// Parses a site JSON document; missing parts stay unset (has_* false).
+Json toJson(const GeoOrigin& o);
+GeoOrigin geoOriginFromJson(const Json& j, const std::string& field);
+
+/// Parses a site JSON document in local coordinates (m); missing parts stay unset (has_* false).
+/// The geographic forms (lon/lat polygons, OGR zone files) are geo/'s loadGeoSite, which turns
+/// them into this form first.
 Site siteFromJson(const Json& j, const std::string& field = "site");
 /// Reads and parses a site file. Throws InputError on a missing file, bad JSON or bad values.
 Site loadSite(const std::string& path);

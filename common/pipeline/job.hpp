@@ -7,8 +7,11 @@
 #include <vector>
 
 #include "core/camera.hpp"
+#include "core/drone.hpp"
+#include "geo/mission.hpp"
 #include "core/geometry.hpp"
 #include "mapping/occupancy_map.hpp"
+#include "planning/plan.hpp"
 #include "scene/capture.hpp"
 #include "scene/scene.hpp"
 
@@ -22,11 +25,19 @@ struct SiteOptions {
   std::vector<Region> no_fly;           ///< added to the site file's zones
   std::optional<Box3> flight_bounds;
   std::optional<double> min_altitude_m;
+  /// A mesh in a projected CRS (a city model): placed into the site's ENU frame (needs its origin).
+  std::string scene_crs;
+  std::optional<Vec3> scene_offset_m;  ///< added to the mesh's coordinates before the CRS transform
   template <class V>
   void fields(V&& v) {
     v(Field{"scene", "scene", "builtin:house|courtyard|street or a mesh file (OBJ, PLY, glTF ...)"}, scene);
     v(Field{"mesh", "", "mesh file loading"}, mesh);
-    v(Field{"site_file", "site", "site JSON: roi, no_fly zones, flight_space (docs/FORMATS.md)"}, site_file);
+    v(Field{"site_file", "site",
+            "site: JSON (local or WGS84 zones, origin), or GeoJSON/KML/any OGR source (docs/FORMATS.md)"},
+      site_file);
+    v(Field{"scene_crs", "crs", "the scene mesh's CRS (e.g. EPSG:28992): placed at the site's origin"}, scene_crs);
+    v(Field{"scene_offset_m", "crs-offset", "added to the mesh's coordinates before --crs (the tile's origin, m)"},
+      scene_offset_m);
     v(Field{"roi", "roi", "region of interest (m); default: the scene's buildings"}, roi);
     v(Field{"no_fly", "no-fly", "no-fly zone (m)"}, no_fly);
     v(Field{"flight_bounds", "flight-box", "allowed flight box (m)"}, flight_bounds);
@@ -39,10 +50,37 @@ struct Job {
   Scene scene;
   Region roi;
   FlightSpace space;
+  std::optional<GeoOrigin> origin;  ///< the site's WGS84 origin of the local (ENU) frame
+  /// The site's flight area (a polygon prism), if it has one. NOTE: the planner keeps the drone
+  /// inside it through no-fly zones covering the rest of the flight box (outsideOfArea), so the
+  /// motion and position checks stay the one set they are; those zones are the last
+  /// `area_zones` of space.no_fly.
+  std::optional<PolygonPrism> flight_area;
+  size_t area_zones = 0;
+  /// The no-fly zones the site drew (without the flight area's).
+  std::vector<Region> drawnNoFly() const {
+    return {space.no_fly.begin(), space.no_fly.end() - static_cast<std::ptrdiff_t>(area_zones)};
+  }
+  /// The site as the exports show it (the drawn zones, the flight area's polygon).
+  MissionSite missionSite() const {
+    MissionSite s{roi, space, flight_area ? flight_area->footprint_m : std::vector<Vec2>{}};
+    s.space.no_fly = drawnNoFly();
+    return s;
+  }
 };
+
+/// The part of `bounds` outside the area's footprint, as two simple polygon prisms (cut from the
+/// box's sides to the footprint's leftmost and rightmost vertices), each from below to above
+/// `bounds`. The footprint must lie inside the box's rectangle.
+std::vector<PolygonPrism> outsideOfArea(const std::vector<Vec2>& footprint_m, const Box3& bounds);
 
 /// Loads the scene and the site and validates them. Throws InputError naming the field.
 Job loadJob(const SiteOptions& options);
+/// The scene mesh of options.scene in options.scene_crs (plus scene_offset_m), placed in the ENU
+/// frame at `origin` through PROJ and GeographicLib; heights stay in the mesh's vertical datum
+/// taken as the origin's (no geoid grids). Throws InputError for an unknown CRS or a mesh that
+/// lands farther than kMaxSiteRadius_m from the origin.
+Scene placeSceneInEnu(const SiteOptions& options, const GeoOrigin& origin);
 /// The job of a map without a scene mesh (a real site: a live map, a saved one): the ROI (from
 /// the options or the site file) is required; the ground is the site's `ground_z_m`, else the ROI's
 /// lowest point; the flight space
@@ -61,6 +99,13 @@ struct ScanOptions {
   CameraSettings camera;           ///< the flight camera (the planned flight's too)
   std::string colmap_workspace;    ///< read a real scan instead of simulating one
   std::string depth_type = "geometric";
+  /// The COLMAP model's frame: site (the site's local ENU frame already), ecef (model_aligner
+  /// --alignment_type ecef) or enu (--alignment_type enu, at colmap_enu_origin).
+  std::string colmap_frame = "site";
+  std::string colmap_enu_origin;  ///< "lat,lon,height" of the model's ENU frame; default: the site's origin
+  /// A similarity transform file (3x4 or 4x4 matrix, row-major, e.g. model_aligner's
+  /// --transform_path) taking the model's coordinates into colmap_frame.
+  std::string colmap_transform;
   void check() const;
   template <class V>
   void fields(V&& v) {
@@ -73,6 +118,12 @@ struct ScanOptions {
     v(Field{"colmap_workspace", "colmap", "read the initial scan from a COLMAP dense workspace instead"},
       colmap_workspace);
     v(Field{"depth_type", "depth-type", "COLMAP depth maps: geometric|photometric"}, depth_type);
+    v(Field{"colmap_frame", "colmap-frame", "COLMAP model frame: site|ecef|enu (model_aligner's output)"},
+      colmap_frame);
+    v(Field{"colmap_enu_origin", "colmap-enu-origin", "lat,lon,height of the COLMAP model's ENU frame (default: the site's origin)"},
+      colmap_enu_origin);
+    v(Field{"colmap_transform", "colmap-transform", "similarity (3x4/4x4 matrix file) from the COLMAP model into --colmap-frame"},
+      colmap_transform);
   }
 };
 
@@ -89,7 +140,28 @@ struct InitialScan {
 std::vector<ViewPose> initialPatternViews(const Job& job, const ScanOptions& options,
                                           std::string* pattern = nullptr);
 
-/// Simulates the initial pattern over the scene, or reads the COLMAP workspace.
+/// The initial pattern as a plan: the first flight of a real site, before any map. Its views in
+/// order (all captures), joined by straight segments and closed back to the first view.
+struct PatternPlan {
+  Plan plan;
+  std::string pattern;                    ///< circle or meander (auto resolved)
+  std::vector<std::string> check_errors;  ///< empty: the plan is good
+};
+/// Builds the pattern plan and checks it as far as anything is known before the first flight:
+/// every segment, at `check_step_m`, keeps the drone's box (with its margin) inside the flight
+/// space (bounds, area, minimum altitude) and off every no-fly zone; and, when the scene has a
+/// mesh (a simulated or placed model), the segments of the box's centre and corners clear it.
+PatternPlan initialPatternPlan(const Job& job, const ScanOptions& options, const DroneModel& drone,
+                               const TrajectoryParams& trajectory, double check_step_m);
+
+/// The similarity that takes the COLMAP model's coordinates into the site's ENU frame, from
+/// options.colmap_frame, colmap_enu_origin and colmap_transform (identity for a model in the
+/// site frame). Throws InputError naming the option (a geo frame without a site origin, a
+/// transform that is not a similarity ...).
+Eigen::Affine3d siteFromColmapModel(const ScanOptions& options, const std::optional<GeoOrigin>& site_origin);
+
+/// Simulates the initial pattern over the scene, or reads the COLMAP workspace (placed in the
+/// site's frame by siteFromColmapModel: poses moved, depths scaled).
 InitialScan runInitialScan(const Job& job, const ScanOptions& options);
 
 /// The view pose (position, yaw, pitch) closest to a camera pose: its optical axis, roll dropped.

@@ -130,3 +130,42 @@ add_test(NAME cli.plan_failing_recheck_is_rejected COMMAND ${CMAKE_COMMAND}
   -DPLAN=${CLI_OUT}/rejected/plan.json -DREJECTED=${CLI_OUT}/rejected/plan.rejected.json
   -P ${CMAKE_CURRENT_SOURCE_DIR}/expect_failure.cmake)
 set_tests_properties(cli.plan_failing_recheck_is_rejected PROPERTIES LABELS cli FIXTURES_REQUIRED pair_graph)
+
+# Issue 16: WGS84 sites, exports and the initial pattern as a mission. The exports are read back
+# by OGR in test_geo; here the commands' own checks and the files they must refuse to write.
+set(GEO_SITE ${PROJECT_SOURCE_DIR}/deploy/sites/house_delft.json)
+set_tests_properties(cli.plan_failing_recheck_is_rejected PROPERTIES FIXTURES_SETUP rejected_plan)
+foreach(fmt plan kml geojson csv waypoints)
+  plan3d_cli_test(export_${fmt} "export: [0-9]+ waypoints .*wrote" export --plan ${CLI_OUT}/plan.json --site ${GEO_SITE}
+    --out ${CLI_OUT}/export/plan.${fmt})
+  set_tests_properties(cli.export_${fmt} PROPERTIES FIXTURES_REQUIRED small_plan FIXTURES_SETUP export_${fmt})
+endforeach()
+# gdal-bin's ogrinfo, a reader independent of plan3d, sees the path, the views and the zones.
+find_program(OGRINFO ogrinfo)
+if(OGRINFO)
+  add_test(NAME cli.export_kml_ogrinfo COMMAND ${OGRINFO} -ro -al ${CLI_OUT}/export/plan.kml)
+  set_tests_properties(cli.export_kml_ogrinfo PROPERTIES LABELS cli FIXTURES_REQUIRED export_kml
+    PASS_REGULAR_EXPRESSION "LINESTRING Z.*POINT Z.*heading_deg.*POLYGON Z")
+  add_test(NAME cli.export_geojson_ogrinfo COMMAND ${OGRINFO} -ro -al ${CLI_OUT}/export/plan.geojson)
+  set_tests_properties(cli.export_geojson_ogrinfo PROPERTIES LABELS cli FIXTURES_REQUIRED export_geojson
+    PASS_REGULAR_EXPRESSION "LINESTRING Z.*gimbal_pitch_deg.*POLYGON")
+endif()
+plan3d_cli_error_test(export_without_origin "= missing: an export needs the site.s WGS84 origin"
+  export --plan ${CLI_OUT}/plan.json --out ${CLI_OUT}/export_no_origin/plan.plan)
+set_tests_properties(cli.export_without_origin PROPERTIES FIXTURES_REQUIRED small_plan)
+plan3d_cli_error_test(export_failed_plan "check.ok = false: the plan failed its safety recheck"
+  export --plan ${CLI_OUT}/rejected/plan.rejected.json --site ${GEO_SITE} --out ${CLI_OUT}/export_failed/plan.plan)
+set_tests_properties(cli.export_failed_plan PROPERTIES FIXTURES_REQUIRED rejected_plan)
+plan3d_cli_error_test(export_bad_format "format = gpx" export --plan ${CLI_OUT}/plan.json --format gpx
+  --out ${CLI_OUT}/export_gpx/plan.gpx)
+plan3d_cli_test(pattern_circle "pattern: circle, 20 views.*check ok.*wrote" pattern --site ${GEO_SITE}
+  --out ${CLI_OUT}/pattern/initial.plan)
+plan3d_cli_test(pattern_meander_kml "pattern: meander.*check ok.*KML" pattern --site ${GEO_SITE} --pattern meander
+  --out ${CLI_OUT}/pattern/meander.kml)
+plan3d_cli_error_test(pattern_through_no_fly "the circle pattern failed its check: no mission written"
+  pattern --site ${GEO_SITE} --no-fly 10,-60,0,60,60,60 --out ${CLI_OUT}/pattern_no_fly/initial.plan)
+plan3d_cli_error_test(site_latitude_out_of_range "origin.latitude_deg = 95: must be within \\[-90, 90\\]"
+  map --site ${CMAKE_CURRENT_SOURCE_DIR}/../data/geo/bad_latitude.json --out ${CLI_OUT}/bad_lat/map.ot)
+plan3d_cli_error_test(scene_unknown_crs "scene_crs = EPSG:999999: unknown CRS"
+  map --scene ${CMAKE_CURRENT_SOURCE_DIR}/../data/malformed.obj --crs EPSG:999999 --site ${GEO_SITE}
+  --out ${CLI_OUT}/bad_crs/map.ot)

@@ -39,6 +39,8 @@ void addGraphCommand(CLI::App& app);
 void addPlanCommand(CLI::App& app);
 void addEvalCommand(CLI::App& app);
 void addBenchCommand(CLI::App& app);
+/// plan3d export and plan3d pattern: missions and map layers in WGS84 (cmd_export.cpp).
+void addExportCommands(CLI::App& app);
 void addDdsCommands(CLI::App& app);
 /// plan3d fly: a simulated drone publishing depth images, camera info and poses (DDS).
 void addFlyCommand(CLI::App& app);

@@ -19,6 +19,7 @@ int main(int argc, char** argv) {
   plan3d::cli::addPlanCommand(app);
   plan3d::cli::addEvalCommand(app);
   plan3d::cli::addBenchCommand(app);
+  plan3d::cli::addExportCommands(app);
 #ifdef PLAN3D_WITH_DDS
   plan3d::cli::addDdsCommands(app);
   plan3d::cli::addFlyCommand(app);

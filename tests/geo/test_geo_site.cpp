@@ -1,0 +1,267 @@
+// Geographic sites: GeoJSON / KML / site JSON through GDAL/OGR into the ENU frame, and every bad
+// input named.
+#include <catch2/catch.hpp>
+#include <ogr_spatialref.h>
+
+#include "core/error.hpp"
+#include "geo/crs.hpp"
+#include "geo/geo_site.hpp"
+#include "geo_files.hpp"
+
+using namespace plan3d;
+using plan3d::test::writeTemp;
+
+namespace {
+
+const GeoOrigin kOrigin{52.0, 4.37, 43.0};
+
+// A WGS84 square of `half_m` around local (cx, cy) as a GeoJSON ring, through the frame.
+std::string ringAround(const EnuFrame& f, double cx, double cy, double half_m) {
+  std::string s = "[";
+  const double c[5][2] = {{-1, -1}, {1, -1}, {1, 1}, {-1, 1}, {-1, -1}};
+  for (int i = 0; i < 5; ++i) {
+    const GeoPoint g = f.toGeo(Vec3(cx + c[i][0] * half_m, cy + c[i][1] * half_m, 0));
+    s += (i ? "," : "") + std::string("[") + toText(g.longitude_deg) + "," + toText(g.latitude_deg) + "]";
+  }
+  return s + "]";
+}
+
+std::string feature(const std::string& props, const std::string& ring) {
+  return R"({"type":"Feature","properties":)" + props + R"(,"geometry":{"type":"Polygon","coordinates":[)" + ring +
+         "]}}";
+}
+
+std::string collection(const std::vector<std::string>& features) {
+  std::string s = R"({"type":"FeatureCollection","features":[)";
+  for (size_t i = 0; i < features.size(); ++i) s += (i ? "," : "") + features[i];
+  return s + "]}";
+}
+
+std::string originFeature(const GeoOrigin& o) {
+  return R"({"type":"Feature","properties":{"role":"origin","height_m":)" + toText(o.height_m) +
+         R"(},"geometry":{"type":"Point","coordinates":[)" + toText(o.longitude_deg) + "," + toText(o.latitude_deg) +
+         "]}}";
+}
+
+}  // namespace
+
+TEST_CASE("geo site: a GeoJSON site in WGS84 lands in the ENU frame", "[geo]") {
+  const EnuFrame f(kOrigin);
+  const std::string path = writeTemp(
+      "site.geojson",
+      collection({originFeature(kOrigin),
+                  feature(R"({"role":"roi","floor_m":0,"ceiling_m":12})", ringAround(f, 0, 0, 10)),
+                  feature(R"({"role":"no_fly","floor_m":0,"ceiling_m":30,"name":"tree"})", ringAround(f, 25, 5, 3)),
+                  feature(R"({"role":"flight_area","floor_m":0,"ceiling_m":60})", ringAround(f, 0, 0, 60))}));
+  const Site site = loadGeoSite(path);
+  REQUIRE(site.origin);
+  CHECK(site.origin->latitude_deg == 52.0);
+  CHECK(site.origin->height_m == 43.0);
+  REQUIRE(site.has_roi);
+  REQUIRE(site.roi.kind == Region::Kind::kPrism);
+  const Box3 roi = site.roi.bounds();
+  // toText keeps 10 digits: ~1e-8 degrees, under a millimetre.
+  CHECK((roi.min_m - Vec3(-10, -10, 0)).norm() < 2e-3);
+  CHECK((roi.max_m - Vec3(10, 10, 12)).norm() < 2e-3);
+  REQUIRE(site.no_fly.size() == 1);
+  CHECK((site.no_fly[0].bounds().center() - Vec3(25, 5, 15)).norm() < 2e-3);
+  REQUIRE(site.flight_area);
+  CHECK(site.flight_area->bounds().max_m.z() == Approx(60));
+}
+
+TEST_CASE("geo site: heights above the ground or above the origin", "[geo]") {
+  const EnuFrame f(kOrigin);
+  const std::string zones = writeTemp(
+      "zones_heights.geojson",
+      collection({feature(R"({"role":"roi","floor_m":0,"ceiling_m":12})", ringAround(f, 0, 0, 10)),
+                  feature(R"({"role":"no_fly","floor_m":0,"ceiling_m":5,"heights":"origin"})", ringAround(f, 30, 0, 2))}));
+  const std::string site = writeTemp("site_heights.json", R"({"origin":{"latitude_deg":52.0,"longitude_deg":4.37,"height_m":43},
+    "flight_space":{"ground_z_m":-2.5},"zones":{"file":")" + zones + R"("}})");
+  const Site s = loadGeoSite(site);
+  CHECK(s.roi.bounds().min_m.z() == Approx(-2.5));   // above the ground
+  CHECK(s.roi.bounds().max_m.z() == Approx(9.5));
+  CHECK(s.no_fly.at(0).bounds().min_m.z() == Approx(0));  // above the origin
+}
+
+TEST_CASE("geo site: the site JSON's own lon/lat polygons", "[geo]") {
+  const EnuFrame f(kOrigin);
+  const std::string path = writeTemp("site_lonlat.json", R"({"origin":{"latitude_deg":52.0,"longitude_deg":4.37,"height_m":43},
+    "roi":{"polygon_lonlat":)" + ringAround(f, 5, 5, 8) + R"(,"floor_m":0,"ceiling_m":15},
+    "no_fly":[{"box":{"min":[20,20,0],"max":[25,25,10]}}]})");
+  const Site s = loadGeoSite(path);
+  CHECK((s.roi.bounds().center() - Vec3(5, 5, 7.5)).norm() < 2e-3);
+  CHECK(s.no_fly.at(0).kind == Region::Kind::kBox);
+}
+
+TEST_CASE("geo site: a KML drawn in Google Earth, roles from names and ExtendedData", "[geo]") {
+  const EnuFrame f(kOrigin);
+  auto kmlRing = [&](double cx, double cy, double h) {
+    std::string s;
+    const double c[5][2] = {{-1, -1}, {1, -1}, {1, 1}, {-1, 1}, {-1, -1}};
+    for (auto& k : c) {
+      const GeoPoint g = f.toGeo(Vec3(cx + k[0] * h, cy + k[1] * h, 0));
+      s += toText(g.longitude_deg) + "," + toText(g.latitude_deg) + ",0 ";
+    }
+    return s;
+  };
+  auto placemark = [&](const std::string& name, const std::string& data, const std::string& ring) {
+    return "<Placemark><name>" + name + "</name><ExtendedData>" + data +
+           "</ExtendedData><Polygon><outerBoundaryIs><LinearRing><coordinates>" + ring +
+           "</coordinates></LinearRing></outerBoundaryIs></Polygon></Placemark>";
+  };
+  const std::string heights = R"(<Data name="floor_m"><value>0</value></Data><Data name="ceiling_m"><value>20</value></Data>)";
+  const std::string path = writeTemp(
+      "site.kml", R"(<?xml version="1.0" encoding="UTF-8"?><kml xmlns="http://www.opengis.net/kml/2.2"><Document>)" +
+                      std::string("<Placemark><name>origin</name><Point><coordinates>4.37,52.0,43</coordinates></Point></Placemark>") +
+                      placemark("ROI church", heights, kmlRing(0, 0, 12)) +
+                      placemark("No-fly: school yard", heights, kmlRing(-30, 10, 5)) + "</Document></kml>");
+  const Site s = loadGeoSite(path);
+  REQUIRE(s.origin);
+  CHECK(s.origin->height_m == Approx(43));
+  CHECK((s.roi.bounds().max_m - Vec3(12, 12, 20)).norm() < 2e-3);
+  REQUIRE(s.no_fly.size() == 1);
+  CHECK((s.no_fly[0].bounds().center() - Vec3(-30, 10, 10)).norm() < 2e-3);
+}
+
+TEST_CASE("geo site: a source in a projected CRS (EPSG:28992) goes through PROJ", "[geo]") {
+  // Around the Amersfoort tower, RD New's defining point (155000, 463000).
+  const double x0 = 155000, y0 = 463000;
+  std::string ring = "[";
+  const double c[5][2] = {{-10, -10}, {10, -10}, {10, 10}, {-10, 10}, {-10, -10}};
+  for (int i = 0; i < 5; ++i) ring += (i ? "," : "") + std::string("[") + toText(x0 + c[i][0]) + "," + toText(y0 + c[i][1]) + "]";
+  ring += "]";
+  const std::string rd = R"({"type":"FeatureCollection","crs":{"type":"name","properties":{"name":"urn:ogc:def:crs:EPSG::28992"}},"features":[)" +
+                         feature(R"({"role":"roi","floor_m":0,"ceiling_m":40})", ring) + "]}";
+  const std::string zones = writeTemp("rd.geojson", rd);
+  // The origin: the tower's WGS84 position as GDAL/OSR gives it, asked for independently here.
+  OGRSpatialReference src, dst;
+  src.importFromEPSG(28992);
+  dst.importFromEPSG(4326);
+  src.SetAxisMappingStrategy(OAMS_TRADITIONAL_GIS_ORDER);
+  dst.SetAxisMappingStrategy(OAMS_TRADITIONAL_GIS_ORDER);
+  OGRCoordinateTransformation* t = OGRCreateCoordinateTransformation(&src, &dst);
+  REQUIRE(t);
+  double lon = x0, lat = y0;
+  REQUIRE(t->Transform(1, &lon, &lat));
+  OGRCoordinateTransformation::DestroyCT(t);
+  // The tower is at about 52.1552 N, 5.3872 E (Amersfoort datum; WGS84 differs by ~100 m).
+  CHECK(lat == Approx(52.1552).margin(0.002));
+  CHECK(lon == Approx(5.3872).margin(0.002));
+  const std::string site = writeTemp("rd_site.json", R"({"origin":{"latitude_deg":)" + toText(lat) + R"(,"longitude_deg":)" +
+                                                         toText(lon) + R"(,"height_m":0},"zones":{"file":")" + zones + R"("}})");
+  const Site s = loadGeoSite(site);
+  const Box3 b = s.roi.bounds();
+  // RD's scale factor near its origin is 0.9999079: 20 m on the grid is 20.002 m on the ground.
+  CHECK(b.center().head<2>().norm() < 0.01);
+  CHECK(b.size().x() == Approx(20.0).epsilon(2e-4));
+  CHECK(b.size().y() == Approx(20.0).epsilon(2e-4));
+  // The same file with its CRS overridden in the site.
+  const std::string noc = writeTemp("rd_nocrs.geojson", collection({feature(R"({"role":"roi","floor_m":0,"ceiling_m":40})", ring)}));
+  const std::string site2 = writeTemp("rd_site2.json", R"({"origin":{"latitude_deg":)" + toText(lat) + R"(,"longitude_deg":)" +
+                                                          toText(lon) + R"(,"height_m":0},"zones":{"file":")" + noc +
+                                                          R"(","crs":"EPSG:28992"}})");
+  CHECK((loadGeoSite(site2).roi.bounds().center() - b.center()).norm() < 1e-6);
+}
+
+TEST_CASE("geo site: bad input names the field and the value", "[geo]") {
+  const EnuFrame f(kOrigin);
+  const std::string roi = feature(R"({"role":"roi","floor_m":0,"ceiling_m":12})", ringAround(f, 0, 0, 10));
+  const std::string zones = writeTemp("ok_zones.geojson", collection({roi}));
+  SECTION("latitude out of range") {
+    const std::string p = writeTemp("bad_lat.json", R"({"origin":{"latitude_deg":95,"longitude_deg":4.37},"zones":{"file":")" + zones + R"("}})");
+    CHECK_THROWS_WITH(loadGeoSite(p), Catch::Contains("origin.latitude_deg = 95") && Catch::Contains("[-90, 90]"));
+  }
+  SECTION("an unknown CRS") {
+    const std::string p = writeTemp("bad_crs.json", R"({"origin":{"latitude_deg":52,"longitude_deg":4.37},"zones":{"file":")" + zones +
+                                                         R"(","crs":"EPSG:999999"}})");
+    CHECK_THROWS_WITH(loadGeoSite(p), Catch::Contains(".crs = EPSG:999999") && Catch::Contains("unknown CRS"));
+  }
+  SECTION("a self-intersecting polygon") {
+    std::string bow = "[";
+    const double c[5][2] = {{-10, -10}, {10, 10}, {10, -10}, {-10, 10}, {-10, -10}};
+    for (int i = 0; i < 5; ++i) {
+      const GeoPoint g = f.toGeo(Vec3(c[i][0], c[i][1], 0));
+      bow += (i ? "," : "") + std::string("[") + toText(g.longitude_deg) + "," + toText(g.latitude_deg) + "]";
+    }
+    bow += "]";
+    const std::string p = writeTemp("bow.geojson", collection({originFeature(kOrigin),
+                                                               feature(R"({"role":"no_fly","floor_m":0,"ceiling_m":9})", bow)}));
+    CHECK_THROWS_WITH(loadGeoSite(p), Catch::Contains("bow.geojson feature 1 (no_fly).footprint") &&
+                                          Catch::Contains("intersects itself"));
+  }
+  SECTION("a zone without heights") {
+    const std::string p = writeTemp("noheight.geojson",
+                                    collection({originFeature(kOrigin), feature(R"({"role":"no_fly"})", ringAround(f, 5, 5, 2))}));
+    CHECK_THROWS_WITH(loadGeoSite(p), Catch::Contains("noheight.geojson feature 1 (no_fly).floor_m = missing"));
+  }
+  SECTION("a KML without polygons") {
+    const std::string p = writeTemp("points.kml", R"(<?xml version="1.0"?><kml xmlns="http://www.opengis.net/kml/2.2"><Document>
+      <Placemark><name>origin</name><Point><coordinates>4.37,52.0,0</coordinates></Point></Placemark></Document></kml>)");
+    CHECK_THROWS_WITH(loadGeoSite(p), Catch::Contains("points.kml = no polygons"));
+  }
+  SECTION("zones kilometres from the origin") {
+    const std::string p = writeTemp("far.geojson", collection({originFeature(kOrigin),
+                                                               feature(R"({"role":"roi","floor_m":0,"ceiling_m":9})", ringAround(f, 7000, 0, 10))}));
+    CHECK_THROWS_WITH(loadGeoSite(p), Catch::Contains("far.geojson feature 1 (roi).polygon[0]") &&
+                                          Catch::Contains("7 km from the site's origin"));
+  }
+  SECTION("geographic zones without an origin") {
+    CHECK_THROWS_WITH(loadGeoSite(zones), Catch::Contains("origin = missing"));
+  }
+  SECTION("a polygon without a role") {
+    const std::string p = writeTemp("norole.geojson", collection({originFeature(kOrigin),
+                                                                  feature(R"({"floor_m":0,"ceiling_m":9})", ringAround(f, 0, 0, 3))}));
+    CHECK_THROWS_WITH(loadGeoSite(p), Catch::Contains("norole.geojson feature 1.role = missing"));
+  }
+  SECTION("an unreadable source") {
+    const std::string p = writeTemp("garbage.kml", "this is not KML");
+    CHECK_THROWS_WITH(loadGeoSite(p), Catch::Contains("garbage.kml"));
+  }
+}
+
+TEST_CASE("crs: an unknown CRS is an input error naming the option", "[geo]") {
+  CHECK_THROWS_WITH(CrsToWgs84("EPSG:123456789", "scene_crs"), Catch::Contains("scene_crs = EPSG:123456789"));
+  CHECK_THROWS_WITH(CrsToWgs84("not a crs", "scene_crs"), Catch::Contains("unknown CRS"));
+}
+
+#include <random>
+
+#include "pipeline/job.hpp"
+
+TEST_CASE("flight area: the zones outside a concave area leave exactly the area", "[geo]") {
+  // An L shape, clockwise, inside a larger box.
+  const std::vector<Vec2> area = {{0, 0}, {0, 40}, {15, 40}, {15, 15}, {40, 15}, {40, 0}};
+  const Box3 bounds(Vec3(-5, -5, 0), Vec3(45, 45, 30));
+  const std::vector<PolygonPrism> outside = outsideOfArea(area, bounds);
+  REQUIRE(outside.size() == 2);
+  for (size_t i = 0; i < outside.size(); ++i) REQUIRE_NOTHROW(outside[i].check("outside[" + toText(i) + "]"));
+  const PolygonPrism inside{area, 0, 30};
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> x(-5, 45), z(0, 30);
+  for (int k = 0; k < 5000; ++k) {
+    const Vec3 p(x(rng), x(rng), z(rng));
+    const bool in_zone = outside[0].contains(p) || outside[1].contains(p);
+    CHECK(in_zone != inside.contains(p));
+  }
+}
+
+TEST_CASE("flight area: a job keeps the drone inside the site's drawn area", "[geo]") {
+  const EnuFrame f(kOrigin);
+  const std::string zones = writeTemp(
+      "area.geojson", collection({originFeature(kOrigin),
+                                  feature(R"({"role":"flight_area","floor_m":0,"ceiling_m":40})", ringAround(f, 0, 0, 30)),
+                                  feature(R"({"role":"no_fly","floor_m":0,"ceiling_m":40})", ringAround(f, 25, 25, 2))}));
+  SiteOptions o;
+  o.site_file = zones;
+  const Job job = loadJob(o);
+  REQUIRE(job.flight_area);
+  CHECK(job.area_zones == 2);
+  CHECK(job.drawnNoFly().size() == 1);
+  CHECK(job.space.bounds.max_m.x() == Approx(30).margin(1e-3));
+  const Vec3 half(0.5, 0.5, 0.5);
+  CHECK(job.space.allows(Vec3(0, 20, 10), half));
+  CHECK_FALSE(job.space.allows(Vec3(0, 29.8, 10), half));  // the box would poke out of the area
+  CHECK_FALSE(job.space.allows(Vec3(25, 25, 10), half));   // the drawn no-fly zone
+  CHECK(job.missionSite().flight_area_m.size() == 4);
+  CHECK(job.missionSite().space.no_fly.size() == 1);
+}

@@ -1,13 +1,25 @@
 #include "geo/crs.hpp"
 
+#include <gdal_priv.h>
 #include <ogr_spatialref.h>
+
+#include <mutex>
 
 #include "core/error.hpp"
 
 namespace plan3d {
 
+void initGdal() {
+  static std::once_flag once;
+  std::call_once(once, [] {
+    GDALAllRegister();
+    CPLSetErrorHandler(CPLQuietErrorHandler);
+  });
+}
+
 CrsToWgs84::CrsToWgs84(const std::string& crs, const std::string& field)
     : source_(std::make_unique<OGRSpatialReference>()) {
+  initGdal();
   CPLErrorReset();
   if (crs.empty() || source_->SetFromUserInput(crs.c_str()) != OGRERR_NONE)
     throw InputError(field, crs.empty() ? "empty" : crs,

@@ -14,6 +14,10 @@ class OGRCoordinateTransformation;
 
 namespace plan3d {
 
+/// Registers GDAL's drivers once and keeps its own error printing quiet: plan3d's errors carry
+/// GDAL's message (CPLGetLastErrorMsg) with the field that caused it. Thread-safe.
+void initGdal();
+
 /// NOT thread-safe (PROJ transformation objects keep state); one per thread.
 class CrsToWgs84 {
  public:

@@ -9,7 +9,6 @@
 #include <cstdlib>
 #include <filesystem>
 #include <memory>
-#include <mutex>
 
 #include "core/error.hpp"
 #include "core/files.hpp"
@@ -18,10 +17,6 @@
 namespace plan3d {
 namespace {
 
-void registerGdal() {
-  static std::once_flag once;
-  std::call_once(once, [] { GDALAllRegister(); });
-}
 
 std::string lower(std::string s) {
   std::transform(s.begin(), s.end(), s.begin(), [](unsigned char c) { return std::tolower(c); });
@@ -82,7 +77,7 @@ std::vector<GeoPoint> ringPoints(const OGRLinearRing& ring, const CrsToWgs84* cr
 }  // namespace
 
 GeoSource readGeoSource(const std::string& path, const std::string& crs_override) {
-  registerGdal();
+  initGdal();
   CPLErrorReset();
   GDALDatasetUniquePtr ds(GDALDataset::Open(path.c_str(), GDAL_OF_VECTOR | GDAL_OF_READONLY));
   if (!ds) {
@@ -175,7 +170,7 @@ PolygonPrism localPrism(const GeoZone& zone, const EnuFrame& frame, double groun
     if (d > kMaxSiteRadius_m) {
       throw InputError(zone.field + ".polygon[" + toText(k) + "]",
                        toText(g.longitude_deg) + ", " + toText(g.latitude_deg),
-                       "lies " + toText(std::round(d) / 1000.0) + " km from the site's origin (at most " +
+                       "lies " + toText(std::round(d / 100.0) / 10.0) + " km from the site's origin (at most " +
                            toText(kMaxSiteRadius_m / 1000.0) + " km): check the origin and the zone's CRS");
     }
     p.footprint_m.push_back(local.head<2>());

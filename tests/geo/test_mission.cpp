@@ -34,7 +34,8 @@ const Planned& housePlan() {
     const test::House& h = test::house(400);
     PlanJobOptions o;
     o.budget = {Budget::Kind::kDistance, 150};
-    o.home_m = Vec3(-18, -18, 6);  // a take-off spot off the house, known free in the scan
+    // Home beside a graph view (known free, as a pilot would pick a spot the scan saw).
+    o.home_m = h.graph().views[3].position_m + Vec3(0.05, 0.05, 0.0);
     const PlanJobResult r = planJob(h.prep, o);
     REQUIRE(r.check_errors.empty());
     return Planned{r.plan, h.job()};
@@ -125,7 +126,7 @@ TEST_CASE("mission: QGC .plan follows the checked segments, with the documented 
     REQUIRE(shot.at("command") == 2000);  // IMAGE_START_CAPTURE
     CHECK(shot.at("params")[2] == 1);     // one image
     CHECK(shot.at("params")[3] == ++images);
-    CHECK(mount.at("params")[6] == 2);    // MAV_MOUNT_MODE_MAVLINK_TARGETING
+    CHECK(mount[6] == 2);    // MAV_MOUNT_MODE_MAVLINK_TARGETING
     CHECK(wp.at("params")[0].get<double>() == TrajectoryParams{}.view_time_s);
     // Which viewpoint: the one at this waypoint.
     const Vec3 at = frame.toLocal(GeoPoint{wp["params"][4], wp["params"][5], home[2].get<double>() + wp["params"][6].get<double>()});
@@ -135,8 +136,8 @@ TEST_CASE("mission: QGC .plan follows the checked segments, with the documented 
     REQUIRE(v);
     ++views;
     // MAVLink's gimbal pitch: negative looks down; the views look down at the house.
-    CHECK(mount.at("params")[0].get<double>() == Approx(radToDeg(v->pose.pitch_rad)));
-    CHECK(mount.at("params")[0].get<double>() <= 0);
+    CHECK(mount[0].get<double>() == Approx(radToDeg(v->pose.pitch_rad)));
+    CHECK(mount[0].get<double>() <= 0);
     CHECK(wp.at("params")[3].get<double>() == Approx(headingOfAxis(v->pose)).margin(1e-6));
   }
   size_t expected = 0;
@@ -201,9 +202,9 @@ TEST_CASE("mission: KML read back by OGR: path, captures with heading and tilt, 
         const OGRLineString& ls = *g->toLineString();
         REQUIRE(size_t(ls.getNumPoints()) == m.waypoints.size() + 1);  // home, climb top, path, land
         // relativeToGround altitudes: height above home.
-        for (int k = 1; k + 1 < ls.getNumPoints(); ++k) {
+        for (int k = 1; k < ls.getNumPoints(); ++k) {
           const Vec3 local = frame.toLocal(GeoPoint{ls.getY(k), ls.getX(k), m.home.height_m + ls.getZ(k)});
-          CHECK((local - m.waypoints[k].local_m).norm() < 1e-3);
+          CHECK((local - m.waypoints[k - 1].local_m).norm() < 1e-3);
         }
       } else if (type == wkbPoint && std::string(f->GetFieldAsString("type")) == "capture") {
         ++captures;

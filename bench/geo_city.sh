@@ -20,11 +20,15 @@ P3=$BUILD/bin/plan3d
 head -1 "$SCENE" | grep -q "origin (CRS) 90857.150 435686.341" ||
   { echo "geo_city: unexpected tile origin in $SCENE" >&2; exit 1; }
 PLACE=(--scene "$SCENE" --crs EPSG:28992 --crs-offset 90857.150,435686.341,43.3 --site "$SITE")
-CAM=(--views 16 --width 300 --height 225 --focal 172.5 --resolution 0.4)
-"$P3" map "${PLACE[@]}" "${CAM[@]}" --out "$OUT/map.ot" --json "$OUT/map.json"
-"$P3" plan "${PLACE[@]}" "${CAM[@]}" --map "$OUT/map.ot" --candidates 1500 --budget-m 700 \
+# The initial circle, flown (simulated) for the map and written as the first flight's mission: a
+# 35 m radius keeps it off the crane's no-fly zone (the default radius would cross it, and
+# plan3d pattern refuses that).
+PATTERN=(--views 16 --radius 35)
+CAM=(--width 300 --height 225 --focal 172.5 --resolution 0.4)
+"$P3" map "${PLACE[@]}" "${PATTERN[@]}" "${CAM[@]}" --out "$OUT/map.ot" --json "$OUT/map.json"
+"$P3" plan "${PLACE[@]}" "${PATTERN[@]}" "${CAM[@]}" --map "$OUT/map.ot" --candidates 1500 --budget-m 700 \
   --out "$OUT/plan.json" --json "$OUT/plan_summary.json"
 for f in plan kml geojson; do "$P3" export --plan "$OUT/plan.json" --out "$OUT/plan.$f"; done
-"$P3" pattern "${PLACE[@]}" --out "$OUT/initial.plan"
+"$P3" pattern "${PLACE[@]}" "${PATTERN[@]}" --out "$OUT/initial.plan"
 /usr/bin/python3 "$ROOT/bench/kml_picture.py" --kml "$OUT/plan.kml" --out "$ROOT/docs/results/delfshaven_plan_kml.png" \
   --mesh "$SCENE" --mesh-crs EPSG:28992 --mesh-offset 90857.150,435686.341

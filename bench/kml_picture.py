@@ -91,6 +91,7 @@ def main():
     def outline(g, width_m):
         return g.GetBoundary().Buffer(width_m)
 
+    burn([g for r, g in feats if r == "roi"], (190, 230, 190))  # under the roofs
     if a.mesh:
         crs = osr.SpatialReference()
         crs.SetFromUserInput(a.mesh_crs)
@@ -123,12 +124,11 @@ def main():
             roofs.append(poly)
         burn(roofs, (150, 150, 150), all_touched=True)
 
-    burn([g for r, g in feats if r == "roi"], (120, 200, 120))
-    burn([outline(g, 0.4) for r, g in feats if r == "roi"], (30, 120, 30))
+    burn([outline(g, 0.5) for r, g in feats if r == "roi"], (30, 140, 30))
     burn([g for r, g in feats if r == "no_fly"], (230, 90, 80))
     burn([outline(g, 0.8) for g in area], (40, 80, 220))
     burn([g.Buffer(0.35) for r, g in feats if r == "path"], (230, 170, 0))
-    burn([g.Buffer(1.2) for r, g in feats if r in ("capture", "matching")], (20, 20, 20))
+    burn([g.Buffer(0.6) for r, g in feats if r in ("capture", "matching")], (20, 20, 20))
     gdal.GetDriverByName("PNG").CreateCopy(a.out, mem)
     print(f"wrote {a.out} ({w}x{h} px, {px:.3f} m/px, UTM zone of the site)")
 

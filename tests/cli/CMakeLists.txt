@@ -156,7 +156,7 @@ set_tests_properties(cli.export_without_origin PROPERTIES FIXTURES_REQUIRED smal
 plan3d_cli_error_test(export_failed_plan "check.ok = false: the plan failed its safety recheck"
   export --plan ${CLI_OUT}/rejected/plan.rejected.json --site ${GEO_SITE} --out ${CLI_OUT}/export_failed/plan.plan)
 set_tests_properties(cli.export_failed_plan PROPERTIES FIXTURES_REQUIRED rejected_plan)
-plan3d_cli_error_test(export_bad_format "format = gpx" export --plan ${CLI_OUT}/plan.json --format gpx
+plan3d_cli_error_test(export_bad_format "--format: gpx not in" export --plan ${CLI_OUT}/plan.json --format gpx
   --out ${CLI_OUT}/export_gpx/plan.gpx)
 plan3d_cli_test(pattern_circle "pattern: circle, 20 views.*check ok.*wrote" pattern --site ${GEO_SITE}
   --out ${CLI_OUT}/pattern/initial.plan)

@@ -21,6 +21,7 @@ void refuseKeys(const Json& options) {
       {{"prepare", "graph_file", nullptr}, "files are the service's own"},
       {{"prepare", "site", "site_file"}, "files are the service's own"},
       {{"prepare", "scan", "colmap_workspace"}, "files are the service's own"},
+      {{"prepare", "scan", "colmap_transform"}, "files are the service's own"},
       {{"prepare", "site", "scene"}, "set through request.scene"},
       {{"prepare", "site", "roi"}, "set through request.roi"},
       {{"prepare", "site", "no_fly"}, "set through request.no_fly"},

@@ -169,3 +169,16 @@ plan3d_cli_error_test(site_latitude_out_of_range "origin.latitude_deg = 95: must
 plan3d_cli_error_test(scene_unknown_crs "scene_crs = EPSG:999999: unknown CRS"
   map --scene ${CMAKE_CURRENT_SOURCE_DIR}/../data/malformed.obj --crs EPSG:999999 --site ${GEO_SITE}
   --out ${CLI_OUT}/bad_crs/map.ot)
+# A Dutch city model in EPSG:28992 placed at a site drawn in WGS84 (only where ../shared has it):
+# its initial circle is checked against the mesh, the flight area and the crane's no-fly zone.
+set(DELFSHAVEN ${PLAN3D_SHARED_DIR}/scenes/cj_delfshaven_block150.obj)
+if(EXISTS ${DELFSHAVEN})
+  set(DELFSHAVEN_PLACE --scene ${DELFSHAVEN} --crs EPSG:28992 --crs-offset 90857.150,435686.341,43.3
+    --site ${PROJECT_SOURCE_DIR}/deploy/sites/delfshaven.geojson)
+  plan3d_cli_test(pattern_delfshaven "pattern: circle, 16 views.*check ok" pattern ${DELFSHAVEN_PLACE}
+    --views 16 --radius 35 --out ${CLI_OUT}/delfshaven/initial.plan)
+  set_tests_properties(cli.pattern_delfshaven PROPERTIES LABELS "cli;shared")
+  plan3d_cli_error_test(pattern_delfshaven_crane "segment [0-9]+ leaves the flight space or touches a no-fly zone"
+    pattern ${DELFSHAVEN_PLACE} --views 16 --out ${CLI_OUT}/delfshaven_crane/initial.plan)
+  set_tests_properties(cli.pattern_delfshaven_crane PROPERTIES LABELS "cli;shared")
+endif()

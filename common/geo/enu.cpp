@@ -53,7 +53,8 @@ Eigen::Isometry3d EnuFrame::enuFromEcef() const {
 double compassHeadingDeg(double yaw_rad) {
   double h = std::fmod(90.0 - radToDeg(yaw_rad), 360.0);
   if (h < 0) h += 360.0;
-  if (h >= 360.0) h -= 360.0;
+  // -1e-14 (north through rounding) is north, not 359.99999999999997.
+  if (h >= 360.0 - 1e-9) h = 0.0;
   return h;
 }
 

@@ -162,6 +162,10 @@ plan3d_cli_test(pattern_circle "pattern: circle, 20 views.*check ok.*wrote" patt
   --out ${CLI_OUT}/pattern/initial.plan)
 plan3d_cli_test(pattern_meander_kml "pattern: meander.*check ok.*KML" pattern --site ${GEO_SITE} --pattern meander
   --out ${CLI_OUT}/pattern/meander.kml)
+# A real site drawn in WGS84, no mesh: the first flight's mission from the site alone.
+plan3d_cli_test(pattern_real_site "pattern: circle, 16 views.*check ok.*wrote" pattern
+  --site ${PROJECT_SOURCE_DIR}/deploy/sites/delfshaven.geojson --views 16 --radius 35
+  --out ${CLI_OUT}/pattern_real/initial.plan)
 plan3d_cli_error_test(pattern_through_no_fly "the circle pattern failed its check: no mission written"
   pattern --site ${GEO_SITE} --no-fly 10,-60,0,60,60,60 --out ${CLI_OUT}/pattern_no_fly/initial.plan)
 plan3d_cli_error_test(site_latitude_out_of_range "origin.latitude_deg = 95: must be within \\[-90, 90\\]"

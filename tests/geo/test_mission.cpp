@@ -302,3 +302,48 @@ TEST_CASE("mission: writing is atomic: a file that cannot be written leaves noth
   writeMission(m, ExportFormat::kQgc, out);
   CHECK(Json::parse(readFile(out)).at("fileType") == "Plan");
 }
+
+TEST_CASE("mission: the geofence is the drawn flight area and the zones the path keeps clear of", "[geo][export]") {
+  // A hand-made closed tour over a low no-fly zone (a shed), beside a tall one (a crane).
+  Plan plan;
+  const std::vector<Vec3> pts = {{0, 0, 10}, {20, 0, 10}, {20, 20, 12}, {0, 0, 10}};
+  for (size_t i = 0; i < pts.size(); ++i) {
+    PlanViewpoint v;
+    v.pose.position_m = pts[i];
+    v.pose.yaw_rad = kPi / 2;  // looking north
+    v.pose.pitch_rad = -kPi / 4;
+    v.type = i + 1 == pts.size() ? PlanViewpoint::Type::kHome : PlanViewpoint::Type::kCapture;
+    plan.viewpoints.push_back(v);
+    if (i > 0) plan.segments.push_back({pts[i - 1], pts[i]});
+  }
+  MissionSite site;
+  site.roi = Region::fromBox(Box3(Vec3(5, 5, 0), Vec3(15, 15, 8)));
+  site.space.bounds = Box3(Vec3(-30, -30, 0), Vec3(30, 30, 40));
+  site.flight_area_m = {{-30, -30}, {30, -30}, {30, 30}, {-10, 30}};
+  site.space.no_fly = {Region::fromBox(Box3(Vec3(8, -2, 0), Vec3(12, 2, 4))),     // the path passes over it
+                       Region::fromBox(Box3(Vec3(25, 25, 0), Vec3(28, 28, 40)))};  // clear of the path
+  const Mission m = buildMission(plan, site, kOrigin, TrajectoryParams{});
+  const Json j = Json::parse(missionText(m, ExportFormat::kQgc));
+  const EnuFrame frame(kOrigin);
+  std::vector<Json> inclusions, exclusions;
+  for (const Json& p : j["geoFence"]["polygons"]) (p["inclusion"].get<bool>() ? inclusions : exclusions).push_back(p);
+  REQUIRE(inclusions.size() == 1);
+  REQUIRE(inclusions[0]["polygon"].size() == site.flight_area_m.size());
+  for (size_t i = 0; i < site.flight_area_m.size(); ++i) {
+    const Json& ll = inclusions[0]["polygon"][i];
+    const Vec3 local = frame.toLocal(GeoPoint{ll[0], ll[1], kOrigin.height_m});
+    CHECK((local.head<2>() - site.flight_area_m[i]).norm() < 1e-3);
+  }
+  REQUIRE(exclusions.size() == 1);  // the crane; the shed would stop a flight that passes over it
+  const Json& c = exclusions[0]["polygon"][0];
+  CHECK(frame.toLocal(GeoPoint{c[0], c[1], kOrigin.height_m}).head<2>().x() == Approx(25).margin(1e-3));
+  REQUIRE(m.warnings.size() == 1);
+  CHECK(m.warnings[0].find("no-fly zone 0") != std::string::npos);
+  // Looking north is heading 0; 45 degrees down is gimbal pitch -45.
+  for (const MissionWaypoint& w : m.waypoints) {
+    if (w.action != MissionWaypoint::Action::kCapture) continue;
+    CHECK(w.heading_deg == Approx(0).margin(1e-9));
+    CHECK(w.gimbal_pitch_deg == Approx(-45));
+  }
+  CHECK(j["mission"]["items"].back()["command"] == 21);  // lands where it took off
+}

@@ -6,6 +6,7 @@
 
 #include "cli_common.hpp"
 #include "core/files.hpp"
+#include "geo/geo_site.hpp"
 #include "geo/mission.hpp"
 #include "io/options_json.hpp"
 #include "io/plan_json.hpp"
@@ -105,9 +106,12 @@ struct PatternArgs {
   std::string plan_json;
 };
 
-void runPattern(const PatternArgs& a) {
+void runPattern(const PatternArgs& a, const CLI::App& cmd) {
   const ExportFormat format = formatFor(a.format, a.out);
-  const Job job = loadJob(a.site);
+  // A real site (its file gives the ROI, no --scene): no mesh, so no built-in scene is checked
+  // against; the first flight is the one that maps it.
+  const bool real_site = cmd.count("--scene") == 0 && !a.site.site_file.empty() && loadGeoSite(a.site.site_file).has_roi;
+  const Job job = real_site ? loadSiteJob(a.site, a.site.site_file) : loadJob(a.site);
   const GeoOrigin& origin = requireOrigin(job, a.site);
   const PatternPlan p = initialPatternPlan(job, a.scan, a.drone, a.trajectory, a.motion.check_step_m);
   if (!a.plan_json.empty()) {
@@ -156,7 +160,7 @@ void addExportCommands(CLI::App& app) {
         ->check(CLI::IsMember({"qgc", "wpl", "kml", "geojson", "csv"}));
     cmd->add_option("--out", a->out, "mission file to write (atomically)")->capture_default_str();
     cmd->add_option("--plan-json", a->plan_json, "also write the pattern as plan.json (with its check)");
-    cmd->callback([a] { runPattern(*a); });
+    cmd->callback([a, cmd] { runPattern(*a, *cmd); });
   }
 }
 

@@ -15,6 +15,7 @@ import sys
 from osgeo import gdal, ogr, osr
 
 gdal.UseExceptions()
+gdal.SetConfigOption("GDAL_PAM_ENABLED", "NO")  # no .aux.xml beside the PNG
 
 
 def utm_for(lon, lat):

@@ -165,6 +165,7 @@ void toRequest(const PlanRequestOptions& o, dds::Owned<plan3d_msgs_srv_dds__Plan
   Json& s = options["prepare"]["site"];
   for (const char* key : {"site_file", "scene", "roi", "no_fly", "flight_bounds", "min_altitude_m"}) s.erase(key);
   options["prepare"]["scan"].erase("colmap_workspace");
+  options["prepare"]["scan"].erase("colmap_transform");
   for (const char* key : {"method", "budget", "home_m", "time_limit_s", "flown"}) options["plan"].erase(key);
   out->options_ = dds::dupString(options.dump());
   out->map_source_ = dds::dupString(enumName(o.map_source));

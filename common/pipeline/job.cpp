@@ -63,9 +63,17 @@ Scene placeSceneInEnu(const SiteOptions& options, const GeoOrigin& origin) {
   const EnuFrame frame(origin);
   TriangleMesh mesh = loadMesh(options.scene, options.mesh);
   const Vec3 offset = options.scene_offset_m.value_or(Vec3::Zero());
-  for (Eigen::Vector3f& v : mesh.vertices_m) {
-    const Vec3 local = frame.toLocal(crs.transform(v.cast<double>() + offset, "scene"));
-    v = local.cast<float>();
+  for (size_t i = 0; i < mesh.vertices_m.size(); ++i) {
+    Eigen::Vector3f& v = mesh.vertices_m[i];
+    GeoPoint g;
+    try {
+      g = crs.transform(v.cast<double>() + offset, "scene");
+      g.check("scene");
+    } catch (const InputError& e) {
+      throw InputError("scene_crs", options.scene_crs,
+                       "cannot place vertex " + toText(i) + " on Earth (" + e.what() + "): check the CRS and the offset");
+    }
+    v = frame.toLocal(g).cast<float>();
   }
   const Box3 b = mesh.bounds();
   if (std::max(b.max_m.head<2>().norm(), b.min_m.head<2>().norm()) > kMaxSiteRadius_m)

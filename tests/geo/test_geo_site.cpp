@@ -265,3 +265,32 @@ TEST_CASE("flight area: a job keeps the drone inside the site's drawn area", "[g
   CHECK(job.missionSite().flight_area_m.size() == 4);
   CHECK(job.missionSite().space.no_fly.size() == 1);
 }
+
+TEST_CASE("scene crs: a mesh in EPSG:28992 plus its tile offset lands at the site's origin", "[geo]") {
+  // A 10 x 10 x 5 m block whose tile origin is 5 m south-west of the Amersfoort tower (RD 155000, 463000).
+  const std::string obj = writeTemp("rd_block.obj",
+                                    "v 0 0 0\nv 10 0 0\nv 10 10 0\nv 0 10 0\nv 0 0 5\nv 10 0 5\nv 10 10 5\nv 0 10 5\n"
+                                    "f 5 6 7\nf 5 7 8\nf 1 2 6\nf 1 6 5\nf 2 3 7\nf 2 7 6\nf 3 4 8\nf 3 8 7\nf 4 1 5\nf 4 5 8\n");
+  OGRSpatialReference src, dst;
+  src.importFromEPSG(28992);
+  dst.importFromEPSG(4326);
+  src.SetAxisMappingStrategy(OAMS_TRADITIONAL_GIS_ORDER);
+  dst.SetAxisMappingStrategy(OAMS_TRADITIONAL_GIS_ORDER);
+  OGRCoordinateTransformation* t = OGRCreateCoordinateTransformation(&src, &dst);
+  REQUIRE(t);
+  double lon = 155000, lat = 463000;
+  REQUIRE(t->Transform(1, &lon, &lat));
+  OGRCoordinateTransformation::DestroyCT(t);
+  SiteOptions o;
+  o.scene = obj;
+  o.scene_crs = "EPSG:28992";
+  o.scene_offset_m = Vec3(154995, 462995, 43.3);  // the tile origin, NAP -> ellipsoidal
+  const Scene s = placeSceneInEnu(o, GeoOrigin{lat, lon, 43.3});
+  const Box3 b = s.building_bounds;
+  CHECK(b.center().head<2>().norm() < 0.01);               // the block's centre is the tower
+  CHECK(b.size().x() == Approx(10).epsilon(2e-4));          // RD's scale there: 0.9999
+  CHECK(s.ground_z_m == Approx(0).margin(1e-3));            // NAP 0 at the origin's height
+  CHECK(b.max_m.z() == Approx(5).margin(1e-3));
+  o.scene_crs = "EPSG:4326";  // read as degrees, the block lands far away
+  CHECK_THROWS_WITH(placeSceneInEnu(o, GeoOrigin{lat, lon, 43.3}), Catch::Contains("scene_crs = EPSG:4326"));
+}

@@ -44,9 +44,15 @@
           <topic>rt/plan3d/candidates</topic>
           <topic>rt/plan3d/status</topic>
           <topic>ros_discovery_info</topic>
+          <topic>rr/plan3d/graphReply</topic>
         </topics></publish>
         <subscribe><topics>
           <topic>rt/plan3d/octomap</topic>
+          <topic>rt/plan3d/octomap/sequence</topic>
+          <topic>rt/plan3d/occupancy_updates</topic>
+          <topic>rt/plan3d/depth/pose</topic>
+          <topic>rt/plan3d/points/origin</topic>
+          <topic>rq/plan3d/graphRequest</topic>
         </topics></subscribe>
       </allow_rule>
       <default>DENY</default>
@@ -67,6 +73,7 @@
           <topic>rt/plan3d/scoring/jobs</topic>
           <topic>rt/plan3d/scoring/tasks</topic>
           <topic>ros_discovery_info</topic>
+          <topic>rq/plan3d/graphRequest</topic>
         </topics></publish>
         <subscribe><topics>
           <topic>rq/plan3d/planRequest</topic>
@@ -76,6 +83,10 @@
           <topic>rt/plan3d/octomap</topic>
           <topic>rt/plan3d/octomap/sequence</topic>
           <topic>rt/plan3d/occupancy_updates</topic>
+          <topic>rt/plan3d/depth/pose</topic>
+          <topic>rt/plan3d/points/origin</topic>
+          <topic>rt/plan3d/graph</topic>
+          <topic>rr/plan3d/graphReply</topic>
         </topics></subscribe>
       </allow_rule>
       <default>DENY</default>
@@ -119,6 +130,8 @@
           <topic>rt/plan3d/plan_markers</topic>
           <topic>rt/plan3d/scoring/jobs</topic>
           <topic>rt/plan3d/scoring/tasks</topic>
+          <topic>rq/plan3d/graphRequest</topic>
+          <topic>rr/plan3d/graphReply</topic>
         </topics></publish>
         <subscribe><topics>
           <topic>rt/plan3d/depth/image</topic>
@@ -133,6 +146,9 @@
           <topic>rt/plan3d/scoring/results</topic>
           <topic>rt/plan3d/octomap/sequence</topic>
           <topic>rt/plan3d/occupancy_updates</topic>
+          <topic>rt/plan3d/graph</topic>
+          <topic>rq/plan3d/graphRequest</topic>
+          <topic>rr/plan3d/graphReply</topic>
         </topics></subscribe>
       </allow_rule>
       <default>DENY</default>

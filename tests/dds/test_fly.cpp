@@ -256,7 +256,9 @@ void liveLoop(const std::string& scene, int domain) {
                 camera),
            {"--json", (d / "fly0.json").string()}),
       d / "fly0.log", 400);
-  run(with(with(with({"call", "plan", "--map", "live", "--budget", "150"}, request), camera),
+  // The courtyard's images are 4x larger: shorter flights keep the test's time near the house's.
+  const std::string budget1 = scene == "house" ? "150" : "100", budget2 = scene == "house" ? "100" : "60";
+  run(with(with(with({"call", "plan", "--map", "live", "--budget", budget1}, request), camera),
            {"--out", (d / "p1.json").string()}),
       d / "call1.log", 700);
   const Json p1 = readJson(d / "p1.json");
@@ -269,12 +271,12 @@ void liveLoop(const std::string& scene, int domain) {
                                                                   std::to_string(p1.at("map").at("sequence").get<size_t>()), 0) == 0);
   REQUIRE(p1.at("captures").get<size_t>() > 0);
   CHECK(p1.at("map").at("roi_voxels").at("occupied").get<size_t>() > 0);
-  run(with(with({"fly", "--scene", s, "--plan", (d / "p1.json").string(), "--rate-hz", "0", "--wait-integrated", "300"},
+  run(with(with({"fly", "--scene", s, "--plan", (d / "p1.json").string(), "--rate-hz", "0", "--wait-integrated", "800"},
                 camera),
            {"--json", (d / "fly1.json").string()}),
-      d / "fly1.log", 400);
+      d / "fly1.log", 900);
   const size_t flown1 = readJson(d / "fly1.json").at("images").get<size_t>();
-  run(with(with(with({"call", "plan", "--map", "live", "--flown", (d / "p1.json").string(), "--budget", "100"}, request),
+  run(with(with(with({"call", "plan", "--map", "live", "--flown", (d / "p1.json").string(), "--budget", budget2}, request),
                 camera),
            {"--out", (d / "p2.json").string()}),
       d / "call2.log", 700);
@@ -283,16 +285,16 @@ void liveLoop(const std::string& scene, int domain) {
   // The first plan's images are in the map.
   CHECK(p2.at("map").at("scans").get<size_t>() == 10 + flown1);
   CHECK(p2.at("map").at("graph_source").get<std::string>().rfind("graph service", 0) == 0);
-  CHECK(p2.at("length_m").get<double>() <= 100 + 1e-6);
+  CHECK(p2.at("length_m").get<double>() <= std::stod(budget2) + 1e-6);
   // It starts where the first flight ended.
   const Json& end1 = p1.at("viewpoints").back().at("position");
   const Json& start2 = p2.at("viewpoints").front();
   CHECK(start2.at("type") == "home");
   for (int k = 0; k < 3; ++k) CHECK(start2.at("position")[k].get<double>() == Approx(end1[k].get<double>()).margin(1e-9));
-  run(with(with({"fly", "--scene", s, "--plan", (d / "p2.json").string(), "--rate-hz", "0", "--wait-integrated", "300"},
+  run(with(with({"fly", "--scene", s, "--plan", (d / "p2.json").string(), "--rate-hz", "0", "--wait-integrated", "800"},
                 camera),
            {"--json", (d / "fly2.json").string()}),
-      d / "fly2.log", 400);
+      d / "fly2.log", 900);
   CHECK(up.running());
 }
 

@@ -15,8 +15,16 @@ if(PLAN3D_SANITIZER STREQUAL "asan-ubsan")
 elseif(PLAN3D_SANITIZER STREQUAL "tsan")
   target_compile_options(plan3d_sanitizers INTERFACE -fsanitize=thread -fno-omit-frame-pointer)
   target_link_options(plan3d_sanitizers INTERFACE -fsanitize=thread)
+elseif(PLAN3D_SANITIZER STREQUAL "fuzz")
+  # libFuzzer's coverage instrumentation everywhere; only the driver links -fsanitize=fuzzer (its main).
+  if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+    message(FATAL_ERROR "PLAN3D_SANITIZER=fuzz needs clang (tools/fuzz configures it)")
+  endif()
+  target_compile_options(plan3d_sanitizers INTERFACE
+    -fsanitize=fuzzer-no-link,address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  target_link_options(plan3d_sanitizers INTERFACE -fsanitize=address,undefined)
 elseif(NOT PLAN3D_SANITIZER STREQUAL "")
-  message(FATAL_ERROR "PLAN3D_SANITIZER must be '', 'asan-ubsan' or 'tsan', got '${PLAN3D_SANITIZER}'")
+  message(FATAL_ERROR "PLAN3D_SANITIZER must be '', 'asan-ubsan', 'tsan' or 'fuzz', got '${PLAN3D_SANITIZER}'")
 endif()
 
 # plan3d_add_module(NAME SOURCES ... DEPS ...): one static library per module, aliased plan3d::NAME.

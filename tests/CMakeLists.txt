@@ -75,3 +75,4 @@ else()
 endif()
 
 add_subdirectory(cli)
+add_subdirectory(fuzz)

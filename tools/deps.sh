@@ -7,11 +7,16 @@ PLAN3D_APT_PACKAGES=(
   nlohmann-json3-dev libcli11-dev libspdlog-dev libnanoflann-dev coinor-libcbc-dev libpng-dev
   cyclonedds-dev cyclonedds-tools catch2 iproute2
 )
+# Only for tools/fuzz (installed on demand there): clang with its libFuzzer + sanitizer runtimes.
+PLAN3D_FUZZ_APT_PACKAGES=(clang-14 libclang-rt-14-dev)
 
+# plan3d_install_deps [PACKAGES...]: installs what is missing (default: PLAN3D_APT_PACKAGES).
 plan3d_install_deps() {
   local missing=()
   local p
-  for p in "${PLAN3D_APT_PACKAGES[@]}"; do
+  local wanted=("$@")
+  [ ${#wanted[@]} -gt 0 ] || wanted=("${PLAN3D_APT_PACKAGES[@]}")
+  for p in "${wanted[@]}"; do
     dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
   done
   if [ ${#missing[@]} -eq 0 ]; then

@@ -10,11 +10,6 @@ namespace {
 
 constexpr char kMagic[8] = {'P', '3', 'D', 'G', 'R', 'A', 'P', 'H'};
 
-uint64_t fnv1a(const char* data, size_t n) {
-  uint64_t h = 1469598103934665603ull;
-  for (size_t i = 0; i < n; ++i) h = (h ^ static_cast<uint8_t>(data[i])) * 1099511628211ull;
-  return h;
-}
 
 class Writer {
  public:
@@ -76,6 +71,12 @@ class Reader {
 
 }  // namespace
 
+uint64_t graphFileChecksum(const char* data, size_t n) {
+  uint64_t h = 1469598103934665603ull;  // FNV-1a, 64 bit
+  for (size_t i = 0; i < n; ++i) h = (h ^ static_cast<uint8_t>(data[i])) * 1099511628211ull;
+  return h;
+}
+
 void saveGraph(const ViewpointGraph& g, const std::string& path) {
   Writer w;
   w.data().append(kMagic, sizeof(kMagic));
@@ -112,19 +113,20 @@ void saveGraph(const ViewpointGraph& g, const std::string& path) {
     w.put(g.voxel_centers_m[i].z());
     w.put<uint16_t>(i < g.voxel_observations.size() ? g.voxel_observations[i] : 0);
   }
-  w.put<uint64_t>(fnv1a(w.data().data(), w.data().size()));
+  w.put<uint64_t>(graphFileChecksum(w.data().data(), w.data().size()));
   writeFileAtomic(path, [&](std::ostream& out) { out.write(w.data().data(), static_cast<std::streamsize>(w.data().size())); },
                   "graph file");
 }
 
-ViewpointGraph loadGraph(const std::string& path) {
-  const std::string data = readFile(path, "graph file");
+ViewpointGraph loadGraph(const std::string& path) { return graphFromBytes(readFile(path, "graph file"), path); }
+
+ViewpointGraph graphFromBytes(const std::string& data, const std::string& path) {
   Reader r(data, path);
   if (data.size() < sizeof(kMagic) + 4 + 8 || std::memcmp(data.data(), kMagic, sizeof(kMagic)) != 0)
     r.fail("not a plan3d graph file (bad magic)");
   uint64_t stored;
   std::memcpy(&stored, data.data() + data.size() - 8, 8);
-  if (stored != fnv1a(data.data(), data.size() - 8)) r.fail("checksum mismatch (corrupt or truncated file)");
+  if (stored != graphFileChecksum(data.data(), data.size() - 8)) r.fail("checksum mismatch (corrupt or truncated file)");
   r.setEnd(data.size() - 8);
   r.get<uint64_t>("magic");
   const auto version = r.get<uint32_t>("version");

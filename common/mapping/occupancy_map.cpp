@@ -11,11 +11,13 @@
 #include <filesystem>
 #include <fstream>
 #include <limits>
+#include <sstream>
 #include <unordered_map>
 
 #include "core/error.hpp"
 #include "core/files.hpp"
 #include "core/timer.hpp"
+#include "mapping/octree_data.hpp"
 #include "mapping/voxel_grid.hpp"
 
 namespace plan3d {
@@ -430,32 +432,105 @@ void OccupancyMap::save(const std::string& path) const {
 OccupancyMap OccupancyMap::load(const std::string& path, const MapParams& params) {
   std::error_code ec;
   if (!std::filesystem::is_regular_file(path, ec)) throw InputError("map file", path, "no such file");
-  MapParams p = params;
   const bool binary = path.size() >= 3 && path.substr(path.size() - 3) == ".bt";
+  return fromFileBytes(readFile(path, "map file"), path, binary, params);
+}
+
+namespace {
+
+// The header of an OctoMap file (AbstractOcTree::readHeader's keys): the first line, then "key
+// value" lines until "data" (comments start with '#'; other keys are skipped as OctoMap does).
+// Parsed here rather than by OctoMap so that what is checked is what is read.
+struct OctreeFileHeader {
+  std::string id;
+  double resolution_m = 0;
+  size_t data_offset = 0;
+};
+
+OctreeFileHeader readOctreeHeader(const std::string& bytes, const std::string& first_line, const std::string& name,
+                                  bool needs_id) {
+  OctreeFileHeader h;
+  size_t pos = 0;
+  auto nextLine = [&](std::string* line) {
+    if (pos >= bytes.size()) return false;
+    const size_t end = std::min(bytes.find('\n', pos), bytes.size());
+    if (end - pos > 1024) throw InputError("map file", name, "header line longer than 1024 bytes");
+    *line = bytes.substr(pos, end - pos);
+    if (!line->empty() && line->back() == '\r') line->pop_back();
+    pos = end + 1;
+    return true;
+  };
+  std::string line;
+  if (!nextLine(&line) || line.compare(0, first_line.size(), first_line) != 0)
+    throw InputError("map file", name, "not an OctoMap file (its first line is not \"" + first_line + "\")");
+  bool has_res = false;
+  for (;;) {
+    if (!nextLine(&line)) throw InputError("map file", name, "header without a \"data\" line");
+    std::istringstream in(line);
+    std::string key;
+    if (!(in >> key) || key[0] == '#') continue;
+    if (key == "data") break;
+    std::string value, extra;
+    if (!(in >> value) || (in >> extra))
+      throw InputError("map file." + key, line, "a header line is \"key value\"");
+    if (key == "id") {
+      h.id = value;
+    } else if (key == "res") {
+      char* end = nullptr;
+      h.resolution_m = std::strtod(value.c_str(), &end);
+      if (*end != '\0' || !(h.resolution_m > 0) || !std::isfinite(h.resolution_m))
+        throw InputError("map file.res", value, "must be a positive number (m)");
+      has_res = true;
+    }
+  }
+  if (!has_res) throw InputError("map file.res", "missing", "the header needs the resolution");
+  if (needs_id && h.id.empty()) throw InputError("map file.id", "missing", "the header needs the tree type");
+  h.data_offset = std::min(pos, bytes.size());
+  return h;
+}
+
+}  // namespace
+
+OccupancyMap OccupancyMap::fromFileBytes(const std::string& bytes, const std::string& name, bool binary,
+                                         const MapParams& params) {
+  MapParams p = params;
+  const auto* data = reinterpret_cast<const uint8_t*>(bytes.data());
   if (binary) {
-    octomap::OcTree plain(p.resolution_m);
-    if (!plain.readBinary(path)) throw InputError("map file", path, "not a readable OctoMap .bt file");
-    p.resolution_m = plain.getResolution();
+    const OctreeFileHeader h = readOctreeHeader(bytes, "# Octomap OcTree binary file", name, false);
+    // The binary form holds states only, the same for every tree type: any id reads as an OcTree
+    // (as OctoMap's readBinary does).
+    checkOctreeBinaryData(data + h.data_offset, bytes.size() - h.data_offset, "map file data");
+    p.resolution_m = h.resolution_m;
+    octomap::OcTree plain(p.resolution_m);  // leaves read back at OctoMap's default clamping bounds
+    if (bytes.size() > h.data_offset) {
+      std::istringstream in(bytes.substr(h.data_offset));
+      if (!plain.readBinaryData(in)) throw InputError("map file", name, "not a readable OctoMap .bt file");
+    }
     OccupancyMap map(p);
     map.tree_->assignFrom(plain, 1);
     return map;
   }
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError("map file", path, "cannot open for reading");
-  std::unique_ptr<octomap::AbstractOcTree> read(octomap::AbstractOcTree::read(in));
-  if (!read) throw InputError("map file", path, "not a readable OctoMap .ot file");
-  p.resolution_m = read->getResolution();
+  const OctreeFileHeader h = readOctreeHeader(bytes, "# Octomap OcTree file", name, true);
+  const bool observed = h.id == "ObservedOcTree";
+  if (!observed && h.id != "OcTree")
+    throw InputError("map file.id", h.id, "must be ObservedOcTree or OcTree (the tree types plan3d reads)");
+  // ObservedNode: log-odds then a 16-bit count; an OcTreeNode: log-odds only.
+  const size_t payload = observed ? sizeof(float) + sizeof(uint16_t) : sizeof(float);
+  const bool has_data = bytes.size() > h.data_offset;
+  if (has_data) checkOctreeFullData(data + h.data_offset, bytes.size() - h.data_offset, payload, "map file data");
+  p.resolution_m = h.resolution_m;
   OccupancyMap map(p);
-  if (auto* observed = dynamic_cast<ObservedOcTree*>(read.get())) {
-    map.tree_.reset(observed);
-    read.release();
+  if (!has_data) return map;  // an empty tree, as OctoMap writes one
+  std::istringstream in(bytes.substr(h.data_offset));
+  if (observed) {
+    auto tree = std::make_unique<ObservedOcTree>(p.resolution_m);
+    if (!tree->readData(in)) throw InputError("map file", name, "not a readable OctoMap .ot file");
+    map.tree_ = std::move(tree);
     configureObserved(*map.tree_, p);
-  } else if (auto* plain = dynamic_cast<octomap::OcTree*>(read.get())) {
-    map.tree_->assignFrom(*plain, 1);
   } else {
-    throw InputError("map file", path,
-                     "holds an OctoMap tree of type " + read->getTreeType() +
-                         " (expected ObservedOcTree or OcTree)");
+    octomap::OcTree plain(p.resolution_m);
+    if (!plain.readData(in)) throw InputError("map file", name, "not a readable OctoMap .ot file");
+    map.tree_->assignFrom(plain, 1);
   }
   return map;
 }

@@ -146,7 +146,12 @@ class OccupancyMap {
   void save(const std::string& path) const;
   /// Reads a .ot file written by save(), or a plain OctoMap OcTree (.ot or .bt; counts start at
   /// 1 for observed voxels). The file's resolution wins over params.resolution_m.
+  /// The header and the node data are checked before OctoMap reads them (mapping/octree_data.hpp):
+  /// a malformed file is an InputError naming the field, never a crash.
   static OccupancyMap load(const std::string& path, const MapParams& params = {});
+  /// The same from a file's bytes; `name` is named in errors, `binary` selects the .bt form.
+  static OccupancyMap fromFileBytes(const std::string& bytes, const std::string& name, bool binary,
+                                    const MapParams& params = {});
 
  private:
   MapParams params_;

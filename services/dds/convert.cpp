@@ -7,6 +7,7 @@
 
 #include "core/error.hpp"
 #include "io/options_json.hpp"
+#include "mapping/octree_data.hpp"
 
 namespace plan3d::dds {
 
@@ -304,46 +305,6 @@ void writeFullNode(const ObservedOcTree& tree, const ObservedNode* node, std::st
     if (children & (1u << i)) writeFullNode(tree, tree.getNodeChild(node, i), out);
 }
 
-// Checks full-form data before OctoMap reads it (OctoMap's reader trusts its input: a truncated or
-// hostile message would make it recurse without bound): the node structure fits the tree depth,
-// every value is finite, and the data ends with the last node. Returns the number of nodes.
-size_t checkFullData(const uint8_t* data, size_t size, unsigned tree_depth) {
-  size_t pos = 0, nodes = 0;
-  // An explicit stack of (depth, children still to read) instead of recursion.
-  struct Level {
-    unsigned depth;
-    unsigned pending;
-  };
-  std::vector<Level> stack;
-  auto readNode = [&](unsigned depth) {
-    if (size - pos < 5)
-      throw InputError("octomap.data", toText(size) + " bytes", "full OcTree data ends inside node " + toText(nodes));
-    float value;
-    std::memcpy(&value, data + pos, sizeof(value));
-    if (!std::isfinite(value))
-      throw InputError("octomap.data", "node " + toText(nodes), "log-odds must be finite");
-    const uint8_t children = data[pos + 4];
-    pos += 5;
-    ++nodes;
-    const unsigned count = static_cast<unsigned>(__builtin_popcount(children));
-    if (count && depth >= tree_depth)
-      throw InputError("octomap.data", "node " + toText(nodes - 1), "has children below the tree's depth");
-    if (count) stack.push_back({depth + 1, count});
-  };
-  readNode(0);
-  while (!stack.empty()) {
-    if (stack.back().pending == 0) {
-      stack.pop_back();
-      continue;
-    }
-    --stack.back().pending;
-    readNode(stack.back().depth);
-  }
-  if (pos != size)
-    throw InputError("octomap.data", toText(size) + " bytes", "trailing bytes after the full OcTree's last node");
-  return nodes;
-}
-
 }  // namespace
 
 void toMsg(const OccupancyMap& map, octomap_msgs_msg_dds__Octomap_* out) {
@@ -370,29 +331,6 @@ void toBinaryMsg(const OccupancyMap& map, octomap_msgs_msg_dds__Octomap_* out) {
   toMsg(s.str(), &out->data_);
 }
 
-namespace {
-// Walks OctoMap's binary stream (2 bytes per inner node: 2 bits per child, 11 = has children,
-// then the children's subtrees in order) without building anything. OctoMap's readBinaryData
-// checks neither the end of the data nor the depth, so a malformed map could make it read past
-// the end and recurse without bound; this makes that an error instead.
-bool binaryNodeFits(const uint8_t*& p, const uint8_t* end, unsigned depth, std::string* why) {
-  if (end - p < 2) {
-    *why = "truncated (a node needs 2 bytes, " + toText(end - p) + " left)";
-    return false;
-  }
-  unsigned inner = 0;
-  for (int b = 0; b < 2; ++b, ++p)
-    for (int i = 0; i < 4; ++i) inner += ((*p >> (2 * i)) & 3u) == 3u;
-  if (inner && depth >= 15) {  // the children of a depth-15 node are voxels: leaves
-    *why = "deeper than the tree's 16 levels";
-    return false;
-  }
-  for (unsigned k = 0; k < inner; ++k)
-    if (!binaryNodeFits(p, end, depth + 1, why)) return false;
-  return true;
-}
-}  // namespace
-
 OccupancyMap fromMsg(const octomap_msgs_msg_dds__Octomap_& msg, const MapParams& params) {
   if (!(msg.resolution_ > 0) || !std::isfinite(msg.resolution_))
     throw InputError("octomap.resolution", toText(msg.resolution_), "must be positive");
@@ -406,14 +344,7 @@ OccupancyMap fromMsg(const octomap_msgs_msg_dds__Octomap_& msg, const MapParams&
   // No data is an empty map (nothing observed yet), as OctoMap writes one.
   if (msg.binary_) {
     if (msg.data_._length > 0) {
-      const uint8_t* at = msg.data_._buffer;
-      const uint8_t* end = at + msg.data_._length;
-      std::string why;
-      if (!at || !binaryNodeFits(at, end, 0, &why))
-        throw InputError("octomap.data", toText(msg.data_._length) + " bytes", "not OctoMap binary data: " + why);
-      if (at != end)
-        throw InputError("octomap.data", toText(msg.data_._length) + " bytes",
-                         "not OctoMap binary data: " + toText(end - at) + " bytes after the tree");
+      checkOctreeBinaryData(msg.data_._buffer, msg.data_._length, "octomap.data");
       if (!tree.readBinaryData(in))
         throw InputError("octomap.data", toText(msg.data_._length) + " bytes", "not OctoMap binary data");
     }
@@ -422,7 +353,7 @@ OccupancyMap fromMsg(const octomap_msgs_msg_dds__Octomap_& msg, const MapParams&
     if (id != "OcTree")
       throw InputError("octomap.id", id, "a full (non-binary) octomap is read only as an OcTree (log-odds per node)");
     if (msg.data_._length > 0) {
-      checkFullData(msg.data_._buffer, msg.data_._length, tree.getTreeDepth());
+      checkOctreeFullData(msg.data_._buffer, msg.data_._length, sizeof(float), "octomap.data");
       if (!tree.readData(in))
         throw InputError("octomap.data", toText(msg.data_._length) + " bytes", "not OctoMap OcTree data");
     }

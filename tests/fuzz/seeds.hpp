@@ -1,0 +1,11 @@
+#pragma once
+#include <string>
+
+namespace plan3d::fuzz {
+
+/// Writes the seed corpora DIR/TARGET/*: real outputs of the pipeline on builtin:house (coarse
+/// voxels and tiny cameras so that each seed stays a few kilobytes), the deployed site files, and
+/// the DDS messages the services exchange about them, as CDR. Throws on failure.
+void writeSeeds(const std::string& dir);
+
+}  // namespace plan3d::fuzz

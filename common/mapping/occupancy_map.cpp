@@ -499,7 +499,8 @@ OccupancyMap OccupancyMap::fromFileBytes(const std::string& bytes, const std::st
     const OctreeFileHeader h = readOctreeHeader(bytes, "# Octomap OcTree binary file", name, false);
     // The binary form holds states only, the same for every tree type: any id reads as an OcTree
     // (as OctoMap's readBinary does).
-    checkOctreeBinaryData(data + h.data_offset, bytes.size() - h.data_offset, "map file data");
+    if (bytes.size() > h.data_offset)  // no data: an empty tree
+      checkOctreeBinaryData(data + h.data_offset, bytes.size() - h.data_offset, "map file data");
     p.resolution_m = h.resolution_m;
     octomap::OcTree plain(p.resolution_m);  // leaves read back at OctoMap's default clamping bounds
     if (bytes.size() > h.data_offset) {

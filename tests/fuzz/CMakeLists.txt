@@ -36,5 +36,8 @@ if(PLAN3D_BUILD_TESTS)
     endif()
     add_test(NAME fuzz_replay.${target} COMMAND plan3d_fuzz_replay ${target} ${dirs})
     set_tests_properties(fuzz_replay.${target} PROPERTIES LABELS fuzz_replay)
+    # The seeds are what the writers write: each one must be accepted, or it fuzzes nothing deep.
+    add_test(NAME fuzz_replay.${target}.seeds_accepted COMMAND plan3d_fuzz_replay --accept ${target} ${corpus})
+    set_tests_properties(fuzz_replay.${target}.seeds_accepted PROPERTIES LABELS fuzz_replay)
   endforeach()
 endif()

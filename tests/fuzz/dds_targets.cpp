@@ -14,10 +14,14 @@ namespace {
 template <typename T, typename F>
 void withSample(const uint8_t* data, size_t size, F&& use) {
   CdrSample<T> s;
-  if (!s.decode(data, size)) return;
+  if (!s.decode(data, size)) {
+    if (strict()) fail("dds", "Cyclone's reader would drop these CDR bytes");
+    return;
+  }
   try {
     use(s.get());
   } catch (const InputError&) {
+    if (strict()) throw;
   }
 }
 
@@ -71,6 +75,7 @@ void scoringResultMsg(const uint8_t* d, size_t n) {
         const ViewObservations o = dds::fromMsg(r.views_._buffer[i]);
         o.forEachVoxel([](uint32_t, float) {});
       } catch (const InputError&) {
+        if (strict()) throw;
       }
     }
   });

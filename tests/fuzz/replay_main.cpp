@@ -1,7 +1,8 @@
 // The regression replay of the fuzz corpora and crashers, in the normal (gcc) build: every file
 // under the given folders goes through the same entry function as under libFuzzer.
 //   plan3d_fuzz_replay --list
-//   plan3d_fuzz_replay TARGET DIR...        (non-zero exit naming the first file that fails)
+//   plan3d_fuzz_replay [--accept] TARGET DIR...  (non-zero exit naming the first file that fails;
+//                                                 --accept: a rejected input fails too, for seeds)
 //   plan3d_fuzz_replay --write-seeds DIR    (the seed corpora, from real pipeline outputs)
 //   plan3d_fuzz_replay --check-corpora DIR  (every target has a seed corpus DIR/TARGET)
 #include <algorithm>
@@ -19,7 +20,11 @@ namespace fs = std::filesystem;
 
 int main(int argc, char** argv) {
   using namespace plan3d::fuzz;
-  const std::vector<std::string> args(argv + 1, argv + argc);
+  std::vector<std::string> args(argv + 1, argv + argc);
+  if (!args.empty() && args[0] == "--accept") {
+    setStrict(true);
+    args.erase(args.begin());
+  }
   if (args.size() == 1 && args[0] == "--list") {
     for (const Target& t : targets()) std::printf("%-22s %s\n", t.name, t.what);
     return 0;

@@ -55,18 +55,28 @@ void writeSeeds(const std::string& dir) {
   o.resolution_m = 0.8;
   o.graph.candidates.max_count = 6;
   Preparation prep(o);
-  const OccupancyMap& map = prep.map();
   const ViewpointGraph& graph = prep.graph();
   const std::string tmp = (fs::path(dir) / "tmp.bin").string();
   fs::create_directories(dir);
 
+  // The map seeds: three 16 x 12 images of the scan integrated at 3.2 m (a few hundred nodes; the
+  // whole house map would make every execution parse hundreds of kilobytes).
+  const InitialScan& scan = prep.scan();
+  const MeshRaycaster raycaster(prep.job().scene.mesh);
+  const std::vector<ViewPose> tiny_views(scan.views.begin(), scan.views.begin() + 3);
+  const std::vector<PosedDepth> tiny = simulateCapture(raycaster, CameraIntrinsics::make(16, 12, 9), tiny_views);
+  MapParams small_params = prep.mapParams();
+  small_params.resolution_m = 3.2;
+  OccupancyMap small(small_params);
+  for (const PosedDepth& image : tiny) small.integrate(image);
+
   saveGraph(graph, tmp);
   put(dir, "graph_file", "house.bin", readFile(tmp));
-  map.save(tmp);
+  small.save(tmp);
   put(dir, "octomap_ot", "house.ot", readFile(tmp));
   {
     std::ostringstream bt;
-    map.tree().writeBinaryConst(bt);
+    small.tree().writeBinaryConst(bt);
     put(dir, "octomap_bt", "house.bt", bt.str());
   }
   for (size_t i = 0; i < graph.observations.size() && i < 3; ++i)
@@ -80,11 +90,10 @@ void writeSeeds(const std::string& dir) {
   for (const char* site : {"builtin_house.json", "builtin_courtyard.json"})
     put(dir, "site_json", site, readFile((fs::path(PLAN3D_SOURCE_DIR) / "deploy/sites" / site).string()));
 
-  // One image of the scan integrated into a fresh map: its voxel changes as an update's runs.
-  const InitialScan& scan = prep.scan();
+  // A tiny image integrated into a fresh map: its voxel changes as an update's runs.
   OccupancyMap fresh(prep.mapParams());
   std::vector<OccupancyMap::VoxelChange> changes;
-  fresh.integrate(scan.images.front(), nullptr, &changes);
+  fresh.integrate(tiny.front(), nullptr, &changes);
   VoxelChangeSet change_set;
   for (const auto& c : changes) change_set.add(c.key, c.after);
   size_t changed = 0;
@@ -94,19 +103,18 @@ void writeSeeds(const std::string& dir) {
 #ifdef PLAN3D_FUZZ_DDS
   {
     dds::Owned<octomap_msgs_msg_dds__Octomap_> full, binary;
-    dds::toMsg(map, &*full);
-    dds::toBinaryMsg(map, &*binary);
+    dds::toMsg(small, &*full);
+    dds::toBinaryMsg(small, &*binary);
     put(dir, "dds_octomap", "house_full", toCdr(*full));
     put(dir, "dds_octomap", "house_binary", toCdr(*binary));
     // The plain OcTree .ot form: OctoMap's header over the same full data.
     std::ostringstream header;
-    header << "# Octomap OcTree file\nid OcTree\nsize " << map.tree().size() << "\nres " << map.resolution() << "\ndata\n";
+    header << "# Octomap OcTree file\nid OcTree\nsize " << small.tree().size() << "\nres " << small.resolution() << "\ndata\n";
     put(dir, "octomap_ot", "house_octree.ot", header.str() + dds::toString(full->data_));
   }
   {
     // A tiny camera's image of the house, as the mapping service receives it.
-    const MeshRaycaster raycaster(prep.job().scene.mesh);
-    const auto images = simulateCapture(raycaster, CameraIntrinsics::make(16, 12, 9), {scan.views.front()});
+    const std::vector<PosedDepth>& images = tiny;
     dds::Owned<sensor_msgs_msg_dds__Image_> image;
     dds::Owned<sensor_msgs_msg_dds__CameraInfo_> info;
     dds::Owned<geometry_msgs_msg_dds__PoseStamped_> pose;
@@ -124,7 +132,7 @@ void writeSeeds(const std::string& dir) {
     // The scoring job, task and result the coordinator and a worker exchange.
     dds::Owned<plan3d_msgs_msg_dds__ScoringJob_> job;
     job->job_ = 1;
-    dds::toBinaryMsg(map, &job->map_);
+    dds::toBinaryMsg(small, &job->map_);
     dds::toMsg(prep.job().roi, &job->roi_);
     const Box3 bounds = planningBounds(prep.job());
     dds::toMsg(bounds.min_m, &job->bounds_min_);

@@ -13,6 +13,12 @@
 
 namespace plan3d::fuzz {
 
+namespace {
+bool strict_mode = false;
+}
+void setStrict(bool s) { strict_mode = s; }
+bool strict() { return strict_mode; }
+
 void fail(const std::string& target, const std::string& why) {
   throw std::logic_error("fuzz target " + target + ": " + why);
 }
@@ -40,6 +46,7 @@ void graphFile(const uint8_t* data, size_t size) {
         if (id >= g.voxel_centers_m.size()) fail("graph_file", "an observation names a missing voxel");
       });
   } catch (const InputError&) {
+    if (strict()) throw;
   }
 }
 
@@ -51,6 +58,7 @@ void planJson(const uint8_t* data, size_t size) {
     if (again.viewpoints.size() != plan.viewpoints.size() || again.segments.size() != plan.segments.size())
       fail("plan_json", "a written plan reads back differently");
   } catch (const InputError&) {
+    if (strict()) throw;
   }
 }
 
@@ -60,6 +68,7 @@ void siteJson(const uint8_t* data, size_t size) {
     if (site.has_roi) site.roi.check("site.roi");
     for (const Region& z : site.no_fly) z.check("site.no_fly");
   } catch (const InputError&) {
+    if (strict()) throw;
   }
 }
 
@@ -85,13 +94,17 @@ void voxelChanges(const uint8_t* data, size_t size) {
     // the format cannot express, so the two lists are equal.
     if (first != second) fail("voxel_changes", "a decoded stream re-encodes to other voxels");
   } catch (const InputError&) {
+    if (strict()) throw;
   }
 }
 
 // A view's encoded observations (graph.bin, ScoredView): discount (float), the voxel stream's
 // length (u32), the voxel stream, the coarse stream.
 void viewObservations(const uint8_t* data, size_t size) {
-  if (size < 8) return;
+  if (size < 8) {
+    if (strict()) fail("view_observations", "shorter than its 8-byte header");
+    return;
+  }
   float discount;
   uint32_t n;
   std::memcpy(&discount, data, 4);
@@ -107,6 +120,7 @@ void viewObservations(const uint8_t* data, size_t size) {
     if (o.encodedVoxels() != voxels) fail("view_observations", "the stream changed while being read");
   } catch (const std::runtime_error&) {
     // fromEncoded's documented rejection (fail() throws a std::logic_error, which passes).
+    if (strict()) throw;
   }
 }
 
@@ -120,6 +134,7 @@ void octomapFile(const uint8_t* data, size_t size, bool binary) {
       if (++leaves > 4096) break;
     }
   } catch (const InputError&) {
+    if (strict()) throw;
   }
 }
 void octomapOt(const uint8_t* data, size_t size) { octomapFile(data, size, false); }

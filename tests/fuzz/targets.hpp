@@ -25,6 +25,10 @@ const Target* findTarget(const std::string& name);
 /// A finding that is not a crash: a property the parser must keep (e.g. a round trip) broke.
 [[noreturn]] void fail(const std::string& target, const std::string& why);
 
+/// Strict mode (the replay's --accept, for the seed corpora): a rejected input is a failure too.
+void setStrict(bool strict);
+bool strict();
+
 /// The DDS targets (dds_targets.cpp); empty without DDS.
 void addDdsTargets(std::vector<Target>& out);
 

@@ -84,6 +84,46 @@ TEST_CASE("missing or malformed map files are clear errors; failed saves leave n
   CHECK_FALSE(fs::exists(blocked + "/sub/map.ot"));
 }
 
+TEST_CASE("truncated or hostile map files are errors naming the field, before OctoMap reads them", "[mapping]") {
+  const OccupancyMap map = sampleMap();
+  const std::string path = tempPath("whole.ot");
+  map.save(path);
+  std::string bytes;
+  {
+    std::ifstream in(path, std::ios::binary);
+    bytes.assign(std::istreambuf_iterator<char>(in), {});
+  }
+  const size_t data = bytes.find("\ndata\n") + 6;
+  REQUIRE(data > 6);
+  REQUIRE(OccupancyMap::fromFileBytes(bytes, "whole.ot", false).tree().size() == map.tree().size());
+  // OctoMap's reader would go on past the end with an uninitialised children byte.
+  for (size_t cut : {data + 3, data + 7, bytes.size() / 2, bytes.size() - 1})
+    CHECK_THROWS_WITH(OccupancyMap::fromFileBytes(bytes.substr(0, cut), "cut.ot", false),
+                      Catch::Contains("map file data") && Catch::Contains("ends inside node"));
+  CHECK_THROWS_WITH(OccupancyMap::fromFileBytes(bytes + "x", "long.ot", false), Catch::Contains("trailing bytes"));
+  // A chain of 20 single children: deeper than the 16 levels of a key (OctoMap would build it).
+  std::string deep = bytes.substr(0, data);
+  for (int i = 0; i < 20; ++i) deep += std::string("\0\0\0\0\1\0\x01", 7);
+  CHECK_THROWS_WITH(OccupancyMap::fromFileBytes(deep, "deep.ot", false), Catch::Contains("below the tree's depth"));
+  const std::string header = bytes.substr(0, data);
+  for (const char* res : {"0", "-0.2", "nan", "0.2x"}) {
+    std::string bad = bytes;
+    const size_t at = bad.find("res ");
+    bad.replace(at, bad.find('\n', at) - at, std::string("res ") + res);
+    CHECK_THROWS_WITH(OccupancyMap::fromFileBytes(bad, "res.ot", false),
+                      Catch::Contains("map file.res") && Catch::Contains(res));
+  }
+  std::string color = bytes;
+  color.replace(color.find("id ObservedOcTree"), 17, "id ColorOcTree");
+  CHECK_THROWS_WITH(OccupancyMap::fromFileBytes(color, "color.ot", false),
+                    Catch::Contains("map file.id") && Catch::Contains("ColorOcTree"));
+  CHECK_THROWS_AS(OccupancyMap::fromFileBytes(header.substr(0, header.size() - 6), "nodata.ot", false), InputError);
+  // .bt: 11 (has children) in every slot, 20 levels deep.
+  std::string bt = "# Octomap OcTree binary file\nid OcTree\nsize 1\nres 0.2\ndata\n";
+  for (int i = 0; i < 20; ++i) bt += std::string("\xff\xff", 2);
+  CHECK_THROWS_WITH(OccupancyMap::fromFileBytes(bt, "deep.bt", true), Catch::Contains("deeper than the tree's 16 levels"));
+}
+
 TEST_CASE("voxel change runs round-trip, keep each voxel's last state and reject broken streams", "[mapping]") {
   VoxelChangeSet set;
   std::map<uint64_t, VoxelState> expected;

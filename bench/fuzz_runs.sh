@@ -25,6 +25,18 @@ if [ -f "$out" ]; then
     [ -n "$name" ] && row[$name]=$line
   done < "$out"
 fi
+write_results() {
+  {
+    echo "# libFuzzer runs of plan3d's parsers (bench/fuzz_runs.sh $runs $max_seconds; clang 14,"
+    echo "# -fsanitize=fuzzer,address,undefined; seeds tests/fuzz/corpus). Last written $(date -u +%Y-%m-%dT%H:%MZ)"
+    echo "# on $(nproc) vCPUs shared with other builds (exec/s are indicative only)."
+    printf '%-22s %12s %8s %10s %8s %9s  %s\n' target executions seconds exec/s new_units peak_rss_mb result
+    for t in $(tools/fuzz --list | awk '{print $1}'); do
+      [ -n "${row[$t]:-}" ] && echo "${row[$t]}"
+    done
+  } > "$out.tmp"
+  mv "$out.tmp" "$out"
+}
 for t in "${targets[@]}"; do
   log=build-fuzz/logs/$t.log
   echo "fuzzing $t ..." >&2
@@ -42,15 +54,6 @@ for t in "${targets[@]}"; do
   row[$t]=$(printf '%-22s %12s %8s %10s %8s %9s  %s' "$t" "${execs:-?}" "$seconds" "$(stat average_exec_per_sec)" \
     "$(stat new_units_added)" "$(stat peak_rss_mb)" "$status")
   echo "${row[$t]}" >&2
+  write_results  # after each target: an interrupted campaign keeps what it ran
 done
-{
-  echo "# libFuzzer runs of plan3d's parsers (bench/fuzz_runs.sh $runs $max_seconds; clang 14,"
-  echo "# -fsanitize=fuzzer,address,undefined; seeds tests/fuzz/corpus). Last written $(date -u +%Y-%m-%dT%H:%MZ)"
-  echo "# on $(nproc) vCPUs shared with other builds (exec/s are indicative only)."
-  printf '%-22s %12s %8s %10s %8s %9s  %s\n' target executions seconds exec/s new_units peak_rss_mb result
-  for t in $(tools/fuzz --list | awk '{print $1}'); do
-    [ -n "${row[$t]:-}" ] && echo "${row[$t]}"
-  done
-} > "$out.tmp"
-mv "$out.tmp" "$out"
 cat "$out"

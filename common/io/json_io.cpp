@@ -134,6 +134,8 @@ Json parseJson(const std::string& text, const std::string& what) {
     return Json::parse(text);
   } catch (const Json::parse_error& e) {
     throw InputError(what, "byte " + toText(e.byte), std::string("is not valid JSON: ") + e.what());
+  } catch (const Json::out_of_range& e) {  // a number beyond double's range (found by fuzzing)
+    throw InputError(what, "a number", std::string("is out of range: ") + e.what());
   }
 }
 

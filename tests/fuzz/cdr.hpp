@@ -44,8 +44,8 @@ class CdrSample {
     if (padding > n) return false;
     n -= padding;
     // Aligned, writable copy: normalisation swaps in place and reads 8-byte words.
-    buffer_.assign((n + 7) / 8, 0);
-    std::memcpy(buffer_.data(), data + 4, n);
+    buffer_.assign(n / 8 + 1, 0);  // never empty: no null buffer for an empty payload
+    if (n) std::memcpy(buffer_.data(), data + 4, n);
     char* bytes = reinterpret_cast<char*>(buffer_.data());
     uint32_t end = 0;
     if (!dds_stream_normalize_data(bytes, &end, n, big_endian != nativeBigEndian(), xcdr, ops())) return false;

@@ -103,7 +103,7 @@ void planRequestMsg(const uint8_t* d, size_t n) {
 // rt/plan3d/occupancy_updates: the runs, bounded by the voxel count the update claims.
 void occupancyUpdateMsg(const uint8_t* d, size_t n) {
   withSample<plan3d_msgs_msg_dds__OccupancyUpdate_>(d, n, [](const auto& u) {
-    constexpr uint64_t kMaxVoxels = uint64_t(1) << 20;  // keeps one input well under a second
+    constexpr uint64_t kMaxVoxels = 4096;  // a sanitized run per input stays in microseconds
     size_t seen = 0;
     const size_t count = VoxelChangeSet::decode(
         u.runs_._buffer, u.runs_._length, "occupancy_update.runs",

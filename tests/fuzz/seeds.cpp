@@ -91,7 +91,7 @@ void writeSeeds(const std::string& dir) {
     put(dir, "site_json", site, readFile((fs::path(PLAN3D_SOURCE_DIR) / "deploy/sites" / site).string()));
 
   // A tiny image integrated into a fresh map: its voxel changes as an update's runs.
-  OccupancyMap fresh(prep.mapParams());
+  OccupancyMap fresh(small_params);
   std::vector<OccupancyMap::VoxelChange> changes;
   fresh.integrate(tiny.front(), nullptr, &changes);
   VoxelChangeSet change_set;

@@ -74,7 +74,7 @@ void siteJson(const uint8_t* data, size_t size) {
 
 // VoxelChangeSet runs. A decoded stream re-encoded must decode to the same voxels.
 void voxelChanges(const uint8_t* data, size_t size) {
-  constexpr uint64_t kMaxVoxels = uint64_t(1) << 20;  // keeps one input well under a second
+  constexpr uint64_t kMaxVoxels = 4096;  // a sanitized run per input stays in microseconds
   try {
     VoxelChangeSet again;
     std::vector<uint64_t> first;

@@ -480,8 +480,12 @@ ScanPoints fromMsg(const sensor_msgs_msg_dds__PointCloud2_& c, const Vec3& origi
     if (off[a] < 0) throw InputError("points.fields", "missing x, y or z", "needs float32 x, y and z");
   if (c.is_bigendian_) throw InputError("points.is_bigendian", "true", "big-endian clouds are not supported");
   const uint64_t n = static_cast<uint64_t>(c.width_) * c.height_;
-  if (c.point_step_ < 12 || n * c.point_step_ > c.data_._length)
-    throw InputError("points.data", toText(c.data_._length) + " bytes", "too short for " + toText(n) + " points");
+  if (c.point_step_ < 12) throw InputError("points.point_step", toText(c.point_step_), "must be at least 12 (x, y, z)");
+  // n * point_step can wrap (found by fuzzing: a reserve of 2^60 bytes); compare by division.
+  if (n > c.data_._length / c.point_step_)
+    throw InputError("points.data", toText(c.data_._length) + " bytes",
+                     "too short for " + toText(c.width_) + "x" + toText(c.height_) + " points of " +
+                         toText(c.point_step_) + " bytes");
   for (int a = 0; a < 3; ++a)
     if (static_cast<uint32_t>(off[a]) + 4 > c.point_step_)
       throw InputError("points.fields", "offset " + toText(off[a]), "beyond point_step " + toText(c.point_step_));

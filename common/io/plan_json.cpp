@@ -61,6 +61,15 @@ std::string stringMember(const Json& j, const char* key, const std::string& fall
   return it->get_ref<const std::string&>();
 }
 
+// A number member, or `fallback` where it is absent; any other type is an error naming it
+// (nlohmann's value() would throw its own type_error, which names neither).
+double numberMember(const Json& j, const char* key, double fallback, const std::string& field) {
+  const auto it = j.find(key);
+  if (it == j.end()) return fallback;
+  if (!it->is_number()) throw InputError(field + "." + key, it->dump().substr(0, 80), "must be a number");
+  return it->get<double>();
+}
+
 }  // namespace
 
 Plan planFromJson(const Json& j, const std::string& field) {
@@ -75,10 +84,10 @@ Plan planFromJson(const Json& j, const std::string& field) {
   plan.seed = stringMember(j, "seed", plan.method, field);
   if (j.contains("budget") && j["budget"].is_object()) {
     plan.budget.kind = stringMember(j["budget"], "kind", "distance", field + ".budget") == "time" ? Budget::Kind::kTime : Budget::Kind::kDistance;
-    plan.budget.value = j["budget"].value("value", 0.0);
+    plan.budget.value = numberMember(j["budget"], "value", 0.0, field + ".budget");
   }
-  plan.length_m = j.value("length_m", 0.0);
-  plan.objective = j.value("objective", 0.0);
+  plan.length_m = numberMember(j, "length_m", 0.0, field);
+  plan.objective = numberMember(j, "objective", 0.0, field);
   // Plans written before best views became the default have no model: theirs was the paper's.
   plan.objective_model = stringMember(j, "objective_model", "paper", field);
   if (!j.contains("viewpoints") || !j["viewpoints"].is_array())
@@ -88,7 +97,7 @@ Plan planFromJson(const Json& j, const std::string& field) {
     const std::string f = field + ".viewpoints[" + toText(i) + "]";
     PlanViewpoint v;
     v.pose = viewPoseFromJson(views[i], f);
-    const std::string type = views[i].value("type", "capture");
+    const std::string type = stringMember(views[i], "type", "capture", f);
     if (type == "capture") {
       v.type = PlanViewpoint::Type::kCapture;
     } else if (type == "matching") {
@@ -98,12 +107,16 @@ Plan planFromJson(const Json& j, const std::string& field) {
     } else {
       throw InputError(f + ".type", type, "must be capture, matching or home");
     }
-    v.information = views[i].value("information", 0.0);
+    v.information = numberMember(views[i], "information", 0.0, f);
     plan.viewpoints.push_back(v);
   }
   if (j.contains("segments") && j["segments"].is_array()) {
     for (size_t i = 0; i < j["segments"].size(); ++i) {
-      const Json& pts = j["segments"][i].value("points", Json::array());
+      const std::string f = field + ".segments[" + toText(i) + "]";
+      const Json& seg_json = j["segments"][i];
+      if (!seg_json.is_object()) throw InputError(f, seg_json.dump().substr(0, 80), "must be an object");
+      const Json pts = seg_json.contains("points") ? seg_json["points"] : Json::array();
+      if (!pts.is_array()) throw InputError(f + ".points", pts.dump().substr(0, 80), "must be an array");
       std::vector<Vec3> seg;
       for (size_t k = 0; k < pts.size(); ++k)
         seg.push_back(vec3FromJson(pts[k], field + ".segments[" + toText(i) + "].points[" + toText(k) + "]"));

@@ -92,3 +92,4 @@ else()
 endif()
 
 add_subdirectory(cli)
+add_subdirectory(fuzz)

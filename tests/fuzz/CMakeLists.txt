@@ -1,0 +1,43 @@
+# Fuzz targets (targets.hpp): libFuzzer's driver in the clang fuzz build (PLAN3D_SANITIZER=fuzz,
+# made by tools/fuzz), and in the normal build the replay of the seed corpora and found crashers
+# (corpus/TARGET, crashers/TARGET) through the same entry functions.
+set(plan3d_fuzz_sources targets.cpp)
+set(plan3d_fuzz_deps plan3d::io plan3d::mapping plan3d::scoring)
+if(PLAN3D_BUILD_DDS)
+  list(APPEND plan3d_fuzz_sources dds_targets.cpp)
+  list(APPEND plan3d_fuzz_deps plan3d::dds plan3d::services)
+else()
+  list(APPEND plan3d_fuzz_sources no_dds_targets.cpp)
+endif()
+add_library(plan3d_fuzz_targets STATIC ${plan3d_fuzz_sources})
+target_link_libraries(plan3d_fuzz_targets PUBLIC ${plan3d_fuzz_deps} PRIVATE plan3d::warnings)
+
+if(PLAN3D_SANITIZER STREQUAL "fuzz")
+  add_executable(plan3d_fuzz fuzz_main.cpp)
+  target_link_libraries(plan3d_fuzz PRIVATE plan3d_fuzz_targets plan3d::warnings)
+  target_link_options(plan3d_fuzz PRIVATE -fsanitize=fuzzer)
+  return()
+endif()
+
+add_executable(plan3d_fuzz_replay replay_main.cpp seeds.cpp)
+target_link_libraries(plan3d_fuzz_replay PRIVATE plan3d_fuzz_targets plan3d::pipeline plan3d::warnings)
+target_compile_definitions(plan3d_fuzz_replay PRIVATE PLAN3D_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+  $<$<BOOL:${PLAN3D_BUILD_DDS}>:PLAN3D_FUZZ_DDS>)
+if(PLAN3D_BUILD_TESTS)
+  set(fuzz_dir ${CMAKE_CURRENT_SOURCE_DIR})
+  add_test(NAME fuzz_replay.every_target_has_a_corpus COMMAND plan3d_fuzz_replay --check-corpora ${fuzz_dir}/corpus)
+  set_tests_properties(fuzz_replay.every_target_has_a_corpus PROPERTIES LABELS fuzz_replay)
+  file(GLOB corpora LIST_DIRECTORIES true ${fuzz_dir}/corpus/*)
+  foreach(corpus ${corpora})
+    get_filename_component(target ${corpus} NAME)
+    set(dirs ${corpus})
+    if(IS_DIRECTORY ${fuzz_dir}/crashers/${target})
+      list(APPEND dirs ${fuzz_dir}/crashers/${target})
+    endif()
+    add_test(NAME fuzz_replay.${target} COMMAND plan3d_fuzz_replay ${target} ${dirs})
+    set_tests_properties(fuzz_replay.${target} PROPERTIES LABELS fuzz_replay)
+    # The seeds are what the writers write: each one must be accepted, or it fuzzes nothing deep.
+    add_test(NAME fuzz_replay.${target}.seeds_accepted COMMAND plan3d_fuzz_replay --accept ${target} ${corpus})
+    set_tests_properties(fuzz_replay.${target}.seeds_accepted PROPERTIES LABELS fuzz_replay)
+  endforeach()
+endif()

@@ -11,3 +11,4 @@ target_compile_definitions(bench_scoring PRIVATE PLAN3D_SHARED_DIR_DEFAULT="${PL
 plan3d_add_bench(bench_planner plan3d::pipeline)
 plan3d_add_bench(bench_dds plan3d::services)
 target_compile_definitions(bench_dds PRIVATE PLAN3D_SHARED_DIR_DEFAULT="${PLAN3D_SHARED_DIR}")
+plan3d_add_bench(bench_gap plan3d::pipeline)

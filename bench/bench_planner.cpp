@@ -75,17 +75,17 @@ int run(int argc, char** argv) {
     std::printf("\nlazy vs plain evaluation at %.0f m (optimiser only, %d threads):\n", speed_budget, activeThreads());
     std::printf("%-26s %10s %10s %12s %12s %8s %s\n", "method", "lazy s", "plain s", "lazy evals", "plain evals",
                 "speed-up", "same path");
-    auto row = [&](const char* name, auto&& run) {
+    auto row = [&](const std::string& name, auto&& run) {
       travel.from(problem.start);  // warm the distance cache for both
       const ViewpointPath lazy = run(true);
       const ViewpointPath plain = run(false);
-      std::printf("%-26s %10.3f %10.3f %12zu %12zu %7.1fx %s\n", name, lazy.seconds, plain.seconds, lazy.evaluations,
+      std::printf("%-26s %10.3f %10.3f %12zu %12zu %7.1fx %s\n", name.c_str(), lazy.seconds, plain.seconds, lazy.evaluations,
                   plain.evaluations, plain.seconds / std::max(lazy.seconds, 1e-9),
                   lazy.views == plain.views ? "yes" : "NO");
     };
-    // Every optimiser of the method table that evaluates lazily.
+    // Every optimiser of the method table that evaluates lazily, as published.
     for (const PlanMethod& m : planMethods()) {
-      if (m.kind != PlanMethod::Kind::kOptimiser || std::string(m.uses).find("lazy") == std::string::npos) continue;
+      if (m.kind != PlanMethod::Kind::kOptimiser || m.improve || m.uses.find("lazy") == std::string::npos) continue;
       row(m.label, [&](bool lazy) {
         OptimiserOptions o;
         o.lazy = lazy;

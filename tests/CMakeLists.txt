@@ -27,7 +27,7 @@ plan3d_add_test(test_scoring SOURCES scoring/test_information.cpp scoring/test_s
   DEPS plan3d::pipeline plan3d::scoring plan3d::viewpoints)
 plan3d_add_test(test_motion SOURCES motion/test_graph.cpp DEPS plan3d::pipeline)
 plan3d_add_test(test_planning SOURCES planning/test_objective.cpp planning/test_optimizers.cpp
-  planning/test_plan.cpp DEPS plan3d::pipeline)
+  planning/test_plan.cpp planning/test_patterns.cpp DEPS plan3d::pipeline)
 # The shared builtin:house fixture (house_fixture.hpp).
 foreach(t test_viewpoints test_scoring test_motion test_planning)
   target_include_directories(${t} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
@@ -69,6 +69,15 @@ if(PLAN3D_SHARED_SCENES)
     add_test(NAME shared_scene_loads_and_renders.${scene_name} COMMAND test_shared_scene)
     set_tests_properties(shared_scene_loads_and_renders.${scene_name} PROPERTIES
       ENVIRONMENT "PLAN3D_SCENE_FILE=${scene_file}" LABELS shared)
+  endforeach()
+  # Patterns over the city windows (the 150-200 m blocks: where they used to leave the flight area).
+  foreach(scene_name cj_delfshaven_block150 cj_denhaag_block150 cj_munich_LOD2_4424_5482_solid)
+    set(scene_file ${PLAN3D_SHARED_DIR}/scenes/${scene_name}.obj)
+    if(EXISTS ${scene_file})
+      add_test(NAME shared_scene_patterns_fly.${scene_name} COMMAND test_planning "[shared]")
+      set_tests_properties(shared_scene_patterns_fly.${scene_name} PROPERTIES
+        ENVIRONMENT "PLAN3D_SCENE_FILE=${scene_file}" LABELS shared)
+    endif()
   endforeach()
 else()
   message(STATUS "No scenes in ${PLAN3D_SHARED_DIR}/scenes: shared-scene tests not registered")

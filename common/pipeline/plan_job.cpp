@@ -42,11 +42,8 @@ PlanGraph makePlanGraph(Preparation& prep, const PlanMethod& method, const PlanJ
   }
   if (pattern) {
     const Job& job = prep.job();
-    const Vec3 centre = job.roi.bounds().center();
-    std::vector<ViewPose> poses;
-    for (const ViewPose& p : patternPoses(*method.pattern, job.roi.bounds(), job.scene.ground_z_m, o.pattern)) {
-      if (auto q = intoFreeSpace(p, centre, *space.validator, 60.0)) poses.push_back(*q);
-    }
+    const std::vector<ViewPose> poses =
+        flyablePatternPoses(*method.pattern, job.roi.bounds(), job.scene.ground_z_m, o.pattern, *space.validator);
     pg.pattern_nodes =
         addNodes(pg.copy, poses, prep.scoring().scorer->scoreAll(poses), *space.checker, graph_options.graph, true);
   }
@@ -117,7 +114,7 @@ PlanJobResult planJob(Preparation& prep, const PlanJobOptions& o, const PlannerC
   ViewpointPath path = method.kind == PlanMethod::Kind::kPattern ? planPattern(problem, pg, o)
                                                                  : method.run(problem, o.optimiser, ctl);
   std::string seed = o.method;
-  if (o.optimiser.improve && method.improve && path.views.size() >= 2)
+  if (method.improve && path.views.size() >= 2)
     method.improve(problem, o.optimiser, ctl, &path, &seed);
   path.method = o.method;
   path.seconds = watch.seconds();

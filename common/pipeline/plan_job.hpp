@@ -13,7 +13,9 @@
 namespace plan3d {
 
 struct PlanJobOptions {
-  std::string method = "recursive";  ///< an entry of planMethods()
+  /// An entry of planMethods(). The portfolio: the best of the improved recursive greedy,
+  /// cost-benefit, greedy tour and next best view paths.
+  std::string method = "portfolio";
   Budget budget{Budget::Kind::kDistance, 900.0};
   std::optional<Vec3> home_m;  ///< take-off and landing position; default: the best viewpoint
   double time_limit_s = 0;     ///< 0: no deadline

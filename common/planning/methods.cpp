@@ -8,39 +8,51 @@ namespace {
 
 using Kind = PlanMethod::Kind;
 
-void twoOptOnly(const PlanningProblem& problem, const OptimiserOptions&, const PlannerControl&, ViewpointPath* path,
-                std::string*) {
-  twoOpt(problem, path);
+using RunFn = std::function<ViewpointPath(const PlanningProblem&, const OptimiserOptions&, const PlannerControl&)>;
+
+ViewpointPath runRecursive(const PlanningProblem& p, const OptimiserOptions& o, const PlannerControl& c) {
+  return recursiveGreedy(p, {o.lazy}, c);
+}
+ViewpointPath runGreedy(const PlanningProblem& p, const OptimiserOptions& o, const PlannerControl& c) {
+  return nextBestView(p, {false, o.lazy}, c);
+}
+ViewpointPath runCostBenefit(const PlanningProblem& p, const OptimiserOptions& o, const PlannerControl& c) {
+  return nextBestView(p, {true, o.lazy}, c);
+}
+ViewpointPath runGreedyTour(const PlanningProblem& p, const OptimiserOptions& o, const PlannerControl& c) {
+  return greedyTour(p, {false, o.lazy}, c);
+}
+ViewpointPath runMilp(const PlanningProblem& p, const OptimiserOptions& o, const PlannerControl& c) {
+  return robertsMilp(p, o.milp, c);
 }
 
-// Ours' improvement: 2-opt, then fill the budget 2-opt freed, 2-opt, local search.
-void improvePath(const PlanningProblem& problem, const OptimiserOptions& o, const PlannerControl& ctl,
-                 ViewpointPath* p) {
-  twoOpt(problem, p);
-  fillBudget(problem, p, ctl);
-  twoOpt(problem, p);
-  removeReinsert(problem, p, static_cast<size_t>(o.local_search_moves), o.local_search_work, ctl);
-}
-
-// Ours: the recursion improved, and two more improved seed paths. At tight budgets the
-// recursion's first middle (the best view anywhere in reach) can cost half the budget, where
-// cost-benefit creeps outward from the start (Rotterdam at 300 m: 12% behind); with best views
-// the greedy insertion tour, improved, is ahead on the street and Munich at 900 m (58,729 ->
-// 60,658 and 20,316 -> 20,599). Ours keeps the best: never below any of them.
-void improveOurs(const PlanningProblem& problem, const OptimiserOptions& o, const PlannerControl& ctl,
-                 ViewpointPath* path, std::string* seed) {
+void improveOne(const PlanningProblem& problem, const OptimiserOptions& o, const PlannerControl& ctl,
+                ViewpointPath* path, std::string*) {
   improvePath(problem, o, ctl, path);
-  for (const char* name : {"cost-benefit", "greedy-tour"}) {
-    ViewpointPath alt = name == std::string("cost-benefit") ? nextBestView(problem, {true, o.lazy}, ctl)
-                                                            : greedyTour(problem, {false, o.lazy}, ctl);
+}
+
+// The portfolio: the recursion's path (the one planJob ran) improved, and each other seed run and
+// improved the same way; the best objective is kept and `seed` names it. At tight budgets the
+// recursion's first middle (the best view anywhere in reach) can cost half the budget, where
+// cost-benefit creeps outward from the start; with best views the greedy insertion tour, improved,
+// is often ahead. By construction never below any of its seeds' +improved methods.
+void improvePortfolio(const PlanningProblem& problem, const OptimiserOptions& o, const PlannerControl& ctl,
+                      ViewpointPath* path, std::string* seed) {
+  improvePath(problem, o, ctl, path);
+  *seed = portfolioSeeds().front();
+  size_t evaluations = path->evaluations;
+  for (size_t i = 1; i < portfolioSeeds().size(); ++i) {
+    const PlanMethod& m = findPlanMethod(portfolioSeeds()[i]);
+    ViewpointPath alt = m.run(problem, o, ctl);
     if (alt.views.size() < 2) continue;
     improvePath(problem, o, ctl, &alt);
+    evaluations += alt.evaluations;
     if (alt.objective > path->objective) {
-      alt.evaluations += path->evaluations;
       *path = alt;
-      *seed = name;
+      *seed = m.name;
     }
   }
+  path->evaluations = evaluations;
 }
 
 ViewpointPath notPlannedHere(const PlanningProblem&, const OptimiserOptions&, const PlannerControl&) {
@@ -59,45 +71,56 @@ std::vector<PlanMethod> makeTable() {
   const auto pattern = [](const char* name, PatternKind kind) {
     return PlanMethod{name, name, Kind::kPattern, true, "pattern", notPlannedHere, nullptr, kind};
   };
-  return {
+  std::vector<PlanMethod> table = {
       pattern("circle", PatternKind::kCircle),
       pattern("meander", PatternKind::kMeander),
       pattern("hemisphere", PatternKind::kHemisphere),
-      {"greedy", "greedy (next best view)", Kind::kOptimiser, true, "lazy",
-       [](const PlanningProblem& p, const OptimiserOptions& o, const PlannerControl& c) {
-         return nextBestView(p, {false, o.lazy}, c);
-       },
-       twoOptOnly, std::nullopt},
-      {"cost-benefit", "cost-benefit", Kind::kOptimiser, true, "lazy",
-       [](const PlanningProblem& p, const OptimiserOptions& o, const PlannerControl& c) {
-         return nextBestView(p, {true, o.lazy}, c);
-       },
-       twoOptOnly, std::nullopt},
-      {"best-greedy", "best of greedy and cost-benefit", Kind::kOptimiser, false, "",
-       [](const PlanningProblem& p, const OptimiserOptions&, const PlannerControl& c) {
-         return bestOfGreedyAndCostBenefit(p, c);
-       },
-       twoOptOnly, std::nullopt},
-      {"greedy-tour", "greedy tour (prototype)", Kind::kOptimiser, true, "lazy",
-       [](const PlanningProblem& p, const OptimiserOptions& o, const PlannerControl& c) {
-         return greedyTour(p, {false, o.lazy}, c);
-       },
-       twoOptOnly, std::nullopt},
-      {"milp", "Roberts et al. style MILP", Kind::kOptimiser, true, "milp",
-       [](const PlanningProblem& p, const OptimiserOptions& o, const PlannerControl& c) {
-         return robertsMilp(p, o.milp, c);
-       },
-       twoOptOnly, std::nullopt},
-      {"exact", "exact optimum (CBC)", Kind::kExact, false, "milp", exact, twoOptOnly, std::nullopt},
-      {"recursive", "recursive greedy (ours)", Kind::kOptimiser, true, "lazy, local search",
-       [](const PlanningProblem& p, const OptimiserOptions& o, const PlannerControl& c) {
-         return recursiveGreedy(p, {o.lazy}, c);
-       },
-       improveOurs, std::nullopt},
   };
+  // Each graph method as published, then with the same help as every other (+improved).
+  struct Graph {
+    const char* name;
+    const char* label;
+    const char* uses;
+    RunFn run;
+  };
+  const Graph graph_methods[] = {
+      {"greedy", "next best view", "lazy", runGreedy},
+      {"cost-benefit", "cost-benefit", "lazy", runCostBenefit},
+      {"greedy-tour", "greedy tour (prototype)", "lazy", runGreedyTour},
+      {"milp", "Roberts et al. style MILP", "milp", runMilp},
+      {"recursive", "recursive greedy (ours)", "lazy", runRecursive},
+  };
+  for (const Graph& g : graph_methods) {
+    table.push_back({g.name, g.label, Kind::kOptimiser, true, g.uses, g.run, nullptr, std::nullopt});
+    table.push_back({std::string(g.name) + "+improved", std::string(g.label) + " +improved", Kind::kOptimiser, true,
+                     std::string(g.uses) + ", local search", g.run, improveOne, std::nullopt});
+  }
+  table.push_back({"portfolio", "portfolio (best improved path)", Kind::kOptimiser, true, "lazy, local search",
+                   runRecursive, improvePortfolio, std::nullopt});
+  table.push_back({"best-greedy", "best of greedy and cost-benefit", Kind::kOptimiser, false, "",
+                   [](const PlanningProblem& p, const OptimiserOptions&, const PlannerControl& c) {
+                     return bestOfGreedyAndCostBenefit(p, c);
+                   },
+                   nullptr, std::nullopt});
+  table.push_back({"exact", "exact optimum (CBC)", Kind::kExact, false, "milp", exact, nullptr, std::nullopt});
+  return table;
 }
 
 }  // namespace
+
+void improvePath(const PlanningProblem& problem, const OptimiserOptions& o, const PlannerControl& ctl,
+                 ViewpointPath* p) {
+  twoOpt(problem, p);
+  fillBudget(problem, p, ctl);
+  twoOpt(problem, p);
+  removeReinsert(problem, p, static_cast<size_t>(o.local_search_moves), o.local_search_work, ctl);
+}
+
+const std::vector<std::string>& portfolioSeeds() {
+  // Every graph method but the MILP (CBC's minutes would dominate the portfolio's time).
+  static const std::vector<std::string> seeds = {"recursive", "cost-benefit", "greedy-tour", "greedy"};
+  return seeds;
+}
 
 void OptimiserOptions::check() const {
   if (local_search_moves < 0) throw InputError("local_search_moves", toText(local_search_moves), "must not be negative");
@@ -111,7 +134,7 @@ const std::vector<PlanMethod>& planMethods() {
 
 std::string planMethodNames() {
   std::string s;
-  for (const PlanMethod& m : planMethods()) s += (s.empty() ? "" : "|") + std::string(m.name);
+  for (const PlanMethod& m : planMethods()) s += (s.empty() ? "" : "|") + m.name;
   return s;
 }
 
@@ -119,7 +142,7 @@ const PlanMethod& findPlanMethod(const std::string& name, const std::string& fie
   for (const PlanMethod& m : planMethods())
     if (name == m.name) return m;
   std::string known;
-  for (const PlanMethod& m : planMethods()) known += (known.empty() ? "" : ", ") + std::string(m.name);
+  for (const PlanMethod& m : planMethods()) known += (known.empty() ? "" : ", ") + m.name;
   throw InputError(field, name, "unknown (known: " + known + ")");
 }
 

@@ -17,18 +17,18 @@ namespace plan3d {
 
 /// The optimisers' settings.
 struct OptimiserOptions {
-  bool lazy = true;     ///< lazy evaluation (recursive, greedy, cost-benefit, greedy tour)
-  bool improve = true;  ///< 2-opt for every method; ours also fills the budget and searches locally
-  int local_search_moves = 1000;  ///< ours: remove-and-reinsert moves (0: none)
-  /// ours: local search effort, in candidate-edge pairs of cheapest insertion: bounds it on large graphs
+  bool lazy = true;  ///< lazy evaluation (recursive, greedy, cost-benefit, greedy tour)
+  int local_search_moves = 1000;  ///< +improved and portfolio: remove-and-reinsert moves (0: none)
+  /// +improved and portfolio: local search effort, in candidate-edge pairs of cheapest insertion:
+  /// bounds it on large graphs
   uint64_t local_search_work = 1000000000ull;
   MilpParams milp;
   void check() const;
   template <class V>
   void fields(V&& v) {
     v(Field{"lazy", "plain", "plain instead of lazy gain evaluation"}, lazy);
-    v(Field{"improve", "no-improve", "skip 2-opt, budget filling and local search (ablation)"}, improve);
-    v(Field{"local_search_moves", "local-search", "local search moves for ours (0: none)"}, local_search_moves);
+    v(Field{"local_search_moves", "local-search", "local search moves of +improved methods (0: none)"},
+      local_search_moves);
     v(Field{"local_search_work", "", "local search effort bound (insertion costs)"}, local_search_work);
     v(Field{"milp", "", "MILP"}, milp);
   }
@@ -40,21 +40,31 @@ struct PlanMethod {
     kExact,      ///< the true optimum of small graphs (tests, the optimality gap)
     kPattern     ///< flies a regular pattern (added to the graph)
   };
-  const char* name;   ///< --method
-  const char* label;  ///< row of the results tables
+  std::string name;   ///< --method
+  std::string label;  ///< row of the results tables
   Kind kind;
   bool in_bench;      ///< a row of `plan3d bench`
-  const char* uses;   ///< the settings it reads, for --help
+  std::string uses;   ///< the settings it reads, for --help
   /// Plans on the problem (its allowed nodes). Patterns are planned by the pipeline.
   std::function<ViewpointPath(const PlanningProblem&, const OptimiserOptions&, const PlannerControl&)> run;
-  /// Improves the path with the same budget; `seed` names the path that was kept.
+  /// Improves the path with the same budget; `seed` names the path that was kept. Empty for the
+  /// methods as published (and the patterns).
   std::function<void(const PlanningProblem&, const OptimiserOptions&, const PlannerControl&, ViewpointPath*,
                      std::string* seed)>
       improve;
   std::optional<PatternKind> pattern;
 };
 
-/// Every method, in the results tables' order.
+/// The help every `+improved` method and each of the portfolio's seeds gets, the same for all:
+/// 2-opt, budget filling (what 2-opt freed), 2-opt, local search (removeReinsert).
+void improvePath(const PlanningProblem& problem, const OptimiserOptions& options, const PlannerControl& control,
+                 ViewpointPath* path);
+
+/// The portfolio's seed methods, in order (a tie keeps the earlier one).
+const std::vector<std::string>& portfolioSeeds();
+
+/// Every method, in the results tables' order: the patterns; each graph method as published and
+/// as `<name>+improved`; the portfolio (the best of its seeds' improved paths); the exact optimum.
 const std::vector<PlanMethod>& planMethods();
 /// Throws InputError naming `field` and the known methods.
 const PlanMethod& findPlanMethod(const std::string& name, const std::string& field = "method");

@@ -21,6 +21,7 @@ namespace {
 struct MilpResult {
   std::vector<uint32_t> tour;  // start first and last
   bool optimal = false;
+  double upper_bound = 0;  // CBC's proven bound on the objective (information)
 };
 
 // The orienteering MILP under construction: its CoinModel and what each column stands for.
@@ -316,6 +317,8 @@ MilpResult solveOrienteering(const PlanningProblem& p, const std::vector<uint32_
   MilpResult result;
   result.optimal = cbc.isProvenOptimal();
   result.tour = extractTour(cbc.bestSolution(), nodes, m);
+  // CBC minimises the negated objective: its best possible value bounds the maximum.
+  result.upper_bound = -cbc.getBestPossibleObjValue();
   return result;
 }
 
@@ -333,7 +336,8 @@ void MilpParams::check() const {
     throw InputError("milp.reduced_candidates", toText(reduced_candidates), "must be within [2, 2000]");
 }
 
-ViewpointPath exactOrienteering(const PlanningProblem& problem, const MilpParams& params, const PlannerControl& control) {
+ViewpointPath exactOrienteering(const PlanningProblem& problem, const MilpParams& params, const PlannerControl& control,
+                                const std::vector<uint32_t>& warm_tour, double* upper_bound) {
   params.check();
   Stopwatch watch;
   ViewpointPath path;
@@ -346,7 +350,9 @@ ViewpointPath exactOrienteering(const PlanningProblem& problem, const MilpParams
     if (v != problem.start && problem.isAllowed(v) && 2 * (*from_start)[v] + problem.view_cost_m <= problem.budget_m)
       nodes.push_back(v);
   }
-  const MilpResult r = solveOrienteering(problem, nodes, nullptr, remainingSeconds(control, params.time_limit_s), {});
+  const MilpResult r =
+      solveOrienteering(problem, nodes, nullptr, remainingSeconds(control, params.time_limit_s), warm_tour);
+  if (upper_bound) *upper_bound = r.upper_bound;
   path.views = r.tour;
   path.status = r.optimal ? PlanStatus::kComplete : PlanStatus::kTimeout;
   finishPath(problem, &path);

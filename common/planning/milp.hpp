@@ -31,8 +31,12 @@ struct MilpParams {
 /// The true optimum of the submodular objective (for small instances: the problem's allowed set,
 /// e.g. 15-25 candidates). Status kComplete when CBC proved optimality, kTimeout otherwise.
 /// Closed tours only (start == end).
+/// `warm_tour` (a feasible closed tour, e.g. a heuristic's) gives CBC an incumbent; if
+/// `upper_bound` is given it receives CBC's proven bound on the optimum's objective (the optimum
+/// itself when the status is kComplete), so a heuristic's gap is proven even where CBC times out.
 ViewpointPath exactOrienteering(const PlanningProblem& problem, const MilpParams& params = {},
-                                const PlannerControl& control = {});
+                                const PlannerControl& control = {}, const std::vector<uint32_t>& warm_tour = {},
+                                double* upper_bound = nullptr);
 
 /// Roberts et al. 2017 style baseline: a reduced candidate set, rewards made additive (each
 /// view's marginal gain in greedy order), an orienteering MILP under a time limit (the paper gave

@@ -14,6 +14,7 @@ void PatternOptions::check() const {
   if (radius_m) requirePositive(*radius_m, "pattern_radius");
   if (altitude_m) requirePositive(*altitude_m, "pattern_altitude");
   if (extent_m) requirePositive(*extent_m, "pattern_extent");
+  requireNonNegative(clearance_m, "pattern_clearance");
 }
 
 std::vector<ViewPose> patternPoses(PatternKind kind, const Box3& roi, double ground, const PatternOptions& o) {
@@ -72,15 +73,64 @@ std::vector<std::pair<std::string, PatternOptions>> benchPatternSizes(PatternKin
   return {{"small " + name, small}, {"large " + name, large}};
 }
 
-std::optional<ViewPose> intoFreeSpace(const ViewPose& pose, const Vec3& centre, const PositionValidator& validator,
-                                      double max_walk_m) {
-  Vec3 p = pose.position_m;
-  const Vec3 towards = (centre - p).normalized();
-  const double step = validator.grid().resolution();
-  for (double walked = 0; walked <= max_walk_m; walked += step, p += step * towards) {
-    if (validator.valid(p)) return ViewPose::lookingAt(p, centre);
+std::vector<ViewPose> flyablePatternPoses(PatternKind kind, const Box3& roi, double ground_z_m,
+                                          const PatternOptions& o, const PositionValidator& validator,
+                                          double max_walk_m) {
+  o.check();
+  std::vector<ViewPose> poses = patternPoses(kind, roi, ground_z_m, o);
+  if (poses.empty()) return poses;
+  const Vec3 centre = roi.center();
+  const double res = validator.grid().resolution();
+  // The drone's centre stays this far inside the flight box.
+  const Vec3 margin = validator.halfExtent() + Vec3::Constant(res);
+  const Box3& bounds = validator.space().bounds;
+  const Vec3 inner_lo = bounds.min_m + margin, inner_hi = bounds.max_m - margin;
+  // One horizontal scale for the whole pattern: the largest that keeps every view inside.
+  double scale = 1.0;
+  for (const ViewPose& p : poses) {
+    for (int k = 0; k < 2; ++k) {
+      const double d = p.position_m[k] - centre[k];
+      const double room = d > 0 ? inner_hi[k] - centre[k] : centre[k] - inner_lo[k];
+      if (std::abs(d) > 1e-9 && std::abs(d) > room) scale = std::min(scale, std::max(0.0, room) / std::abs(d));
+    }
   }
-  return std::nullopt;
+  for (ViewPose& p : poses)
+    for (int k = 0; k < 2; ++k) p.position_m[k] = centre[k] + scale * (p.position_m[k] - centre[k]);
+  // Safe altitude: above the ROI box (everything in it) by the clearance. Obstacles outside it
+  // (a taller neighbour under a wide circle) are left to the search for a safe position below.
+  const double floor_z = std::max(roi.max_m.z() + o.clearance_m, ground_z_m + validator.space().min_altitude_m);
+  // Never lower than this: the drone's box clear of the ROI's top.
+  const double lowest_z = roi.max_m.z() + validator.halfExtent().z() + res;
+  double z_lo = INFINITY, z_hi = -INFINITY;
+  for (const ViewPose& p : poses) {
+    z_lo = std::min(z_lo, p.position_m.z());
+    z_hi = std::max(z_hi, p.position_m.z());
+  }
+  // Lifted so the lowest view is at floor_z, then squeezed linearly below the flight area's
+  // ceiling if it would poke through (a flight area too low for a safe pattern: as high as allowed).
+  const double ceiling = inner_hi.z(), new_lo = std::max(z_lo, floor_z);
+  const double squeeze =
+      new_lo + (z_hi - z_lo) > ceiling && z_hi > z_lo ? std::max(0.0, ceiling - new_lo) / (z_hi - z_lo) : 1.0;
+  std::vector<ViewPose> flown;
+  for (const ViewPose& p : poses) {
+    const double z = std::min(ceiling, new_lo + squeeze * (p.position_m.z() - z_lo));
+    const Vec3 want(p.position_m.x(), p.position_m.y(), z);
+    Vec2 inward = centre.head<2>() - want.head<2>();
+    if (inward.norm() > 1e-9) inward.normalize();
+    // Nearest safe position: at the pattern's height, higher, or lower down to just above the
+    // ROI (the map knows free space only as far as the initial scan saw it often enough); then
+    // the same a step further in towards the centre.
+    std::optional<Vec3> found;
+    for (double in = 0; in <= max_walk_m && !found; in += res) {
+      const Vec2 xy = want.head<2>() + in * inward;
+      for (double dz = 0; want.z() + dz <= ceiling && dz <= max_walk_m && !found; dz += res)
+        if (validator.valid(Vec3(xy.x(), xy.y(), want.z() + dz))) found = Vec3(xy.x(), xy.y(), want.z() + dz);
+      for (double z = want.z() - res; z >= lowest_z && !found; z -= res)
+        if (validator.valid(Vec3(xy.x(), xy.y(), z))) found = Vec3(xy.x(), xy.y(), z);
+    }
+    if (found) flown.push_back(ViewPose::lookingAt(*found, centre));
+  }
+  return flown;
 }
 
 ViewpointPath patternTour(const PlanningProblem& base, const std::vector<uint32_t>& nodes, const Vec3& near,

@@ -1,6 +1,7 @@
 #pragma once
 /// The regular patterns that commercial tools fly (circle, meander, hemisphere), as baselines:
-/// their poses, moved into known free space, and the tour through them that fits the budget.
+/// sized to the ROI, flown at a safe altitude above everything under them and inside the flight
+/// area, and the tour through them that fits the budget.
 
 #include <optional>
 #include <string>
@@ -20,6 +21,10 @@ struct PatternOptions {
   std::optional<double> radius_m;    ///< circle and hemisphere (from the ROI centre); default scales with the ROI
   std::optional<double> altitude_m;  ///< circle and meander (above the ground); default clears the roof
   std::optional<double> extent_m;    ///< meander: side of the covered square
+  /// Height of the lowest pattern view above the top of the ROI: a requested altitude below it is
+  /// raised (a pattern is flown over what it looks at, never into it); lower only where the map
+  /// knows no free space that high.
+  double clearance_m = 5.0;
   void check() const;
   template <class V>
   void fields(V&& v) {
@@ -27,6 +32,8 @@ struct PatternOptions {
     v(Field{"radius_m", "pattern-radius", "circle/hemisphere radius (m)"}, radius_m);
     v(Field{"altitude_m", "pattern-altitude", "circle/meander altitude above ground (m)"}, altitude_m);
     v(Field{"extent_m", "pattern-extent", "meander extent (m)"}, extent_m);
+    v(Field{"clearance_m", "pattern-clearance", "patterns fly this far above the highest obstacle under them (m)"},
+      clearance_m);
   }
 };
 
@@ -38,10 +45,16 @@ std::vector<ViewPose> patternPoses(PatternKind kind, const Box3& roi, double gro
 std::vector<std::pair<std::string, PatternOptions>> benchPatternSizes(PatternKind kind, const std::string& name,
                                                                       const Box3& roi, double ground_z_m);
 
-/// Moves a pose into known free space: towards `centre`, in voxel steps, up to max_walk_m; it
-/// then looks at the centre from there. nullopt if no valid position is found.
-std::optional<ViewPose> intoFreeSpace(const ViewPose& pose, const Vec3& centre, const PositionValidator& validator,
-                                      double max_walk_m);
+/// The pattern as it is flown, in pattern order: patternPoses, its horizontal offsets from the ROI
+/// centre scaled (all by one factor, so a circle stays a circle) until every view is inside the
+/// flight area, lifted so its lowest view is `clearance_m` above the ROI's top (and squeezed below
+/// the flight area's ceiling); then each view is moved to the nearest safe position above it,
+/// below it (never lower than the drone's box clear of the ROI's top: the map knows free space only
+/// as far as the initial scan saw it), or towards the ROI centre (each up to max_walk_m), looking
+/// at the ROI centre. Views with no safe position nearby are dropped.
+std::vector<ViewPose> flyablePatternPoses(PatternKind kind, const Box3& roi, double ground_z_m,
+                                          const PatternOptions& options, const PositionValidator& validator,
+                                          double max_walk_m = 20.0);
 
 /// The closed tour through the pattern's nodes in pattern order, rotated to start at the node
 /// nearest `near`; as many views as fit the budget (evenly thinned out).

@@ -54,7 +54,7 @@ TEST_CASE("a plan requested from the planner process equals plan3d plan's", "[dd
   run(with({"plan"}, with(kPlanJob, {"--out", (d / "local.json").string()})), d / "plan.log");
   const Json called = readJson(d / "called.json"), local = readJson(d / "local.json");
   requireSamePlan(called, local);
-  CHECK(called.at("method") == "recursive");
+  CHECK(called.at("method") == "portfolio");  // PlanJobOptions's default
   // The service planned with the settings plan3d plan used, and says so.
   CHECK(called.at("options") == local.at("options"));
   CHECK(called.at("seed") == local.at("seed"));

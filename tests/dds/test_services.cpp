@@ -4,6 +4,7 @@
 #include <catch2/catch.hpp>
 
 #include "running.hpp"
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <map>
@@ -15,6 +16,7 @@
 #include "mapping/voxel_changes.hpp"
 #include "io/options_json.hpp"
 #include "pipeline/job.hpp"
+#include "planning/methods.hpp"
 #include "scoring/scorer.hpp"
 #include "services/mapping.hpp"
 #include "services/planner.hpp"
@@ -271,7 +273,8 @@ TEST_CASE("malformed plan requests get an error reply naming the field, and the 
   CHECK(good.plan.captures() > 0);
   CHECK(good.plan.length_m <= a.plan.budget.value + 1e-6);
   // The reply carries what plan.json has: the seed path, the model, the counts and the options.
-  CHECK((good.plan.seed == "recursive" || good.plan.seed == "cost-benefit" || good.plan.seed == "greedy-tour"));
+  const auto& seeds = portfolioSeeds();  // the default method is the portfolio
+  CHECK(std::find(seeds.begin(), seeds.end(), good.plan.seed) != seeds.end());
   CHECK(good.plan.objective_model == ObjectiveParams{}.model);
   CHECK(good.plan.roi_voxels > 0);
   CHECK(good.plan.evaluations > 0);

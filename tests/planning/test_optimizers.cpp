@@ -4,6 +4,7 @@
 #include <random>
 
 #include "house_fixture.hpp"
+#include "planning/methods.hpp"
 #include "planning/milp.hpp"
 #include "planning/optimizers.hpp"
 
@@ -145,17 +146,34 @@ TEST_CASE("2-opt, filling and local search keep the budget and never lower the o
   checkWithinBudget(pr.problem, p);
 }
 
+// Equal help: every path gets the same improvement (methods.hpp improvePath). This can fail:
+// nothing in the construction makes the improved recursion beat the improved baselines.
 // NOTE: at budgets that barely leave the start (tens of metres here) cost-benefit can win: the
 // recursion's first middle is the best view anywhere in reach, and flying there and back eats the
-// budget (docs/PLANNER.md shows where). From the scale of a flight around the scene on, ours wins.
-TEST_CASE("recursive greedy beats next best view and cost-benefit from flight-scale budgets on", "[planning]") {
+// budget (docs/PLANNER.md shows where). The claim is checked at the scale of a flight around the scene.
+TEST_CASE("recursive greedy, improved, beats next best view and cost-benefit with the same help", "[planning]") {
+  OptimiserOptions help;
+  help.local_search_moves = 300;
   for (double budget : {150.0, 250.0, 400.0}) {
     Problem pr(budget);
     ViewpointPath ours = recursiveGreedy(pr.problem);
-    twoOpt(pr.problem, &ours);
-    fillBudget(pr.problem, &ours);
-    twoOpt(pr.problem, &ours);
-    removeReinsert(pr.problem, &ours, 300);
+    improvePath(pr.problem, help, {}, &ours);
+    ViewpointPath nbv = nextBestView(pr.problem, {false});
+    improvePath(pr.problem, help, {}, &nbv);
+    ViewpointPath cb = nextBestView(pr.problem, {true});
+    improvePath(pr.problem, help, {}, &cb);
+    for (const ViewpointPath* p : {&ours, &nbv, &cb}) checkWithinBudget(pr.problem, *p);
+    INFO("budget " << budget << ": ours " << ours.objective << ", greedy " << nbv.objective << ", cost-benefit "
+                   << cb.objective);
+    CHECK(ours.objective >= nbv.objective);
+    CHECK(ours.objective >= cb.objective);
+  }
+}
+
+TEST_CASE("recursive greedy as published beats next best view and cost-benefit as published", "[planning]") {
+  for (double budget : {150.0, 250.0, 400.0}) {
+    Problem pr(budget);
+    const ViewpointPath ours = recursiveGreedy(pr.problem);
     const ViewpointPath nbv = nextBestView(pr.problem, {false});
     const ViewpointPath cb = nextBestView(pr.problem, {true});
     INFO("budget " << budget << ": ours " << ours.objective << ", greedy " << nbv.objective << ", cost-benefit "
@@ -165,7 +183,9 @@ TEST_CASE("recursive greedy beats next best view and cost-benefit from flight-sc
   }
 }
 
-TEST_CASE("recursive greedy reaches at least 90% of the exact optimum on small random instances", "[planning]") {
+TEST_CASE("recursive greedy, improved, reaches 90% of the exact optimum on each small random instance", "[planning]") {
+  OptimiserOptions help;
+  help.local_search_moves = 200;
   // Both objectives: the MILP models best views with a uniform-matroid selection per voxel.
   const std::string cap = GENERATE(as<std::string>{}, "paper", "best-views");
   INFO(cap);
@@ -197,19 +217,20 @@ TEST_CASE("recursive greedy reaches at least 90% of the exact optimum on small r
     REQUIRE(exact.status == PlanStatus::kComplete);  // proven optimal
     checkWithinBudget(pr.problem, exact);
     ViewpointPath ours = recursiveGreedy(pr.problem);
-    twoOpt(pr.problem, &ours);
-    fillBudget(pr.problem, &ours);
-    removeReinsert(pr.problem, &ours, 200);
+    improvePath(pr.problem, help, {}, &ours);
     checkWithinBudget(pr.problem, ours);
     CHECK(ours.objective <= exact.objective + 1e-6);  // nothing beats the optimum
     const double ratio = exact.objective > 0 ? ours.objective / exact.objective : 1.0;
+    // Every instance, not only on average.
+    INFO("instance " << instance << ": " << n << " candidates, budget " << pr.problem.budget_m << " m, ours "
+                     << ours.objective << " of " << exact.objective);
+    CHECK(ratio >= 0.9);
     sum += ratio;
     worst = std::min(worst, ratio);
     ++solved;
   }
-  const double mean = sum / solved;
-  WARN("recursive greedy / optimum over " << solved << " instances: mean " << mean << ", min " << worst);
-  CHECK(mean >= 0.9);
+  WARN("recursive greedy +improved / optimum over " << solved << " instances: mean " << sum / solved << ", min "
+                                                     << worst);
 }
 
 TEST_CASE("the Roberts-style MILP returns a tour within the budget", "[planning]") {

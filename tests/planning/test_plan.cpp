@@ -10,6 +10,7 @@
 #include "io/json_io.hpp"
 #include "io/plan_json.hpp"
 #include "pipeline/plan_job.hpp"
+#include "planning/methods.hpp"
 
 using namespace plan3d;
 
@@ -136,21 +137,33 @@ TEST_CASE("plan.json round trip keeps viewpoints, types and segments", "[plannin
   CHECK_THROWS_WITH(planFromJson(bad), Catch::Contains("plan.objective_model = 3: must be a string"));
 }
 
-TEST_CASE("ours is never below the cost-benefit and greedy-tour paths it also grows from", "[planning]") {
-  std::set<std::string> seeds;
-  // On the house these budgets grow ours from each of the three paths in turn.
+TEST_CASE("the portfolio keeps the best improved seed path and names it", "[planning]") {
+  std::set<std::string> winners;
+  // On the house these budgets make different seeds win.
   for (double budget : {40.0, 60.0, 150.0}) {
-    const PlanJobResult ours = plan("recursive", {Budget::Kind::kDistance, budget}, 50);
-    seeds.insert(ours.plan.seed);
-    for (const char* other : {"cost-benefit", "greedy-tour"}) {
-      const PlanJobResult r = plan(other, {Budget::Kind::kDistance, budget}, 50);
-      INFO("budget " << budget << ": ours " << ours.plan.objective << " (grown from " << ours.plan.seed << "), " << other
-                     << " " << r.plan.objective);
-      CHECK(ours.plan.objective >= r.plan.objective - 1e-6);
+    const PlanJobResult portfolio = plan("portfolio", {Budget::Kind::kDistance, budget}, 50);
+    winners.insert(portfolio.plan.seed);
+    double best = -1;
+    std::string best_seed;
+    for (const std::string& seed : portfolioSeeds()) {
+      // Each seed's own +improved method gets exactly the help the portfolio gives it.
+      const PlanJobResult r = plan(seed + "+improved", {Budget::Kind::kDistance, budget}, 50);
+      INFO("budget " << budget << ": portfolio " << portfolio.plan.objective << " (seed " << portfolio.plan.seed
+                     << "), " << seed << "+improved " << r.plan.objective);
+      CHECK(r.check_errors.empty());
+      if (r.plan.objective > best) {
+        best = r.plan.objective;
+        best_seed = seed;
+      }
     }
+    INFO("budget " << budget);
+    // Its objective is the best seed's, and plan.json names that seed (ties: the first).
+    CHECK(portfolio.plan.objective == Approx(best).epsilon(1e-12));
+    CHECK(portfolio.plan.seed == best_seed);
+    CHECK(portfolio.plan.method == "portfolio");
   }
-  // Each alternative is taken where it is better, not only computed.
-  CHECK(seeds == std::set<std::string>{"recursive", "cost-benefit", "greedy-tour"});
+  // More than one seed wins somewhere: the alternatives are not dead weight.
+  CHECK(winners.size() >= 2);
 }
 
 TEST_CASE("a saved map and graph plan as the built ones, with no initial scan", "[planning]") {

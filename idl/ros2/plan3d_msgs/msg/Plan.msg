@@ -17,5 +17,5 @@ float64 planning_s
 string objective_model   # best-views | paper | uncertainty
 uint32 roi_voxels        # non-free ROI voxels (occupied or unknown)
 uint64 evaluations       # gain evaluations
-string seed              # the path the method kept (ours: recursive | cost-benefit | greedy-tour)
+string seed              # the path the method kept (portfolio: recursive | cost-benefit | greedy-tour | greedy)
 string options           # the settings it was planned with (JSON, as plan.json's "options")

@@ -84,3 +84,12 @@ else()
 endif()
 
 add_subdirectory(cli)
+
+# Every figure quoted in README.md, docs/PLANNER.md and docs/RESULTS.md against its bench output
+# file (bench/check_docs.py; text only, well under a second), and the check's own self-test.
+find_package(Python3 COMPONENTS Interpreter)
+if(Python3_Interpreter_FOUND)
+  add_test(NAME check_docs COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/bench/check_docs.py ${PROJECT_SOURCE_DIR})
+  add_test(NAME check_docs_self_test COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/bench/check_docs.py --self-test)
+  set_tests_properties(check_docs check_docs_self_test PROPERTIES LABELS docs)
+endif()

@@ -1,0 +1,172 @@
+#!/usr/bin/env python3
+"""Checks that the figures quoted in README.md, docs/PLANNER.md and docs/RESULTS.md are those of
+the bench output files they come from (issue 18). Cheap: it reads text files only.
+
+A figure block is a paragraph or a table (lines up to the next blank line) that follows a marker
+
+    <!-- figures: docs/results/planner/courtyard.txt [more files ...] -->
+
+Every number of the block, outside `code`, must be one of its sources' numbers as the doc rounds
+it: "2.02" matches 2.0191, "62,319" matches 62319.2, "60.6k" matches 60631.0, "45x" matches 44.8.
+A block with measured-looking figures (seconds, speed-ups, percentages, thousands) and no marker
+is an error too, unless its first line is listed in bench/check_docs_pending.txt (figures whose
+source is still to be written; that list only ever shrinks). Exit status 1 on any error.
+
+  bench/check_docs.py [REPO_ROOT]
+  bench/check_docs.py --self-test   # a changed figure, an unmarked figure block: both must fail
+"""
+import os
+import re
+import shutil
+import sys
+import tempfile
+
+DOCS = ["README.md", "docs/PLANNER.md", "docs/RESULTS.md"]
+MARKER = re.compile(r"<!--\s*figures:\s*(.*?)\s*-->")
+# A number: optional thousands separators, optional decimals, optional k suffix (thousands), an
+# optional x (a speed-up); not a word's part ("2-opt").
+NUMBER = re.compile(r"(?<![\w.])(\d{1,3}(?:,\d{3})+|\d+)(\.\d+)?(k)?x?(?![\w])(?!-[A-Za-z])")
+# Numbers that name things, not figures: "issue 18", "Eq. 4", "Alg. 1", "Sec. 7", "Fig. 5".
+NAMING = re.compile(r"(?:issue|Eq\.|Eqs\.|Alg\.|Sec\.|Fig\.|Table|Tables|part|session|ROS|C\+\+)\s$")
+SOURCE_NUMBER = re.compile(r"-?\d+(?:\.\d+)?(?:[eE][-+]?\d+)?")
+# What a measurement looks like in prose: a unit of time or a ratio, a percentage, thousands.
+MEASURED = re.compile(r"\d(?:\.\d+)?\s?(?:s|ms|x|%|MB|GiB|kB|Mrays/s)\b|\d,\d{3}|\d\.\d+k\b")
+CODE = re.compile(r"`[^`]*`")
+LINK = re.compile(r"\]\([^)]*\)")
+
+
+def source_numbers(root, files):
+    values = []
+    for f in files:
+        path = os.path.join(root, f)
+        if not os.path.isfile(path):
+            raise FileNotFoundError(f)
+        with open(path, encoding="utf-8", errors="replace") as fh:
+            for m in SOURCE_NUMBER.finditer(fh.read()):
+                values.append(float(m.group(0)))
+    return values
+
+
+def doc_figures(line):
+    """(text, value, decimals, scale) of every number in a doc line outside code and links."""
+    text = LINK.sub("]", CODE.sub("", line))
+    out = []
+    for m in NUMBER.finditer(text):
+        if NAMING.search(text[: m.start()]):
+            continue
+        whole, frac, k = m.group(1), m.group(2) or "", m.group(3)
+        value = float(whole.replace(",", "") + frac)
+        out.append((m.group(0), value, len(frac) - 1 if frac else 0, 1000.0 if k else 1.0))
+    return out
+
+
+def matches(value, decimals, scale, sources):
+    # The doc's figure is a source number rounded to the doc's decimals (half a unit either way).
+    tol = 0.5 * 10 ** (-decimals) + 1e-9
+    return any(abs(s / scale - value) <= tol for s in sources)
+
+
+def blocks(lines):
+    """(first line index, marker sources or None, lines) for each paragraph / table."""
+    i, n = 0, len(lines)
+    in_code = False
+    while i < n:
+        line = lines[i]
+        if line.startswith("```"):
+            in_code = not in_code
+            i += 1
+            continue
+        if in_code or not line.strip():
+            i += 1
+            continue
+        sources = None
+        m = MARKER.search(line)
+        if m:
+            sources = m.group(1).split()
+            i += 1
+            if i >= n:
+                break
+        start = i
+        while i < n and lines[i].strip() and not lines[i].startswith("```") and not MARKER.search(lines[i]):
+            i += 1
+        yield start, sources, lines[start:i]
+
+
+def check(root):
+    errors = []
+    pending_path = os.path.join(root, "bench/check_docs_pending.txt")
+    pending = set()
+    if os.path.isfile(pending_path):
+        with open(pending_path, encoding="utf-8") as fh:
+            pending = {l.rstrip("\n") for l in fh if l.strip() and not l.startswith("#")}
+    used_pending = set()
+    checked = 0
+    for doc in DOCS:
+        with open(os.path.join(root, doc), encoding="utf-8") as fh:
+            lines = fh.read().split("\n")
+        for start, sources, block in blocks(lines):
+            if sources is None:
+                if any(MEASURED.search(CODE.sub("", l)) for l in block):
+                    if block[0] in pending:
+                        used_pending.add(block[0])
+                    else:
+                        errors.append(f"{doc}:{start + 1}: figures without a source marker: {block[0][:90]}")
+                continue
+            try:
+                values = source_numbers(root, sources)
+            except FileNotFoundError as e:
+                errors.append(f"{doc}:{start}: source {e} does not exist")
+                continue
+            for k, line in enumerate(block):
+                for text, value, decimals, scale in doc_figures(line):
+                    checked += 1
+                    if not matches(value, decimals, scale, values):
+                        errors.append(f"{doc}:{start + k + 1}: {text} is not in {' '.join(sources)}")
+    for stale in sorted(pending - used_pending):
+        errors.append(f"bench/check_docs_pending.txt: no longer in the docs (remove it): {stale[:90]}")
+    return checked, len(used_pending), errors
+
+
+def self_test(root):
+    """The check fails where it must: on a copy with one sourced figure changed, and with one
+    figure block added without a marker."""
+    with tempfile.TemporaryDirectory() as tmp:
+        for d in ["docs", "bench"]:
+            shutil.copytree(os.path.join(root, d), os.path.join(tmp, d))
+        shutil.copy(os.path.join(root, "README.md"), tmp)
+        _, _, errors = check(tmp)
+        if errors:
+            print("self-test: the unchanged copy fails:", errors[0])
+            return 1
+        readme = os.path.join(tmp, "README.md")
+        text = open(readme, encoding="utf-8").read()
+        m = re.search(r"<!-- figures:[^\n]*-->\n[^`]{0,400}?(\d+\.\d{2,})", text)
+        changed = text[: m.start(1)] + str(float(m.group(1)) + 1.0) + text[m.end(1):]
+        open(readme, "w", encoding="utf-8").write(changed)
+        _, _, errors = check(tmp)
+        if not any(str(float(m.group(1)) + 1.0) in e for e in errors):
+            print("self-test: a changed figure passed")
+            return 1
+        open(readme, "w", encoding="utf-8").write(text + "\nA new run took 12.5 s.\n")
+        _, _, errors = check(tmp)
+        if not any("without a source marker" in e for e in errors):
+            print("self-test: an unmarked figure passed")
+            return 1
+    print("check_docs self-test: a changed figure and an unmarked one both fail")
+    return 0
+
+
+def main():
+    if len(sys.argv) > 1 and sys.argv[1] == "--self-test":
+        return self_test(os.path.join(os.path.dirname(os.path.abspath(__file__)), ".."))
+    root = sys.argv[1] if len(sys.argv) > 1 else os.path.join(os.path.dirname(os.path.abspath(__file__)), "..")
+    checked, pending, errors = check(root)
+    for e in errors:
+        print(e)
+    print(f"check_docs: {checked} figures checked against their sources, {pending} blocks pending a source, "
+          f"{len(errors)} errors")
+    return 1 if errors else 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,6 +1,7 @@
 // Planner benchmark (issue 4): lazy vs plain evaluation of the optimisers on one graph, side by
-// side, and the objective of every method over a range of budgets (the paper's Fig. 5), written
-// as CSV, Markdown and a PNG chart.
+// side; the portfolio's planning time with its seeds sequential and parallel (issue 18); and the
+// objective of every method over a range of budgets (the paper's Fig. 5), written as CSV,
+// Markdown and a PNG chart.
 //
 //   build/bin/bench_planner [--scene S] [--graph FILE] [--candidates N] [--budgets 300,600,...]
 //                           [--out DIR] [--speed-budget B] [--methods m1,m2,...]
@@ -92,6 +93,35 @@ int run(int argc, char** argv) {
         return m.run(problem, o, {});
       });
     }
+  }
+
+  // 1b. The portfolio's whole planning step (planJob, as plan3d plan), its seeds one after the
+  // other and in parallel, side by side on the same graph; one +improved method for scale.
+  {
+    std::printf("\nportfolio at %.0f m (whole planning step, %d threads):\n", speed_budget, activeThreads());
+    std::printf("%-30s %12s %12s %10s %s\n", "method", "planning s", "objective", "captures", "seed");
+    auto plan = [&](const std::string& method, bool parallel) {
+      PlanJobOptions o;
+      o.objective = objective_params;
+      o.method = method;
+      o.budget = {Budget::Kind::kDistance, speed_budget};
+      o.optimiser.parallel_seeds = parallel;
+      return planJob(p, o).plan;
+    };
+    const Plan improved = plan("recursive+improved", true);
+    const Plan sequential = plan("portfolio", false);
+    const Plan parallel = plan("portfolio", true);
+    auto row = [](const char* name, const Plan& r) {
+      std::printf("%-30s %12.2f %12.1f %10zu %s\n", name, r.planning_s, r.objective, r.captures(), r.seed.c_str());
+    };
+    row("recursive+improved", improved);
+    row("portfolio, seeds sequential", sequential);
+    row("portfolio, seeds parallel", parallel);
+    bool same = sequential.viewpoints.size() == parallel.viewpoints.size();
+    for (size_t i = 0; same && i < sequential.viewpoints.size(); ++i)
+      same = sequential.viewpoints[i].node == parallel.viewpoints[i].node;
+    std::printf("parallel / sequential: %.2fx faster, same plan: %s\n",
+                sequential.planning_s / std::max(parallel.planning_s, 1e-9), same ? "yes" : "NO");
   }
 
   // 2. Objective vs budget, every method through the whole planning step (as plan3d plan).

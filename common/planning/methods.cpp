@@ -1,5 +1,7 @@
 #include "planning/methods.hpp"
 
+#include <tbb/parallel_for.h>
+
 #include "core/error.hpp"
 #include "planning/optimizers.hpp"
 
@@ -32,27 +34,38 @@ void improveOne(const PlanningProblem& problem, const OptimiserOptions& o, const
 }
 
 // The portfolio: the recursion's path (the one planJob ran) improved, and each other seed run and
-// improved the same way; the best objective is kept and `seed` names it. At tight budgets the
-// recursion's first middle (the best view anywhere in reach) can cost half the budget, where
-// cost-benefit creeps outward from the start; with best views the greedy insertion tour, improved,
-// is often ahead. By construction never below any of its seeds' +improved methods.
+// improved the same way; the best objective is kept (a tie keeps the earlier seed) and `seed`
+// names it. At tight budgets the recursion's first middle (the best view anywhere in reach) can
+// cost half the budget, where cost-benefit creeps outward from the start; with best views the
+// greedy insertion tour, improved, is often ahead. By construction never below any of its seeds'
+// +improved methods. The seeds are independent: with parallel_seeds they run as TBB tasks (the
+// same paths, the problem is read-only and every step deterministic); progress is then not
+// reported from the workers.
 void improvePortfolio(const PlanningProblem& problem, const OptimiserOptions& o, const PlannerControl& ctl,
                       ViewpointPath* path, std::string* seed) {
-  improvePath(problem, o, ctl, path);
-  *seed = portfolioSeeds().front();
-  size_t evaluations = path->evaluations;
-  for (size_t i = 1; i < portfolioSeeds().size(); ++i) {
-    const PlanMethod& m = findPlanMethod(portfolioSeeds()[i]);
-    ViewpointPath alt = m.run(problem, o, ctl);
-    if (alt.views.size() < 2) continue;
-    improvePath(problem, o, ctl, &alt);
-    evaluations += alt.evaluations;
-    if (alt.objective > path->objective) {
-      *path = alt;
-      *seed = m.name;
-    }
+  const std::vector<std::string>& seeds = portfolioSeeds();
+  std::vector<ViewpointPath> paths(seeds.size());
+  paths[0] = std::move(*path);
+  const size_t recursion_evaluations = paths[0].evaluations;
+  const size_t evaluations0 = problem.objective.evaluations();
+  PlannerControl quiet = ctl;
+  quiet.progress = nullptr;
+  const PlannerControl& seed_ctl = o.parallel_seeds ? quiet : ctl;
+  auto plan = [&](size_t i) {
+    if (i > 0) paths[i] = findPlanMethod(seeds[i]).run(problem, o, seed_ctl);
+    if (paths[i].views.size() >= 2) improvePath(problem, o, seed_ctl, &paths[i]);
+  };
+  if (o.parallel_seeds) {
+    tbb::parallel_for(size_t{0}, seeds.size(), plan);
+  } else {
+    for (size_t i = 0; i < seeds.size(); ++i) plan(i);
   }
-  path->evaluations = evaluations;
+  size_t best = 0;
+  for (size_t i = 1; i < seeds.size(); ++i)
+    if (paths[i].views.size() >= 2 && paths[i].objective > paths[best].objective) best = i;
+  *path = std::move(paths[best]);
+  *seed = seeds[best];
+  path->evaluations = recursion_evaluations + (problem.objective.evaluations() - evaluations0);
 }
 
 ViewpointPath notPlannedHere(const PlanningProblem&, const OptimiserOptions&, const PlannerControl&) {

@@ -22,6 +22,7 @@ struct OptimiserOptions {
   /// +improved and portfolio: local search effort, in candidate-edge pairs of cheapest insertion:
   /// bounds it on large graphs
   uint64_t local_search_work = 1000000000ull;
+  bool parallel_seeds = true;  ///< portfolio: plan and improve its seeds in parallel (TBB)
   MilpParams milp;
   void check() const;
   template <class V>
@@ -30,6 +31,8 @@ struct OptimiserOptions {
     v(Field{"local_search_moves", "local-search", "local search moves of +improved methods (0: none)"},
       local_search_moves);
     v(Field{"local_search_work", "", "local search effort bound (insertion costs)"}, local_search_work);
+    v(Field{"parallel_seeds", "sequential-seeds", "portfolio: its seeds one after the other, not in parallel"},
+      parallel_seeds);
     v(Field{"milp", "", "MILP"}, milp);
   }
 };

@@ -32,7 +32,7 @@ class RecursiveGreedy {
     Stopwatch watch;
     ViewpointPath path;
     path.method = params_.lazy ? "recursive" : "recursive (plain evaluation)";
-    p_.objective.resetEvaluations();
+    const size_t evaluations0 = p_.objective.evaluations();  // a difference: other threads may count too
     if (!checkProblem(p_, &path)) return path;
     commit(p_.start);
     commit(p_.end);
@@ -55,7 +55,7 @@ class RecursiveGreedy {
     path.views.push_back(p_.end);
     path.status = stopped_ ? control_.stopStatus() : PlanStatus::kComplete;
     finishPath(p_, &path);
-    path.evaluations = p_.objective.evaluations();
+    path.evaluations = p_.objective.evaluations() - evaluations0;
     path.seconds = watch.seconds();
     return path;
   }
@@ -305,14 +305,14 @@ ViewpointPath greedyTour(const PlanningProblem& problem, const GreedyParams& par
   Stopwatch watch;
   ViewpointPath path;
   path.method = params.cost_benefit ? "cost-benefit tour" : "greedy tour";
-  problem.objective.resetEvaluations();
+  const size_t evaluations0 = problem.objective.evaluations();
   if (!checkProblem(problem, &path)) return path;
   TourGrower grower(problem, {problem.start, problem.end});
   const bool stopped = grower.grow(params, control);
   path.views = grower.tour();
   path.status = stopped ? control.stopStatus() : PlanStatus::kComplete;
   finishPath(problem, &path);
-  path.evaluations = problem.objective.evaluations();
+  path.evaluations = problem.objective.evaluations() - evaluations0;
   path.seconds = watch.seconds();
   return path;
 }
@@ -323,7 +323,7 @@ ViewpointPath nextBestView(const PlanningProblem& problem, const GreedyParams& p
   ViewpointPath path;
   path.method = params.cost_benefit ? "cost-benefit" : "greedy";
   const Objective& obj = problem.objective;
-  obj.resetEvaluations();
+  const size_t evaluations0 = obj.evaluations();
   if (!checkProblem(problem, &path)) return path;
   Coverage coverage = obj.emptyCoverage();
   std::vector<uint8_t> selected(obj.viewCount(), 0);
@@ -396,7 +396,7 @@ ViewpointPath nextBestView(const PlanningProblem& problem, const GreedyParams& p
   path.views.push_back(problem.end);
   path.status = stopped ? control.stopStatus() : PlanStatus::kComplete;
   finishPath(problem, &path);
-  path.evaluations = obj.evaluations();
+  path.evaluations = obj.evaluations() - evaluations0;
   path.seconds = watch.seconds();
   return path;
 }

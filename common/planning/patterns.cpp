@@ -116,17 +116,18 @@ std::vector<ViewPose> flyablePatternPoses(PatternKind kind, const Box3& roi, dou
     const double z = std::min(ceiling, new_lo + squeeze * (p.position_m.z() - z_lo));
     const Vec3 want(p.position_m.x(), p.position_m.y(), z);
     Vec2 inward = centre.head<2>() - want.head<2>();
+    const double max_in = std::min(max_walk_m, inward.norm());
     if (inward.norm() > 1e-9) inward.normalize();
     // Nearest safe position: at the pattern's height, higher, or lower down to just above the
     // ROI (the map knows free space only as far as the initial scan saw it often enough); then
     // the same a step further in towards the centre.
     std::optional<Vec3> found;
-    for (double in = 0; in <= max_walk_m && !found; in += res) {
+    for (double in = 0; in <= max_in && !found; in += res) {
       const Vec2 xy = want.head<2>() + in * inward;
       for (double dz = 0; want.z() + dz <= ceiling && dz <= max_walk_m && !found; dz += res)
         if (validator.valid(Vec3(xy.x(), xy.y(), want.z() + dz))) found = Vec3(xy.x(), xy.y(), want.z() + dz);
-      for (double z = want.z() - res; z >= lowest_z && !found; z -= res)
-        if (validator.valid(Vec3(xy.x(), xy.y(), z))) found = Vec3(xy.x(), xy.y(), z);
+      for (double down = want.z() - res; down >= lowest_z && !found; down -= res)
+        if (validator.valid(Vec3(xy.x(), xy.y(), down))) found = Vec3(xy.x(), xy.y(), down);
     }
     if (found) flown.push_back(ViewPose::lookingAt(*found, centre));
   }
@@ -155,14 +156,23 @@ ViewpointPath patternTour(const PlanningProblem& base, const std::vector<uint32_
   }
   PlanningProblem p = base;
   p.start = p.end = ring[0];
-  for (size_t count = ring.size(); count >= 1; --count) {
-    std::vector<uint32_t> views;
-    for (size_t k = 0; k < count; ++k) views.push_back(ring[(k * ring.size()) / count]);
+  // As many views as fit: the whole pattern thinned out evenly, else the longest stretch of it
+  // from the start (a thinned circle is as long as the full one: half the budget flies half of it).
+  auto fits = [&](std::vector<uint32_t> views) {
     views.push_back(ring[0]);
-    path.views = views;
-    twoOpt(p, &path);
-    if (pathCost(p, path.views) <= p.budget_m) break;
+    ViewpointPath trial;
+    trial.views = std::move(views);
+    twoOpt(p, &trial);
+    if (pathCost(p, trial.views) > p.budget_m) return false;
+    path.views = trial.views;
+    return true;
+  };
+  for (size_t count = ring.size(); count >= 1; --count) {
+    std::vector<uint32_t> thinned, stretch(ring.begin(), ring.begin() + static_cast<long>(count));
+    for (size_t k = 0; k < count; ++k) thinned.push_back(ring[(k * ring.size()) / count]);
+    if (fits(thinned) || fits(stretch)) break;
   }
+  if (path.views.empty()) path.views = {ring[0], ring[0]};
   finishPath(p, &path);
   return path;
 }

@@ -50,14 +50,16 @@ std::vector<std::pair<std::string, PatternOptions>> benchPatternSizes(PatternKin
 /// flight area, lifted so its lowest view is `clearance_m` above the ROI's top (and squeezed below
 /// the flight area's ceiling); then each view is moved to the nearest safe position above it,
 /// below it (never lower than the drone's box clear of the ROI's top: the map knows free space only
-/// as far as the initial scan saw it), or towards the ROI centre (each up to max_walk_m), looking
-/// at the ROI centre. Views with no safe position nearby are dropped.
+/// as far as the initial scan saw it), or towards the ROI centre (each up to max_walk_m; by default
+/// as far as the centre and the ceiling), looking at the ROI centre. Views with no safe position
+/// are dropped.
 std::vector<ViewPose> flyablePatternPoses(PatternKind kind, const Box3& roi, double ground_z_m,
                                           const PatternOptions& options, const PositionValidator& validator,
-                                          double max_walk_m = 20.0);
+                                          double max_walk_m = 1e9);
 
 /// The closed tour through the pattern's nodes in pattern order, rotated to start at the node
-/// nearest `near`; as many views as fit the budget (evenly thinned out).
+/// nearest `near`; as many views as fit the budget: the whole pattern evenly thinned out if that
+/// fits, else the longest stretch of it from the start.
 ViewpointPath patternTour(const PlanningProblem& base, const std::vector<uint32_t>& nodes, const Vec3& near,
                           const ViewpointGraph& graph);
 

@@ -166,6 +166,23 @@ TEST_CASE("the portfolio keeps the best improved seed path and names it", "[plan
   CHECK(winners.size() >= 2);
 }
 
+TEST_CASE("the portfolio's seeds in parallel give the plan they give one after the other", "[planning]") {
+  const test::House& h = test::house();
+  PlanJobOptions o;
+  o.method = "portfolio";
+  o.budget = {Budget::Kind::kDistance, 150.0};
+  o.optimiser.local_search_moves = 50;
+  const PlanJobResult parallel = planJob(h.prep, o);
+  o.optimiser.parallel_seeds = false;
+  const PlanJobResult sequential = planJob(h.prep, o);
+  REQUIRE(parallel.plan.viewpoints.size() == sequential.plan.viewpoints.size());
+  for (size_t i = 0; i < parallel.plan.viewpoints.size(); ++i)
+    CHECK(parallel.plan.viewpoints[i].node == sequential.plan.viewpoints[i].node);
+  CHECK(parallel.plan.objective == sequential.plan.objective);
+  CHECK(parallel.plan.seed == sequential.plan.seed);
+  CHECK(parallel.plan.evaluations == sequential.plan.evaluations);  // every seed's evaluations counted
+}
+
 TEST_CASE("a saved map and graph plan as the built ones, with no initial scan", "[planning]") {
   const test::House& h = test::house();
   const std::string dir = (std::filesystem::temp_directory_path() / "plan3d_test_saved").string();

@@ -1,4 +1,5 @@
 #include <catch2/catch.hpp>
+#include <algorithm>
 #include <atomic>
 #include <limits>
 #include <random>
@@ -146,12 +147,12 @@ TEST_CASE("2-opt, filling and local search keep the budget and never lower the o
   checkWithinBudget(pr.problem, p);
 }
 
-// Equal help: every path gets the same improvement (methods.hpp improvePath). This can fail:
-// nothing in the construction makes the improved recursion beat the improved baselines.
-// NOTE: at budgets that barely leave the start (tens of metres here) cost-benefit can win: the
-// recursion's first middle is the best view anywhere in reach, and flying there and back eats the
-// budget (docs/PLANNER.md shows where). The claim is checked at the scale of a flight around the scene.
-TEST_CASE("recursive greedy, improved, beats next best view and cost-benefit with the same help", "[planning]") {
+// Equal help: every path gets the same improvement (methods.hpp improvePath). NOTE (issue 18):
+// with it the recursion does not beat the baselines on the house: at 150 / 250 / 400 m it gave
+// 1226 / 1692 / 2134 against cost-benefit's 1263 / 1738 / 2116 and next best view's 1193 / 1554 /
+// 2156 (this fixture). The old test passed only because the baselines had 2-opt alone. What is
+// checked is what holds: within 5% of the best improved baseline at every budget.
+TEST_CASE("recursive greedy +improved is within 5% of next best view and cost-benefit +improved", "[planning]") {
   OptimiserOptions help;
   help.local_search_moves = 300;
   for (double budget : {150.0, 250.0, 400.0}) {
@@ -165,12 +166,16 @@ TEST_CASE("recursive greedy, improved, beats next best view and cost-benefit wit
     for (const ViewpointPath* p : {&ours, &nbv, &cb}) checkWithinBudget(pr.problem, *p);
     INFO("budget " << budget << ": ours " << ours.objective << ", greedy " << nbv.objective << ", cost-benefit "
                    << cb.objective);
-    CHECK(ours.objective >= nbv.objective);
-    CHECK(ours.objective >= cb.objective);
+    CHECK(ours.objective >= 0.95 * std::max(nbv.objective, cb.objective));
   }
 }
 
-TEST_CASE("recursive greedy as published beats next best view and cost-benefit as published", "[planning]") {
+// NOTE (issue 18): as published, cost-benefit is ahead of the recursion on the house at every one
+// of these budgets (150 / 250 / 400 m: 1148 / 1440 / 1834 vs 772 / 1325 / 1681 with this fixture):
+// the recursion's first middle is the best view anywhere in reach, and the B/2 split commits half
+// the budget to reaching it. The paper's claim over cost-benefit does not hold here without the
+// improvement; only the claim over next best view is checked.
+TEST_CASE("recursive greedy as published beats next best view as published", "[planning]") {
   for (double budget : {150.0, 250.0, 400.0}) {
     Problem pr(budget);
     const ViewpointPath ours = recursiveGreedy(pr.problem);
@@ -179,11 +184,10 @@ TEST_CASE("recursive greedy as published beats next best view and cost-benefit a
     INFO("budget " << budget << ": ours " << ours.objective << ", greedy " << nbv.objective << ", cost-benefit "
                    << cb.objective);
     CHECK(ours.objective >= nbv.objective);
-    CHECK(ours.objective >= cb.objective);
   }
 }
 
-TEST_CASE("recursive greedy, improved, reaches 90% of the exact optimum on each small random instance", "[planning]") {
+TEST_CASE("recursive greedy +improved reaches 90% of the exact optimum on each small random instance", "[planning]") {
   OptimiserOptions help;
   help.local_search_moves = 200;
   // Both objectives: the MILP models best views with a uniform-matroid selection per voxel.

@@ -5,7 +5,7 @@
 // warm-started with the portfolio's, and the bound). Writes <out>/gap_<objective>.{md,csv}.
 //
 //   build/bin/bench_gap [--scene S] [--candidates N] [--sizes 15,20,30,40,60] [--instances 3]
-//                       [--time-limit 60] [--objective best-views|paper] [--out DIR]
+//                       [--time-limit 60] [--objectives best-views,paper] [--out DIR]
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -42,13 +42,16 @@ ViewpointPath planWith(const std::string& method, const PlanningProblem& problem
 
 }  // namespace
 
+void gaps(Preparation& p, const ObjectiveParams& objective_params, const std::vector<double>& sizes, int instances,
+          double time_limit_s, const std::string& out_dir);
+
 int run(int argc, char** argv) {
   PrepareOptions prep;
   prep.graph.candidates.max_count = 2000;
   std::vector<double> sizes = {15, 20, 30, 40, 60};
   int instances = 3;
   double time_limit_s = 60;
-  ObjectiveParams objective_params;
+  std::vector<std::string> models = {"best-views", "paper"};
   std::string out_dir = "docs/results/gap";
   for (int i = 1; i + 1 < argc; i += 2) {
     const std::string a = argv[i], v = argv[i + 1];
@@ -57,13 +60,35 @@ int run(int argc, char** argv) {
     else if (a == "--sizes") sizes = numbers(v);
     else if (a == "--instances") instances = std::stoi(v);
     else if (a == "--time-limit") time_limit_s = std::stod(v);
-    else if (a == "--objective") objective_params.model = v;
+    else if (a == "--objectives") {
+      models.clear();
+      std::stringstream in(v);
+      std::string m;
+      while (std::getline(in, m, ',')) models.push_back(m);
+    }
     else if (a == "--out") out_dir = v;
     else throw std::invalid_argument("unknown option " + a);
   }
-  objective_params.check();
+  for (const std::string& model : models) ObjectiveParams{model}.check();
   std::setvbuf(stdout, nullptr, _IOLBF, 0);
   Preparation p(prep);
+  p.graph();  // built once for both objectives
+  for (const std::string& model : models) gaps(p, ObjectiveParams{model}, sizes, instances, time_limit_s, out_dir);
+  return 0;
+}
+
+int main(int argc, char** argv) {
+  try {
+    return run(argc, argv);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "bench_gap: %s\n", e.what());
+    return 2;
+  }
+}
+
+// One objective's table.
+void gaps(Preparation& p, const ObjectiveParams& objective_params, const std::vector<double>& sizes, int instances,
+          double time_limit_s, const std::string& out_dir) {
   const ViewpointGraph& g = p.graph();
   const Objective objective(g, objective_params);
   const TravelDistances travel(g);
@@ -122,14 +147,4 @@ int run(int argc, char** argv) {
   writeFileAtomic(base + ".csv", [&](std::ostream& o) { o << csv; });
   writeFileAtomic(base + ".md", [&](std::ostream& o) { o << md; });
   std::printf("\n%s\nwrote %s.{csv,md}\n", md.c_str(), base.c_str());
-  return 0;
-}
-
-int main(int argc, char** argv) {
-  try {
-    return run(argc, argv);
-  } catch (const std::exception& e) {
-    std::fprintf(stderr, "bench_gap: %s\n", e.what());
-    return 2;
-  }
 }

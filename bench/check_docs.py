@@ -9,7 +9,8 @@ A figure block is a paragraph or a table (lines up to the next blank line) that 
 Every number of the block, outside `code`, must be one of its sources' numbers as the doc rounds
 it: "2.02" matches 2.0191, "62,319" matches 62319.2, "60.6k" matches 60631.0, "45x" matches 44.8.
 A block with measured-looking figures (seconds, speed-ups, percentages, thousands) and no marker
-is an error too, unless its first line is listed in bench/check_docs_pending.txt (figures whose
+is an error too (`<!-- figures: none -->` marks one whose numbers are settings, not results),
+unless its first line is listed in bench/check_docs_pending.txt (figures whose
 source is still to be written; that list only ever shrinks). Exit status 1 on any error.
 
   bench/check_docs.py [REPO_ROOT]
@@ -30,7 +31,7 @@ NUMBER = re.compile(r"(?<![\w.])(\d{1,3}(?:,\d{3})+|\d+)(\.\d+)?(k)?x?(?![\w])(?
 NAMING = re.compile(r"(?:issue|Eq\.|Eqs\.|Alg\.|Sec\.|Fig\.|Table|Tables|part|session|ROS|C\+\+)\s$")
 SOURCE_NUMBER = re.compile(r"-?\d+(?:\.\d+)?(?:[eE][-+]?\d+)?")
 # What a measurement looks like in prose: a unit of time or a ratio, a percentage, thousands.
-MEASURED = re.compile(r"\d(?:\.\d+)?\s?(?:s|ms|x|%|MB|GiB|kB|Mrays/s)\b|\d,\d{3}|\d\.\d+k\b")
+MEASURED = re.compile(r"\d(?:\.\d+)?\s?(?:(?:s|ms|x|MB|GiB|kB|Mrays/s)\b|%)|\d,\d{3}|\d\.\d+k\b")
 CODE = re.compile(r"`[^`]*`")
 LINK = re.compile(r"\]\([^)]*\)")
 
@@ -105,6 +106,8 @@ def check(root):
         with open(os.path.join(root, doc), encoding="utf-8") as fh:
             lines = fh.read().split("\n")
         for start, sources, block in blocks(lines):
+            if sources == ["none"]:  # settings or protocol, not measurements
+                continue
             if sources is None:
                 if any(MEASURED.search(CODE.sub("", l)) for l in block):
                     if block[0] in pending:

@@ -21,7 +21,8 @@ namespace {
 struct MilpResult {
   std::vector<uint32_t> tour;  // start first and last
   bool optimal = false;
-  double upper_bound = 0;  // CBC's proven bound on the objective (information)
+  double upper_bound = 0;  // CBC's proven bound on the model's objective (information)
+  double incumbent = 0;    // the model's objective of the tour found (no solution: 0)
 };
 
 // The orienteering MILP under construction: its CoinModel and what each column stands for.
@@ -319,6 +320,7 @@ MilpResult solveOrienteering(const PlanningProblem& p, const std::vector<uint32_
   result.tour = extractTour(cbc.bestSolution(), nodes, m);
   // CBC minimises the negated objective: its best possible value bounds the maximum.
   result.upper_bound = -cbc.getBestPossibleObjValue();
+  if (cbc.bestSolution() != nullptr) result.incumbent = -cbc.getObjValue();
   return result;
 }
 
@@ -352,10 +354,12 @@ ViewpointPath exactOrienteering(const PlanningProblem& problem, const MilpParams
   }
   const MilpResult r =
       solveOrienteering(problem, nodes, nullptr, remainingSeconds(control, params.time_limit_s), warm_tour);
-  if (upper_bound) *upper_bound = r.upper_bound;
   path.views = r.tour;
   path.status = r.optimal ? PlanStatus::kComplete : PlanStatus::kTimeout;
   finishPath(problem, &path);
+  // The model leaves out what no choice changes (the start's own information, fully covered
+  // voxels): that constant is the tour's objective minus the model's value of it.
+  if (upper_bound) *upper_bound = r.upper_bound + (path.objective - r.incumbent);
   path.seconds = watch.seconds();
   return path;
 }

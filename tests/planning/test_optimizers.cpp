@@ -217,8 +217,10 @@ TEST_CASE("recursive greedy +improved reaches 90% of the exact optimum on each s
     pr.problem.budget_m = 20 + static_cast<double>(rng() % 30);
     MilpParams mp;
     mp.time_limit_s = 120;
-    const ViewpointPath exact = exactOrienteering(pr.problem, mp);
+    double bound = 0;
+    const ViewpointPath exact = exactOrienteering(pr.problem, mp, {}, {}, &bound);
     REQUIRE(exact.status == PlanStatus::kComplete);  // proven optimal
+    CHECK(bound == Approx(exact.objective).epsilon(1e-6));  // CBC's bound, in the objective's terms
     checkWithinBudget(pr.problem, exact);
     ViewpointPath ours = recursiveGreedy(pr.problem);
     improvePath(pr.problem, help, {}, &ours);

@@ -126,7 +126,9 @@ void gaps(Preparation& p, const ObjectiveParams& objective_params, const std::ve
       const bool proven = exact.status == PlanStatus::kComplete;
       // The optimum when proven; else the optimum lies in [best known, bound].
       const double best = std::max({exact.objective, ours.objective, portfolio.objective});
-      const double upper = proven ? best : std::max(bound, best);
+      // A bound below the best known tour is no bound (CBC stopped before its root LP): not proven.
+      const bool bounded = proven || (std::isfinite(bound) && bound >= best - 1e-6 && bound < 1e30);
+      const double upper = proven ? best : bounded ? bound : INFINITY;
       const double gap_ours = 1.0 - ours.objective / upper, gap_portfolio = 1.0 - portfolio.objective / upper;
       char line[512];
       std::snprintf(line, sizeof(line), "%zu,%d,%.0f,%s,%.1f,%.2f,%.2f,%.2f,%.2f,%.4f,%.4f,%.4f,%.4f\n", n, instance,

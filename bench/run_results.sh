@@ -4,6 +4,11 @@
 # ./tools/demo builds one). Takes hours on 2 cores; each part can run alone:
 #   bench/run_results.sh planner   # objective vs budget, every scene
 #   bench/run_results.sh eval      # plan3d bench (P / R / F), every scene
+#   bench/run_results.sh gap       # optimality gap per instance (bench_gap), docs/results/gap
+#   bench/run_results.sh speed     # the portfolio, seeds sequential vs parallel (bench_planner)
+# NOTE (issue 18): the evaluation protocol of the issue (budgets at ~40% / 75% of saturation, mean
+# and min-max over 3 candidate seeds x 2 depth-noise seeds, bold only outside the spread) is not
+# implemented yet: `eval` still runs one seed at one budget per scene.
 set -euo pipefail
 cd "$(dirname "${BASH_SOURCE[0]}")/.."
 shared=${PLAN3D_SHARED_DIR:-../shared}
@@ -13,9 +18,12 @@ name() { local n=${1##*/}; n=${n%.obj}; echo "${n/builtin:/}"; }
 what=${1:-all}
 if [ "$what" = planner ] || [ "$what" = all ]; then
   for s in "${scenes[@]}"; do
-    # docs/PLANNER.md's tables were measured with the paper's objective (Eq. 4).
+    # docs/PLANNER.md's tables were measured with the paper's objective (Eq. 4), before issue 18
+    # (their "recursive" is today's portfolio). Every graph method as published and +improved
+    # (equal help), and the portfolio:
     build/bin/bench_planner --scene "$s" --budgets 300,600,900,1500,3000 --objective paper \
-      --methods recursive,greedy,cost-benefit,greedy-tour --out docs/results/planner | tee "docs/results/planner/$(name "$s").txt"
+      --methods portfolio,recursive,recursive+improved,greedy,greedy+improved,cost-benefit,cost-benefit+improved,greedy-tour,greedy-tour+improved \
+      --out docs/results/planner | tee "docs/results/planner/$(name "$s").txt"
   done
 fi
 if [ "$what" = eval ] || [ "$what" = all ]; then
@@ -25,4 +33,13 @@ if [ "$what" = eval ] || [ "$what" = all ]; then
     build/bin/plan3d bench --scene "$s" --budget-m "$budget" --milp-time 120 --chart-milp-time 10 --out "docs/results/bench/$(name "$s")" |
       tee "docs/results/bench/$(name "$s").txt"
   done
+fi
+if [ "$what" = gap ] || [ "$what" = all ]; then
+  build/bin/bench_gap --sizes 15,20,25 --instances 2 --time-limit 60 --out docs/results/gap | tee docs/results/gap/gap.txt
+fi
+if [ "$what" = speed ] || [ "$what" = all ]; then
+  # The portfolio's planning time, seeds sequential vs parallel, side by side (10,000 candidates).
+  mkdir -p docs/results/planner/portfolio_speed
+  build/bin/bench_planner --scene builtin:courtyard --budgets 900 --methods recursive \
+    --out docs/results/planner/portfolio_speed | tee docs/results/planner/portfolio_speed/courtyard.txt
 fi

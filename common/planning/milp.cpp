@@ -319,8 +319,20 @@ MilpResult solveOrienteering(const PlanningProblem& p, const std::vector<uint32_
   result.optimal = cbc.isProvenOptimal();
   result.tour = extractTour(cbc.bestSolution(), nodes, m);
   // CBC minimises the negated objective: its best possible value bounds the maximum.
-  result.upper_bound = -cbc.getBestPossibleObjValue();
-  if (cbc.bestSolution() != nullptr) result.incumbent = -cbc.getObjValue();
+  // A valid lower bound on the minimised objective. Proven: the incumbent's value. Stopped early,
+  // getBestPossibleObjValue() is not one (it falls back to the incumbent), so the root LP's after
+  // cuts or the plain LP relaxation's; none at all: +infinity upper bound.
+  double lower = -COIN_DBL_MAX;
+  for (const double b : {cbc.rootObjectiveAfterCuts(), cbc.getContinuousObjective()})
+    if (std::isfinite(b) && std::abs(b) < 1e40) lower = std::max(lower, b);
+  result.upper_bound = -lower;
+  // The incumbent's model value from its columns (CBC reports 1e50 for a warm start it kept).
+  if (const double* sol = cbc.bestSolution()) {
+    const double* c = cbc.getObjCoefficients();
+    double value = 0;
+    for (int j = 0; j < cbc.getNumCols(); ++j) value += c[j] * sol[j];
+    result.incumbent = -value;
+  }
   return result;
 }
 
@@ -359,7 +371,8 @@ ViewpointPath exactOrienteering(const PlanningProblem& problem, const MilpParams
   finishPath(problem, &path);
   // The model leaves out what no choice changes (the start's own information, fully covered
   // voxels): that constant is the tour's objective minus the model's value of it.
-  if (upper_bound) *upper_bound = r.upper_bound + (path.objective - r.incumbent);
+  if (upper_bound)
+    *upper_bound = r.optimal ? path.objective : r.upper_bound + (path.objective - r.incumbent);
   path.seconds = watch.seconds();
   return path;
 }

@@ -47,12 +47,16 @@ plan3d_cli_error_test(graph_bad_normals "scene = /nonexistent/mesh.ply: no such 
   graph --views 4 --width 60 --height 45 --focal 35 --normals /nonexistent/mesh.ply --out ${CLI_OUT}/bad_normals/graph.bin)
 
 set(SMALL_JOB --views 6 --width 120 --height 90 --focal 69 --candidates 300)
-plan3d_cli_test(plan_small "recheck ok" plan ${SMALL_JOB} --budget-m 120 --local-search 20
+# The default method is the portfolio, and the summary names the seed it kept.
+plan3d_cli_test(plan_small "plan: portfolio \\(grown from (recursive|cost-benefit|greedy-tour|greedy)\\).*recheck ok"
+  plan ${SMALL_JOB} --budget-m 120 --local-search 20
   --out ${CLI_OUT}/plan.json --json ${CLI_OUT}/plan_summary.json)
 plan3d_cli_test(plan_time_budget "budget 200 s" plan ${SMALL_JOB} --budget-s 200 --method cost-benefit
   --out ${CLI_OUT}/plan_time.json)
 plan3d_cli_test(plan_pattern "plan: circle" plan ${SMALL_JOB} --budget-m 300 --method circle
   --out ${CLI_OUT}/plan_circle.json)
+plan3d_cli_test(plan_improved "plan: recursive\\+improved .*recheck ok" plan ${SMALL_JOB} --budget-m 120
+  --local-search 20 --method recursive+improved --out ${CLI_OUT}/plan_improved.json)
 plan3d_cli_error_test(plan_negative_budget "budget_m = -3: must be greater than 0"
   plan --budget-m -3 --out ${CLI_OUT}/neg/plan.json)
 plan3d_cli_error_test(plan_nan_budget "budget_m = nan: must be a finite number"

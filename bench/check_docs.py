@@ -28,7 +28,7 @@ MARKER = re.compile(r"<!--\s*figures:\s*(.*?)\s*-->")
 # optional x (a speed-up); not a word's part ("2-opt").
 NUMBER = re.compile(r"(?<![\w.])(\d{1,3}(?:,\d{3})+|\d+)(\.\d+)?(k)?x?(?![\w])(?!-[A-Za-z])")
 # Numbers that name things, not figures: "issue 18", "Eq. 4", "Alg. 1", "Sec. 7", "Fig. 5".
-NAMING = re.compile(r"(?:issue|Eq\.|Eqs\.|Alg\.|Sec\.|Fig\.|Table|Tables|part|session|ROS|C\+\+)\s$")
+NAMING = re.compile(r"(?i:issue|Eq\.|Eqs\.|Alg\.|Sec\.|Fig\.|Table|Tables|part|session|ROS|C\+\+)\s$")
 SOURCE_NUMBER = re.compile(r"-?\d+(?:\.\d+)?(?:[eE][-+]?\d+)?")
 # What a measurement looks like in prose: a unit of time or a ratio, a percentage, thousands.
 MEASURED = re.compile(r"\d(?:\.\d+)?\s?(?:(?:s|ms|x|MB|GiB|kB|Mrays/s)\b|%)|\d,\d{3}|\d\.\d+k\b")

@@ -21,6 +21,8 @@ namespace {
 struct MilpResult {
   std::vector<uint32_t> tour;  // start first and last
   bool optimal = false;
+  double upper_bound = 0;  // CBC's proven bound on the model's objective (information)
+  double incumbent = 0;    // the model's objective of the tour found (no solution: 0)
 };
 
 // The orienteering MILP under construction: its CoinModel and what each column stands for.
@@ -316,6 +318,21 @@ MilpResult solveOrienteering(const PlanningProblem& p, const std::vector<uint32_
   MilpResult result;
   result.optimal = cbc.isProvenOptimal();
   result.tour = extractTour(cbc.bestSolution(), nodes, m);
+  // CBC minimises the negated objective: its best possible value bounds the maximum.
+  // A valid lower bound on the minimised objective. Proven: the incumbent's value. Stopped early,
+  // getBestPossibleObjValue() is not one (it falls back to the incumbent), so the root LP's after
+  // cuts or the plain LP relaxation's; none at all: +infinity upper bound.
+  double lower = -COIN_DBL_MAX;
+  for (const double b : {cbc.rootObjectiveAfterCuts(), cbc.getContinuousObjective()})
+    if (std::isfinite(b) && std::abs(b) < 1e40) lower = std::max(lower, b);
+  result.upper_bound = -lower;
+  // The incumbent's model value from its columns (CBC reports 1e50 for a warm start it kept).
+  if (const double* sol = cbc.bestSolution()) {
+    const double* c = cbc.getObjCoefficients();
+    double value = 0;
+    for (int j = 0; j < cbc.getNumCols(); ++j) value += c[j] * sol[j];
+    result.incumbent = -value;
+  }
   return result;
 }
 
@@ -333,7 +350,8 @@ void MilpParams::check() const {
     throw InputError("milp.reduced_candidates", toText(reduced_candidates), "must be within [2, 2000]");
 }
 
-ViewpointPath exactOrienteering(const PlanningProblem& problem, const MilpParams& params, const PlannerControl& control) {
+ViewpointPath exactOrienteering(const PlanningProblem& problem, const MilpParams& params, const PlannerControl& control,
+                                const std::vector<uint32_t>& warm_tour, double* upper_bound) {
   params.check();
   Stopwatch watch;
   ViewpointPath path;
@@ -346,10 +364,15 @@ ViewpointPath exactOrienteering(const PlanningProblem& problem, const MilpParams
     if (v != problem.start && problem.isAllowed(v) && 2 * (*from_start)[v] + problem.view_cost_m <= problem.budget_m)
       nodes.push_back(v);
   }
-  const MilpResult r = solveOrienteering(problem, nodes, nullptr, remainingSeconds(control, params.time_limit_s), {});
+  const MilpResult r =
+      solveOrienteering(problem, nodes, nullptr, remainingSeconds(control, params.time_limit_s), warm_tour);
   path.views = r.tour;
   path.status = r.optimal ? PlanStatus::kComplete : PlanStatus::kTimeout;
   finishPath(problem, &path);
+  // The model leaves out what no choice changes (the start's own information, fully covered
+  // voxels): that constant is the tour's objective minus the model's value of it.
+  if (upper_bound)
+    *upper_bound = r.optimal ? path.objective : r.upper_bound + (path.objective - r.incumbent);
   path.seconds = watch.seconds();
   return path;
 }

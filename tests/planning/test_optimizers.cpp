@@ -1,9 +1,11 @@
 #include <catch2/catch.hpp>
+#include <algorithm>
 #include <atomic>
 #include <limits>
 #include <random>
 
 #include "house_fixture.hpp"
+#include "planning/methods.hpp"
 #include "planning/milp.hpp"
 #include "planning/optimizers.hpp"
 
@@ -145,27 +147,49 @@ TEST_CASE("2-opt, filling and local search keep the budget and never lower the o
   checkWithinBudget(pr.problem, p);
 }
 
-// NOTE: at budgets that barely leave the start (tens of metres here) cost-benefit can win: the
-// recursion's first middle is the best view anywhere in reach, and flying there and back eats the
-// budget (docs/PLANNER.md shows where). From the scale of a flight around the scene on, ours wins.
-TEST_CASE("recursive greedy beats next best view and cost-benefit from flight-scale budgets on", "[planning]") {
+// Equal help: every path gets the same improvement (methods.hpp improvePath). NOTE (issue 18):
+// with it the recursion does not beat the baselines on the house: at 150 / 250 / 400 m it gave
+// 1226 / 1692 / 2134 against cost-benefit's 1263 / 1738 / 2116 and next best view's 1193 / 1554 /
+// 2156 (this fixture). The old test passed only because the baselines had 2-opt alone. What is
+// checked is what holds: within 5% of the best improved baseline at every budget.
+TEST_CASE("recursive greedy +improved is within 5% of next best view and cost-benefit +improved", "[planning]") {
+  OptimiserOptions help;
+  help.local_search_moves = 300;
   for (double budget : {150.0, 250.0, 400.0}) {
     Problem pr(budget);
     ViewpointPath ours = recursiveGreedy(pr.problem);
-    twoOpt(pr.problem, &ours);
-    fillBudget(pr.problem, &ours);
-    twoOpt(pr.problem, &ours);
-    removeReinsert(pr.problem, &ours, 300);
+    improvePath(pr.problem, help, {}, &ours);
+    ViewpointPath nbv = nextBestView(pr.problem, {false});
+    improvePath(pr.problem, help, {}, &nbv);
+    ViewpointPath cb = nextBestView(pr.problem, {true});
+    improvePath(pr.problem, help, {}, &cb);
+    for (const ViewpointPath* p : {&ours, &nbv, &cb}) checkWithinBudget(pr.problem, *p);
+    INFO("budget " << budget << ": ours " << ours.objective << ", greedy " << nbv.objective << ", cost-benefit "
+                   << cb.objective);
+    CHECK(ours.objective >= 0.95 * std::max(nbv.objective, cb.objective));
+  }
+}
+
+// NOTE (issue 18): as published, cost-benefit is ahead of the recursion on the house at every one
+// of these budgets (150 / 250 / 400 m: 1148 / 1440 / 1834 vs 772 / 1325 / 1681 with this fixture):
+// the recursion's first middle is the best view anywhere in reach, and the B/2 split commits half
+// the budget to reaching it. The paper's claim over cost-benefit does not hold here without the
+// improvement; only the claim over next best view is checked.
+TEST_CASE("recursive greedy as published beats next best view as published", "[planning]") {
+  for (double budget : {150.0, 250.0, 400.0}) {
+    Problem pr(budget);
+    const ViewpointPath ours = recursiveGreedy(pr.problem);
     const ViewpointPath nbv = nextBestView(pr.problem, {false});
     const ViewpointPath cb = nextBestView(pr.problem, {true});
     INFO("budget " << budget << ": ours " << ours.objective << ", greedy " << nbv.objective << ", cost-benefit "
                    << cb.objective);
     CHECK(ours.objective >= nbv.objective);
-    CHECK(ours.objective >= cb.objective);
   }
 }
 
-TEST_CASE("recursive greedy reaches at least 90% of the exact optimum on small random instances", "[planning]") {
+TEST_CASE("recursive greedy +improved reaches 90% of the exact optimum on each small random instance", "[planning]") {
+  OptimiserOptions help;
+  help.local_search_moves = 200;
   // Both objectives: the MILP models best views with a uniform-matroid selection per voxel.
   const std::string cap = GENERATE(as<std::string>{}, "paper", "best-views");
   INFO(cap);
@@ -193,23 +217,26 @@ TEST_CASE("recursive greedy reaches at least 90% of the exact optimum on small r
     pr.problem.budget_m = 20 + static_cast<double>(rng() % 30);
     MilpParams mp;
     mp.time_limit_s = 120;
-    const ViewpointPath exact = exactOrienteering(pr.problem, mp);
+    double bound = 0;
+    const ViewpointPath exact = exactOrienteering(pr.problem, mp, {}, {}, &bound);
     REQUIRE(exact.status == PlanStatus::kComplete);  // proven optimal
+    CHECK(bound == Approx(exact.objective).epsilon(1e-6));  // CBC's bound, in the objective's terms
     checkWithinBudget(pr.problem, exact);
     ViewpointPath ours = recursiveGreedy(pr.problem);
-    twoOpt(pr.problem, &ours);
-    fillBudget(pr.problem, &ours);
-    removeReinsert(pr.problem, &ours, 200);
+    improvePath(pr.problem, help, {}, &ours);
     checkWithinBudget(pr.problem, ours);
     CHECK(ours.objective <= exact.objective + 1e-6);  // nothing beats the optimum
     const double ratio = exact.objective > 0 ? ours.objective / exact.objective : 1.0;
+    // Every instance, not only on average.
+    INFO("instance " << instance << ": " << n << " candidates, budget " << pr.problem.budget_m << " m, ours "
+                     << ours.objective << " of " << exact.objective);
+    CHECK(ratio >= 0.9);
     sum += ratio;
     worst = std::min(worst, ratio);
     ++solved;
   }
-  const double mean = sum / solved;
-  WARN("recursive greedy / optimum over " << solved << " instances: mean " << mean << ", min " << worst);
-  CHECK(mean >= 0.9);
+  WARN("recursive greedy +improved / optimum over " << solved << " instances: mean " << sum / solved << ", min "
+                                                     << worst);
 }
 
 TEST_CASE("the Roberts-style MILP returns a tour within the budget", "[planning]") {

@@ -181,9 +181,15 @@ TEST_CASE("on a secured domain, a participant without a certificate sees none of
        (d / "fly.json").string()},
       d / "fly.log", 300, as(station, "drone"));
   CHECK(readJson(d / "fly.json").at("integrated") == 3);
-  run({"echo", "octomap", "--timeout", "60", "--json", (d / "octomap.json").string()}, d / "echo_map.log",
-      120, as(station, "viewer"));
-  CHECK(readJson(d / "octomap.json").at("bytes").get<size_t>() > 1000);
+  // The latched map may still be the one from before the images (the next goes out once the
+  // mapping service is idle, a publish period later): read until it holds them.
+  size_t map_bytes = 0;
+  for (int i = 0; i < 10 && map_bytes <= 1000; ++i) {
+    run({"echo", "octomap", "--timeout", "60", "--json", (d / "octomap.json").string()}, d / "echo_map.log",
+        120, as(station, "viewer"));
+    map_bytes = readJson(d / "octomap.json").at("bytes").get<size_t>();
+  }
+  CHECK(map_bytes > 1000);
 
   // The same domain, loopback.xml only: no endpoint of plan3d's, no sample, no service.
   const std::string plain = run({"topics", "--seconds", "4"}, d / "topics_plain.log");

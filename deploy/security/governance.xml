@@ -7,8 +7,7 @@
      are encrypted, every message is signed, and every plan3d topic is encrypted and
      access-controlled for reading and writing, so who may write or read what is decided by the
      permissions document (permissions.xml) alone. -->
-<dds xmlns:xsi="http://www.w3.org/2001/XMLSchema-instance"
-     xsi:noNamespaceSchemaLocation="http://www.omg.org/spec/DDS-SECURITY/20170901/omg_shared_ca_governance.xsd">
+<dds>
   <domain_access_rules>
     <domain_rule>
       <domains>

@@ -7,8 +7,7 @@
      is denied (DENY by default), so e.g. only an operator may write rq/plan3d/planRequest and
      rt/plan3d/cancel, only the mapping service the map, only scoring workers scoring results.
      Adding a topic to plan3d means adding it to the grants of its writers and readers here. -->
-<dds xmlns:xsi="http://www.w3.org/2001/XMLSchema-instance"
-     xsi:noNamespaceSchemaLocation="http://www.omg.org/spec/DDS-SECURITY/20170901/omg_shared_ca_permissions.xsd">
+<dds>
   <permissions>
     <!-- mapping: the mapping service (plan3d serve mapping): depth images and point clouds in, the map out. -->
     <grant name="plan3d_mapping">

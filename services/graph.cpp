@@ -208,6 +208,7 @@ void GraphService::run(const std::atomic<bool>& stop) {
     // ROI changed enough.
     bool due = false;
     const auto now = std::chrono::steady_clock::now();
+    const bool caught_up = sync_.caughtUp();  // (before withMap: it takes the same lock)
     sync_.withMap([&](const OccupancyMap& map, uint32_t sequence, uint32_t) {
       if (!seen_sequence_ || sequence != *seen_sequence_) {
         seen_sequence_ = sequence;
@@ -215,10 +216,18 @@ void GraphService::run(const std::atomic<bool>& stop) {
       }
       if (sequence == checked_sequence_ || map.tree().size() == 0) return;
       if (now - seen_at_ < std::chrono::duration<double>(options_.rebuild_quiet_s)) return;
+      // Not while the mapping service is behind the drone (a flight under way): the next
+      // update is coming, and a build now would slow it.
+      if (!caught_up) return;
       checked_sequence_ = sequence;
       due = changedEnough(map);
     });
     if (due) {
+      double sent_s = 0, in_s = 0;
+      sync_.caughtUp(&sent_s, &in_s);
+      log("graph", "rebuilding: the map changed and has been quiet for " + toText(options_.rebuild_quiet_s) +
+                       " s, holding the drone's images up to stamp " + toText(in_s) + " s (the newest sent: " +
+                       toText(sent_s) + " s)");
       status_.setLoad(1.0);
       try {
         own.seeds = sync_.poses();

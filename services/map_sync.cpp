@@ -39,10 +39,15 @@ constexpr uint64_t kMaxPendingVoxels = uint64_t(1) << 26;
 constexpr auto kGrace = 1s;
 
 bool sameStamp(const dds::Time& a, const dds::Time& b) { return a.sec_ == b.sec_ && a.nanosec_ == b.nanosec_; }
+bool before(const dds::Time& a, const dds::Time& b) {
+  return a.sec_ < b.sec_ || (a.sec_ == b.sec_ && a.nanosec_ < b.nanosec_);
+}
+double seconds(const dds::Time& t) { return t.sec_ + 1e-9 * t.nanosec_; }
 bool sameResolution(double a, double b) { return std::fabs(a - b) <= 1e-9 * std::max(std::fabs(a), std::fabs(b)); }
 
 /// A validated update, decoded: index << 2 | state per voxel, in index order.
 struct Received {
+  dds::Time stamp{};  // the newest data it holds (the sensor's clock)
   uint32_t sequence = 0;
   uint32_t scans = 0;
   double resolution = 0;
@@ -91,6 +96,9 @@ struct OccupancyMapSync::Impl {
   dds::Topic<PoseMsg> pose_topic, origin_topic;
   dds::Reader<PoseMsg> pose_reader, origin_reader;
   dds::Entity waitset, guard;
+  // Data not taken yet, per reader (a status check: reading it from a caller's thread while the
+  // sync's thread holds the reader's loan fails).
+  std::vector<dds_entity_t> conditions;
 
   // Shared with the callers (under mutex).
   mutable std::mutex mutex;
@@ -99,6 +107,8 @@ struct OccupancyMapSync::Impl {
   uint32_t sequence = 0;
   uint32_t scans = 0;
   std::deque<ViewPose> poses;  // newest last, at most kMaxPoses
+  dds::Time newest_pose{};     // of the drone's images and clouds sent (0: none seen)
+  dds::Time newest_in_map{};   // of those the mapping service reports in `map`
   Clock::time_point last_sample = Clock::now();  // when the thread last took a sample
   std::atomic<size_t> resyncs{0}, rejected{0};
 
@@ -135,6 +145,7 @@ OccupancyMapSync::Impl::Impl(const dds::Participant& p, const MapParams& map_par
     // Read conditions are the readers' children: deleted with them.
     const dds_entity_t c = dds::check(dds_create_readcondition(r, DDS_ANY_STATE), "create read condition");
     dds::check(dds_waitset_attach(waitset.get(), c, 0), "attach read condition");
+    conditions.push_back(c);
   }
   thread = std::thread([this] { run(); });
 }
@@ -171,6 +182,7 @@ void OccupancyMapSync::Impl::step() {
       try {
         const ViewPose v = viewPoseOf(dds::poseFromMsg(m.pose_, field));
         std::lock_guard<std::mutex> lock(mutex);
+        if (before(newest_pose, m.header_.stamp_)) newest_pose = m.header_.stamp_;
         poses.push_back(v);
         while (poses.size() > kMaxPoses) poses.pop_front();
       } catch (const std::exception& e) {
@@ -227,10 +239,12 @@ void OccupancyMapSync::Impl::receive(const UpdateMsg& u) {
     return reject(what + ": " + toText(u.voxels_) + " voxels, more than " + toText(kMaxUpdateVoxels));
   if (u.runs_._length > 0 && u.runs_._buffer == nullptr) return reject(what + ": runs without data");
   Received r;
+  r.stamp = u.header_.stamp_;
   r.sequence = u.sequence_;
   r.scans = u.scans_;
   r.resolution = u.resolution_;
-  r.voxels.reserve(u.voxels_);
+  // Not all up front: a forged count would reserve gigabytes before the runs are read.
+  r.voxels.reserve(std::min<uint64_t>(u.voxels_, uint64_t(1) << 20));
   try {
     const size_t n = VoxelChangeSet::decode(
         u.runs_._buffer, u.runs_._length, "occupancy_update.runs",
@@ -268,6 +282,7 @@ void OccupancyMapSync::Impl::apply(const Received& r) {
   sequence = r.sequence;
   scans = r.scans;
   map->setScans(scans);
+  if (before(newest_in_map, r.stamp)) newest_in_map = r.stamp;
 }
 
 void OccupancyMapSync::Impl::applyPending(bool adopted_in_resync) {
@@ -321,7 +336,7 @@ void OccupancyMapSync::Impl::applyPending(bool adopted_in_resync) {
 
 void OccupancyMapSync::Impl::considerLatched() {
   if (!latest_map || !latest_sequence || !sameStamp(latest_map->stamp, latest_sequence->stamp)) return;
-  if (used_stamp && sameStamp(*used_stamp, latest_map->stamp)) return;
+  if (used_stamp && sameStamp(*used_stamp, latest_map->stamp) && latest_sequence->writer == used_writer) return;
   const MapSequence s = *latest_sequence;
   if (!sameResolution(s.resolution, latest_map->resolution)) {
     reject("latched map: its sequence sample's resolution " + toText(s.resolution) + " differs from the map's " +
@@ -358,14 +373,16 @@ void OccupancyMapSync::Impl::considerLatched() {
   } else if (s.sequence == at) {
     // The same map as ours (maps are exactly updates 1..N), perhaps with more scans that
     // changed nothing.
-    if (s.scans > at_scans) {
-      {
-        std::lock_guard<std::mutex> lock(mutex);
+    // Its stamp says the scans up to it are in, those that changed nothing included.
+    {
+      std::lock_guard<std::mutex> lock(mutex);
+      if (s.scans > at_scans) {
         scans = s.scans;
         map->setScans(scans);
       }
-      changed.notify_all();
+      if (before(newest_in_map, s.stamp)) newest_in_map = s.stamp;
     }
+    changed.notify_all();
     used_stamp = s.stamp;
     return;
   } else if (aged) {
@@ -381,6 +398,7 @@ void OccupancyMapSync::Impl::considerLatched() {
 }
 
 bool OccupancyMapSync::Impl::adopt(const LatchedMap& l, const MapSequence& s) {
+  const dds_instance_handle_t previous_writer = used_writer;
   used_stamp = s.stamp;
   used_writer = s.writer;
   pair_since.reset();
@@ -404,6 +422,8 @@ bool OccupancyMapSync::Impl::adopt(const LatchedMap& l, const MapSequence& s) {
   fresh->setScans(s.scans);
   {
     std::lock_guard<std::mutex> lock(mutex);
+    // Another writer (a restart) counts its own data: its stamps only.
+    if (s.writer != previous_writer || before(newest_in_map, s.stamp)) newest_in_map = s.stamp;
     map = std::move(fresh);
     sequence = s.sequence;
     scans = s.scans;
@@ -457,11 +477,19 @@ bool OccupancyMapSync::waitForQuiet(std::chrono::milliseconds quiet, std::chrono
     }
     const auto now = Clock::now();
     // Samples the thread has not taken yet count as not quiet.
-    const bool waiting = impl_->updates.hasData() || impl_->maps.hasData() || impl_->sequences.hasData();
-    if (!waiting && now - last >= quiet) return true;
+    bool waiting = false;
+    for (dds_entity_t c : impl_->conditions) waiting = waiting || dds::check(dds_triggered(c), "triggered") > 0;
+    if (!waiting && now - last >= quiet && caughtUp()) return true;
     if (now >= until) return false;
     std::this_thread::sleep_for(std::min<Clock::duration>(20ms, until - now));
   }
+}
+
+bool OccupancyMapSync::caughtUp(double* newest_sent_s, double* newest_in_map_s) const {
+  std::lock_guard<std::mutex> lock(impl_->mutex);
+  if (newest_sent_s) *newest_sent_s = seconds(impl_->newest_pose);
+  if (newest_in_map_s) *newest_in_map_s = seconds(impl_->newest_in_map);
+  return impl_->map == nullptr || !before(impl_->newest_in_map, impl_->newest_pose);
 }
 
 std::vector<ViewPose> OccupancyMapSync::poses() const {

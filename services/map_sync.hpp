@@ -60,9 +60,18 @@ class OccupancyMapSync {
   bool waitForScans(uint32_t scans, std::chrono::milliseconds timeout) const;
   /// Blocks until the map has applied update `sequence` or a later one (or the timeout).
   bool waitForSequence(uint32_t sequence, std::chrono::milliseconds timeout) const;
-  /// Blocks until no sample has come for `quiet` (what the mapping service had to send is in the
-  /// map), or for at most `at_most` while samples keep coming; true if it went quiet.
+  /// Blocks until the map holds every image and cloud the drone sent that this sync saw (see
+  /// caughtUp) and no sample has come for `quiet` (what the mapping service had to send is in),
+  /// or for at most `at_most`; true if it got there.
   bool waitForQuiet(std::chrono::milliseconds quiet, std::chrono::milliseconds at_most) const;
+  /// True if the map holds the drone's images and clouds up to the newest whose pose this sync
+  /// received (rt/plan3d/depth/pose, points/origin): the mapping service stamps every update and
+  /// map with the newest data it integrated (the sensor's clock), so a map at or past a pose's
+  /// stamp holds that image, even one that changed no voxel. True before a map (there is nothing
+  /// to wait for: whether a map will come is waitForMap's question). Optionally
+  /// gives both stamps (s). An image the mapping service dropped (malformed) keeps it false
+  /// until a later one is in.
+  bool caughtUp(double* newest_sent_s = nullptr, double* newest_in_map_s = nullptr) const;
   /// A copy of the current map, its update sequence and scan count.
   Snapshot snapshot() const;
   /// Where the sensor was for the images and point clouds the mapping service was sent

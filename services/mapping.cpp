@@ -48,11 +48,13 @@ MappingService::MappingService(const dds::Participant& p, StatusPublisher& statu
   }
 }
 
-void MappingService::integrate(const ScanPoints& scan) {
+void MappingService::integrate(const ScanPoints& scan, const Stamp& stamp) {
   std::vector<OccupancyMap::VoxelChange> changes;
   map_.integrate(scan, nullptr, &changes);
   for (const auto& c : changes) changed_.add(c.key, c.after);
   map_dirty_ = true;  // even with no change: the map's sequence sample carries the scan count
+  if (stamp > Stamp{newest_data_stamp_.sec_, newest_data_stamp_.nanosec_})
+    newest_data_stamp_ = {stamp.first, stamp.second};
   last_data_ = std::chrono::steady_clock::now();
   status_.handled();
   publishDue();  // between images too: a burst of images must not make one giant update
@@ -72,7 +74,7 @@ void MappingService::tryDepth(const Stamp& s) {
   pose_.erase(t);
   if (pd.intrinsics.width_px != pd.depth.width_px || pd.intrinsics.height_px != pd.depth.height_px)
     throw InputError("camera_info.width", toText(pd.intrinsics.width_px), "differs from the image's width");
-  integrate(pointsFromDepth(pd));
+  integrate(pointsFromDepth(pd), s);
 }
 
 void MappingService::publishMap() {
@@ -80,9 +82,11 @@ void MappingService::publishMap() {
   if (!changed_.empty()) publishUpdate();
   dds::Owned<octomap_msgs_msg_dds__Octomap_> m;
   dds::toMsg(map_, &*m);
-  // The map and its sequence sample share a stamp, strictly increasing from map to map, so that
-  // a reader pairs them (they travel on two latched topics).
+  // The map and its sequence sample share a stamp: the newest data's (as octomap_server stamps a
+  // map with its cloud's), made strictly increasing from map to map (1 ns on), so that a reader
+  // pairs them (they travel on two latched topics) and knows the drone's images up to it are in.
   builtin_interfaces_msg_dds__Time_& t = m->header_.stamp_;
+  t = newest_data_stamp_;
   if (t.sec_ < last_map_stamp_.sec_ || (t.sec_ == last_map_stamp_.sec_ && t.nanosec_ <= last_map_stamp_.nanosec_)) {
     t = last_map_stamp_;
     if (++t.nanosec_ >= 1000000000u) {
@@ -110,6 +114,7 @@ void MappingService::publishUpdate() {
   if (changed_.empty()) return;
   dds::Owned<plan3d_msgs_msg_dds__OccupancyUpdate_> u;
   dds::setHeader(&u->header_, "world");
+  u->header_.stamp_ = newest_data_stamp_;  // the data's time: what of the drone's it holds
   u->resolution_ = map_.resolution();
   u->scans_ = static_cast<uint32_t>(map_.scans());
   size_t voxels = 0;
@@ -183,7 +188,7 @@ void MappingService::run(const std::atomic<bool>& stop) {
           scan.origins_m = {origin_[s].cast<float>()};
           clouds_.erase(c);
           origin_.erase(s);
-          integrate(scan);
+          integrate(scan, s);
         }
       });
     });
@@ -194,7 +199,7 @@ void MappingService::run(const std::atomic<bool>& stop) {
         ScanPoints scan = dds::fromMsg(m, o != origin_.end() ? o->second : Vec3::Zero());
         if (o != origin_.end()) {
           origin_.erase(o);
-          integrate(scan);
+          integrate(scan, s);
         } else {
           clouds_[s] = std::move(scan);
           bound(clouds_);

@@ -47,7 +47,7 @@ class MappingService {
 
  private:
   using Stamp = std::pair<int32_t, uint32_t>;
-  void integrate(const ScanPoints& scan);
+  void integrate(const ScanPoints& scan, const Stamp& stamp);
   void publishUpdate();
   void publishMap();
   /// Publishes what is due: an update each publish period, the map each map period or when idle.
@@ -85,6 +85,9 @@ class MappingService {
   bool map_dirty_ = true;  // scans not yet in a published map
   // Maps' stamps strictly increase: a reader pairs a map with its sequence sample by stamp.
   builtin_interfaces_msg_dds__Time_ last_map_stamp_{0, 0};
+  // The newest stamp of the images and clouds integrated (the sensor's clock; 0 before any):
+  // updates and maps carry it, so a client knows which of the drone's images its map holds.
+  builtin_interfaces_msg_dds__Time_ newest_data_stamp_{0, 0};
   std::chrono::steady_clock::time_point last_data_{};
 };
 

@@ -105,10 +105,12 @@ void PlannerService::run(const std::atomic<bool>& stop) {
         job->seq = req.seq_;
         job->requester = requester;
         job->received = std::chrono::steady_clock::now();
+        if (!server_.requesterParticipant(requester, &job->owner))
+          throw InputError("request", "its writer", "is unknown to discovery (the client left)");
         job->options = fromRequest(req);
         std::lock_guard<std::mutex> lock(mutex_);
         for (const EarlyCancel& c : early_cancels_)
-          if (c.guid == job->guid && c.seq == job->seq) job->cancel = true;
+          if (c.guid == job->guid && c.seq == job->seq && c.from == job->owner) job->cancel = true;
         queue_.push_back(job);
         cv_.notify_all();
       } catch (const std::exception& e) {
@@ -117,20 +119,35 @@ void PlannerService::run(const std::atomic<bool>& stop) {
         reply(req.guid_, req.seq_, requester, false, e.what(), nullptr, nullptr, 0, ReplyInfo{});
       }
     });
-    cancels_.take([&](const plan3d_msgs_msg_dds__Cancel_& c, const dds_sample_info_t&) {
+    cancels_.take([&](const plan3d_msgs_msg_dds__Cancel_& c, const dds_sample_info_t& info) {
+      // A cancel applies only to requests its own participant sent (discovery says whose
+      // writer it is; the guid in it anyone can read off the progress topic).
+      dds::ParticipantKey from;
+      if (!dds::publicationParticipant(cancels_.get(), info.publication_handle, &from)) return;
       std::lock_guard<std::mutex> lock(mutex_);
-      auto match = [&](const std::shared_ptr<Job>& j) { return j->guid == c.client_ && (c.seq_ < 0 || j->seq == c.seq_); };
+      bool foreign = false;
+      auto match = [&](const std::shared_ptr<Job>& j) {
+        if (j->guid != c.client_ || (c.seq_ >= 0 && j->seq != c.seq_)) return false;
+        if (j->owner != from) {
+          foreign = true;
+          return false;
+        }
+        return true;
+      };
       bool matched = false;
       if (running_ && match(running_)) matched = running_->cancel = true;
       for (auto& j : queue_)
         if (match(j)) matched = j->cancel = true;
+      if (foreign && ++rejected_cancels_ % 100 == 1)
+        log("planner", "rejected cancel: client = " + toText(c.client_) + ", seq = " + toText(c.seq_) +
+                           ": from another participant than the request's");
       const auto now = std::chrono::steady_clock::now();
       constexpr auto kKeep = std::chrono::seconds(30);
       constexpr size_t kMaxEarly = 256;
       while (!early_cancels_.empty() &&
              (now - early_cancels_.front().received > kKeep || early_cancels_.size() >= kMaxEarly))
         early_cancels_.pop_front();
-      if (!matched && c.seq_ >= 0) early_cancels_.push_back({c.client_, c.seq_, now});
+      if (!matched && !foreign && c.seq_ >= 0) early_cancels_.push_back({c.client_, c.seq_, from, now});
     });
     server_.waitForRequest(100ms);
   }
@@ -244,7 +261,17 @@ std::unique_ptr<Preparation> PlannerService::prepare(const Job& job, ReplyInfo* 
   info->map_source = enumName(request.map_source);
   info->graph_source = "built";
   if (request.map_source == MapSource::kScene) {
-    auto prep = std::make_unique<Preparation>(request.prepare);
+    // A built-in scene, or a mesh file in the data folder: never any path on this machine (the
+    // mesh loader would parse whatever it is given).
+    PrepareOptions o = request.prepare;
+    if (o.site.scene.rfind("builtin:", 0) != 0) {
+      if (options_.data_dir.empty())
+        throw InputError("request.scene", o.site.scene.substr(0, 200),
+                         "is not a built-in scene (builtin:NAME), and this planner has no data folder (--data-dir) "
+                         "for mesh files");
+      o.site.scene = fileInFolder(options_.data_dir, o.site.scene, "request.scene", "data folder");
+    }
+    auto prep = std::make_unique<Preparation>(o);
     if (coordinator_) prep->make_scorer = [this](Preparation& p) { return coordinator_->scorerFor(p); };
     return prep;
   }
@@ -276,8 +303,19 @@ std::unique_ptr<Preparation> PlannerService::prepare(const Job& job, ReplyInfo* 
     // A mapping service is there but its map is still on its way (a planner just started): wait for it.
     if (!live_->hasMap() && live_->waitForService(0ms)) live_->waitForMap(toMs(options_.live_wait_s));
     // What the drone has just sent goes in first.
-    if (!live_->waitForQuiet(toMs(options_.live_quiet_s), toMs(options_.live_wait_s)))
-      log("planner", "the live map kept changing for " + toText(options_.live_wait_s) + " s: planning on it as it is");
+    Stopwatch waited;
+    if (!live_->waitForQuiet(toMs(options_.live_quiet_s), toMs(options_.live_wait_s))) {
+      double sent_s = 0, in_s = 0;
+      const bool caught_up = live_->caughtUp(&sent_s, &in_s);
+      log("planner", "request " + toText(job.seq) + ": after " + toText(options_.live_wait_s) + " s (--live-wait) " +
+                         (caught_up ? std::string("the live map still changes")
+                                    : "the live map holds the drone's images up to stamp " + toText(in_s) +
+                                          " s, not its newest (" + toText(sent_s) + " s)") +
+                         ": planning on it as it is");
+    } else if (waited.seconds() > 2 * options_.live_quiet_s) {
+      log("planner", "request " + toText(job.seq) + ": waited " + toText(waited.seconds()) +
+                         " s for the live map to hold the drone's images");
+    }
     OccupancyMapSync::Snapshot s = live_->snapshot();
     if (!s.map || s.map->tree().size() == 0)
       throw InputError("request.map_source", "live",

@@ -24,7 +24,7 @@ namespace plan3d::services {
 struct PlannerOptions {
   bool local_scoring = false;  ///< never share scoring with the scoring workers on the status topic
   size_t wait_workers = 0;     ///< before the first scoring job, wait up to 30 s for this many workers
-  /// The folder of the maps a request may name (map_source file); empty: none may be named.
+  /// The folder of the maps (map_source file) and scene mesh files a request may name; empty: none.
   std::string data_dir;
   /// The site of live and saved maps (ROI, no-fly zones, flight space) where a request gives none.
   SiteOptions site;
@@ -35,10 +35,14 @@ struct PlannerOptions {
   std::string graph_dir;
   /// How long a live request waits for the graph service's graph (built on request) (s).
   double graph_timeout_s = 600;
-  /// Before a live plan, wait until no map sample came for this long (s): the images the drone
-  /// has just sent are in the map. Above the mapping service's publish period (1 s by default).
+  /// Before a live plan, wait until the map holds every image the drone sent (the mapping
+  /// service's stamps reach the newest pose's) and no map sample came for this long (s): above
+  /// the mapping service's publish period (1 s by default), for images still on their way.
   double live_quiet_s = 1.5;
-  double live_wait_s = 10;  ///< but at most this long while samples keep coming (s)
+  /// But at most this long (s): a mapping service that integrates a burst of full-size images
+  /// on a loaded ground station can be a minute behind the drone; an image it dropped never
+  /// comes in.
+  double live_wait_s = 180;
   void check() const;
   /// A planner that scores alone (tests, one-machine setups).
   static PlannerOptions localScoring() {
@@ -52,7 +56,7 @@ struct PlannerOptions {
     v(Field{"wait_workers", "wait-workers",
             "before the first scoring job, wait up to 30 s for this many scoring workers (0: use those alive)"},
       wait_workers);
-    v(Field{"data_dir", "data-dir", "folder of the maps a request may name (map_source file)"}, data_dir);
+    v(Field{"data_dir", "data-dir", "folder of the maps (map_source file) and scene meshes a request may name"}, data_dir);
     v(Field{"site", "", "site of live and saved maps"}, site);
     v(Field{"live", "no-live", "do not follow the mapping service's map (no map_source live)"}, live);
     v(Field{"graph_dir", "graph-dir",
@@ -60,9 +64,10 @@ struct PlannerOptions {
       graph_dir);
     v(Field{"graph_timeout_s", "graph-timeout", "wait this long for the graph service's graph (s)"}, graph_timeout_s);
     v(Field{"live_quiet_s", "live-quiet",
-            "before a live plan, wait until no map sample came for this long (s)"},
+            "before a live plan, wait until the map holds the drone's images and no map sample came for this "
+            "long (s)"},
       live_quiet_s);
-    v(Field{"live_wait_s", "live-wait", "but at most this long while samples keep coming (s)"}, live_wait_s);
+    v(Field{"live_wait_s", "live-wait", "but at most this long (s)"}, live_wait_s);
   }
 };
 
@@ -71,6 +76,12 @@ class PlannerService {
  public:
   PlannerService(const dds::Participant& p, StatusPublisher& status, const PlannerOptions& options = {});
   ~PlannerService();
+  /// Cancels ignored: they named a request of another participant (the guid is no secret: it is
+  /// on the public progress topic).
+  size_t rejectedCancels() const {
+    std::lock_guard<std::mutex> lock(mutex_);
+    return rejected_cancels_;
+  }
   void run(const std::atomic<bool>& stop);
 
  private:
@@ -80,6 +91,7 @@ class PlannerService {
     uint64_t guid;
     int64_t seq;
     dds_instance_handle_t requester;
+    dds::ParticipantKey owner{};  ///< the participant that sent it: only its cancels apply
     std::chrono::steady_clock::time_point received;
     PlanRequestOptions options;
     std::atomic<bool> cancel{false};
@@ -130,16 +142,18 @@ class PlannerService {
   dds::Writer<plan3d_msgs_msg_dds__Plan_> plans_;
   dds::Writer<nav_msgs_msg_dds__Path_> paths_;
   dds::Writer<visualization_msgs_msg_dds__MarkerArray_> markers_;
-  std::mutex mutex_;
+  mutable std::mutex mutex_;
   std::condition_variable cv_;
   std::deque<std::shared_ptr<Job>> queue_;
   std::shared_ptr<Job> running_;
   // Cancels that matched no job yet: request and cancel travel on different topics, so a cancel
   // sent right after its request can be read first. Kept briefly and applied when it arrives
   // (only cancels of one request: a "cancel all" applies to what is already there).
+  size_t rejected_cancels_ = 0;  // from another participant than the request's (under mutex_)
   struct EarlyCancel {
     uint64_t guid;
     int64_t seq;
+    dds::ParticipantKey from;
     std::chrono::steady_clock::time_point received;
   };
   std::deque<EarlyCancel> early_cancels_;

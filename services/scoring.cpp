@@ -117,9 +117,28 @@ StatusMonitor::StatusMonitor(const dds::Participant& p)
   thread_ = std::thread([this] {
     while (!stop_) {
       reader_.take(
-          [&](const plan3d_msgs_msg_dds__ServiceStatus_& s, const dds_sample_info_t&) {
+          [&](const plan3d_msgs_msg_dds__ServiceStatus_& s, const dds_sample_info_t& info) {
+            const std::string instance = dds::str(s.instance_);
+            dds::ParticipantKey from;
+            if (!dds::publicationParticipant(reader_.get(), info.publication_handle, &from)) {
+              ++rejected_;  // a writer discovery does not know (it left already): nothing to trust
+              return;
+            }
+            const auto now = std::chrono::steady_clock::now();
             std::lock_guard<std::mutex> lock(mutex_);
-            seen_[dds::str(s.instance_)] = {dds::str(s.service_), s.alive_, std::chrono::steady_clock::now()};
+            auto it = seen_.find(instance);
+            if (it != seen_.end() && it->second.participant != from && it->second.alive && now - it->second.at <= kFresh) {
+              if (++rejected_ % 100 == 1)
+                log("status", "rejected status: instance = " + instance + ": another participant holds it");
+              return;
+            }
+            if (it == seen_.end() && seen_.size() >= kMaxInstances) {
+              auto stalest = seen_.begin();
+              for (auto j = seen_.begin(); j != seen_.end(); ++j)
+                if (j->second.at < stalest->second.at) stalest = j;
+              seen_.erase(stalest);
+            }
+            seen_[instance] = {dds::str(s.service_), s.alive_, now, from};
           },
           64);
       reader_.waitForData(100ms);
@@ -130,6 +149,13 @@ StatusMonitor::StatusMonitor(const dds::Participant& p)
 StatusMonitor::~StatusMonitor() {
   stop_ = true;
   if (thread_.joinable()) thread_.join();
+}
+
+std::optional<dds::ParticipantKey> StatusMonitor::participantOf(const std::string& instance) const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  const auto it = seen_.find(instance);
+  if (it == seen_.end()) return std::nullopt;
+  return it->second.participant;
 }
 
 std::vector<std::string> StatusMonitor::alive(const std::string& service, std::chrono::milliseconds fresh) const {
@@ -172,7 +198,7 @@ ScoringContext::ScoreFunction ScoringCoordinator::scorerFor(Preparation& job) {
 
 std::vector<ViewObservations> ScoringCoordinator::score(Preparation& job, const std::vector<ViewPose>& views,
                                                         ScoringStats* stats) {
-  constexpr auto kFresh = 3s;  // a worker silent for 3 s (status comes every second) is gone
+  constexpr auto kFresh = StatusMonitor::kFresh;  // a worker silent for 3 s (status comes every second) is gone
   // Wait once, for the first job: later jobs go on with whoever is alive (a lost worker is not waited for).
   if (wait_workers_ > 0 && !std::exchange(waited_, true) &&
       !monitor_.waitFor("scoring", wait_workers_, wait_timeout_))
@@ -227,15 +253,35 @@ std::vector<ViewObservations> ScoringCoordinator::score(Preparation& job, const 
   auto last_check = std::chrono::steady_clock::now();
   while (remaining > 0) {
     results_.take(
-        [&](const plan3d_msgs_msg_dds__ScoringResult_& r, const dds_sample_info_t&) {
-          if (r.job_ != job_id || r.task_ >= tasks.size() || tasks[r.task_].done) return;
+        [&](const plan3d_msgs_msg_dds__ScoringResult_& r, const dds_sample_info_t& info) {
+          if (r.job_ != job_id) return;  // another job's (a late answer of one before)
+          // Rejected, logged, counted; the task stays open (its worker's answer, or the timeout
+          // below, completes it).
+          auto reject = [&](const std::string& field, const std::string& value, const std::string& why) {
+            if (++rejected_ % 100 == 1) log("planner", "scoring: rejected result: " + field + " = " + value + ": " + why);
+          };
+          if (r.task_ >= tasks.size())
+            return reject("scoring_result.task", toText(r.task_), "job " + toText(job_id) + " has " + toText(tasks.size()));
           Task& t = tasks[r.task_];
-          if (r.views_._length != t.count || r.first_ != t.first) return;
+          if (t.done) return;  // a second answer (a task redone after a timeout)
+          const std::string worker = dds::str(r.worker_);
+          if (worker != t.worker) return reject("scoring_result.worker", worker, "the task went to " + t.worker);
+          dds::ParticipantKey from;
+          const std::optional<dds::ParticipantKey> owner = monitor_.participantOf(t.worker);
+          if (!dds::publicationParticipant(results_.get(), info.publication_handle, &from) || !owner || from != *owner)
+            return reject("scoring_result.worker", worker, "written by another participant than the worker's");
+          if (r.first_ != t.first || r.views_._length != t.count)
+            return reject("scoring_result.views", toText(r.first_) + "+" + toText(r.views_._length),
+                          "the task is views " + toText(t.first) + "+" + toText(t.count));
+          std::vector<ViewObservations> got(t.count);
           try {
-            for (uint32_t i = 0; i < t.count; ++i) out[t.first + i] = dds::fromMsg(r.views_._buffer[i]);
-          } catch (const std::exception&) {
-            return;  // a broken result: the timeout below redoes the task
+            for (uint32_t i = 0; i < t.count; ++i)
+              got[i] = dds::fromMsg(r.views_._buffer[i], context.surface.size(), context.params.discount,
+                                    "scoring_result.views[" + toText(i) + "]");
+          } catch (const InputError& e) {
+            return reject("scoring_result", "task " + toText(r.task_), e.what());
           }
+          std::move(got.begin(), got.end(), out.begin() + t.first);
           t.done = true;
           --remaining;
         },

@@ -10,10 +10,12 @@
 #include <map>
 #include <memory>
 #include <mutex>
+#include <optional>
 #include <string>
 #include <thread>
 #include <vector>
 
+#include "services/dds/service.hpp"
 #include "services/dds/types.hpp"
 #include "pipeline/prepare.hpp"
 #include "services/status.hpp"
@@ -51,7 +53,10 @@ class ScoringWorker {
   std::vector<Pending> pending_;
 };
 
-/// Tracks the services' status topic: which instances are alive.
+/// Tracks the services' status topic: which instances are alive, and which participant each
+/// one is (its status writer's, from discovery). An instance belongs to the first participant
+/// heard for it: a status naming it from another one, while it is alive and fresh, is a spoof
+/// and rejected (after kFresh of silence another participant may take the name: a restart).
 class StatusMonitor {
  public:
   explicit StatusMonitor(const dds::Participant& p);
@@ -60,6 +65,13 @@ class StatusMonitor {
   std::vector<std::string> alive(const std::string& service, std::chrono::milliseconds fresh) const;
   /// Blocks until at least n instances of `service` are alive (or the timeout).
   bool waitFor(const std::string& service, size_t n, std::chrono::milliseconds timeout) const;
+  /// The participant whose status names `instance`; nullopt if none is known.
+  std::optional<dds::ParticipantKey> participantOf(const std::string& instance) const;
+  /// Status samples rejected (an instance another participant holds, malformed).
+  size_t rejected() const { return rejected_; }
+  /// Instances tracked at most (the stalest go first): a flood of names cannot grow the table.
+  static constexpr size_t kMaxInstances = 1024;
+  static constexpr std::chrono::seconds kFresh{3};
 
  private:
   dds::Topic<plan3d_msgs_msg_dds__ServiceStatus_> topic_;
@@ -69,8 +81,10 @@ class StatusMonitor {
     std::string service;
     bool alive;
     std::chrono::steady_clock::time_point at;
+    dds::ParticipantKey participant;
   };
   std::map<std::string, Seen> seen_;
+  std::atomic<size_t> rejected_{0};
   std::atomic<bool> stop_{false};
   std::thread thread_;
 };
@@ -85,6 +99,9 @@ class ScoringCoordinator {
   ScoringContext::ScoreFunction scorerFor(Preparation& job);
   /// Views per task.
   static constexpr size_t kTaskViews = 32;
+  /// Results rejected: of no task, from another participant than the task's worker, views that
+  /// do not fit the task or the job (voxel ids past the surface, another discount).
+  size_t rejected() const { return rejected_; }
 
  private:
   std::vector<ViewObservations> score(Preparation& job, const std::vector<ViewPose>& views, ScoringStats* stats);
@@ -99,6 +116,7 @@ class ScoringCoordinator {
   dds::Writer<plan3d_msgs_msg_dds__ScoringTask_> tasks_;
   dds::Reader<plan3d_msgs_msg_dds__ScoringResult_> results_;
   uint64_t next_job_;
+  std::atomic<size_t> rejected_{0};
 };
 
 }  // namespace plan3d::services

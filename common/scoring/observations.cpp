@@ -1,5 +1,6 @@
 #include "scoring/observations.hpp"
 
+#include <cmath>
 #include <stdexcept>
 
 namespace plan3d {
@@ -107,7 +108,7 @@ ViewObservations ViewObservations::fromEncoded(std::vector<uint8_t> voxels, std:
                                                float discount) {
   if (!decodeDeltas(voxels, true, nullptr)) throw std::runtime_error("malformed voxel observations");
   if (!decodeDeltas(coarse, false, nullptr)) throw std::runtime_error("malformed coarse observations");
-  if (!(discount > 0)) throw std::runtime_error("discount must be positive");
+  if (!(discount > 0) || !std::isfinite(discount)) throw std::runtime_error("discount must be positive and finite");
   ViewObservations o;
   o.voxels_ = std::move(voxels);
   o.coarse_ = std::move(coarse);

@@ -523,14 +523,33 @@ void toMsg(const ViewObservations& o, plan3d_msgs_msg_dds__ScoredView_* out) {
   toMsg(std::string(o.encodedCoarse().begin(), o.encodedCoarse().end()), &out->coarse_);
 }
 
-ViewObservations fromMsg(const plan3d_msgs_msg_dds__ScoredView_& v) {
+ViewObservations fromMsg(const plan3d_msgs_msg_dds__ScoredView_& v, size_t surface_voxels, double discount,
+                         const std::string& field) {
+  if (v.voxels_._length > 0 && v.voxels_._buffer == nullptr) throw InputError(field + ".voxels", toText(v.voxels_._length) + " bytes", "no data");
+  if (v.coarse_._length > 0 && v.coarse_._buffer == nullptr) throw InputError(field + ".coarse", toText(v.coarse_._length) + " bytes", "no data");
+  if (v.discount_ != static_cast<float>(discount))
+    throw InputError(field + ".discount", toText(v.discount_), "differs from the job's " + toText(discount));
   std::vector<uint8_t> voxels(v.voxels_._buffer, v.voxels_._buffer + v.voxels_._length);
   std::vector<uint8_t> coarse(v.coarse_._buffer, v.coarse_._buffer + v.coarse_._length);
+  ViewObservations o;
   try {
-    return ViewObservations::fromEncoded(std::move(voxels), std::move(coarse), v.discount_);
+    o = ViewObservations::fromEncoded(std::move(voxels), std::move(coarse), v.discount_);
   } catch (const std::exception& e) {
-    throw InputError("scored_view", "encoded data", e.what());
+    throw InputError(field, "encoded data", e.what());
   }
+  // Ids index the objective's per-voxel arrays: one past the surface is a write past them.
+  uint32_t beyond = 0;
+  bool ok = true;
+  o.forEachVoxel([&](uint32_t id, float) {
+    if (ok && id >= surface_voxels) {
+      ok = false;
+      beyond = id;
+    }
+  });
+  if (!ok)
+    throw InputError(field + ".voxels", "id " + toText(beyond),
+                     "beyond the job's " + toText(surface_voxels) + " surface voxels");
+  return o;
 }
 
 void toMsg(const TriangleMesh& mesh, plan3d_msgs_msg_dds__ScoringJob_* out) {

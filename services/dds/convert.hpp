@@ -77,7 +77,10 @@ ScanPoints fromMsg(const sensor_msgs_msg_dds__PointCloud2_& cloud, const Vec3& o
 void toMsg(const std::vector<Eigen::Vector3f>& points, sensor_msgs_msg_dds__PointCloud2_* out);
 
 void toMsg(const ViewObservations& o, plan3d_msgs_msg_dds__ScoredView_* out);
-ViewObservations fromMsg(const plan3d_msgs_msg_dds__ScoredView_& v);
+/// A view's observations from a scoring worker, checked against the job: every voxel id below
+/// `surface_voxels`, the discount the job's (InputError naming `field` otherwise).
+ViewObservations fromMsg(const plan3d_msgs_msg_dds__ScoredView_& v, size_t surface_voxels, double discount,
+                         const std::string& field);
 void toMsg(const TriangleMesh& mesh, plan3d_msgs_msg_dds__ScoringJob_* out);
 /// The scoring camera and every information parameter (the JSON form of InfoParams).
 void toMsg(const InfoParams& params, plan3d_msgs_msg_dds__ScoringJob_* out);

@@ -208,14 +208,6 @@ class Reader : public Entity {
   bool waitForMatch(size_t n, std::chrono::milliseconds timeout) const;
   /// Waits until data is available (or the timeout); true if there is some.
   bool waitForData(std::chrono::milliseconds timeout) const;
-  /// Whether a sample is there to take (reads it: take still takes it).
-  bool hasData() const {
-    void* buf[1] = {nullptr};
-    dds_sample_info_t info[1];
-    const dds_return_t n = check(dds_read_mask(get(), buf, info, 1, 1, DDS_ANY_STATE), "read");
-    if (n > 0) dds_return_loan(get(), buf, n);
-    return n > 0;
-  }
 };
 
 /// Blocks on DDS conditions: a waitset over one entity's status.

@@ -24,6 +24,15 @@ std::string matchedPublicationUserData(dds_entity_t reader, dds_instance_handle_
   return s;
 }
 
+bool publicationParticipant(dds_entity_t reader, dds_instance_handle_t publication, ParticipantKey* out) {
+  dds_builtintopic_endpoint_t* ep = dds_get_matched_publication_data(reader, publication);
+  if (ep == nullptr) return false;
+  static_assert(sizeof(ep->participant_key.v) == sizeof(ParticipantKey));
+  std::memcpy(out->data(), ep->participant_key.v, out->size());
+  dds_builtintopic_free_endpoint(ep);
+  return true;
+}
+
 std::string userDataValue(const std::string& user_data, const std::string& key) {
   std::stringstream in(user_data);
   std::string item;

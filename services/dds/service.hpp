@@ -1,4 +1,5 @@
 #pragma once
+#include <array>
 /// ROS 2-style request/reply over plain DDS, as rmw_cyclonedds does it, so that ros2 service
 /// call and plain DDS clients both work:
 ///   - topics rq/<name>Request and rr/<name>Reply, types ..._Request_ / ..._Response_ whose first
@@ -21,6 +22,10 @@ namespace plan3d::dds {
 
 /// The USER_DATA value of an entity a writer or reader `handle` matched (empty if none).
 std::string matchedPublicationUserData(dds_entity_t reader, dds_instance_handle_t publication);
+/// The participant (GUID prefix and entity id, as discovery gives it) of a writer matched with
+/// `reader`: whose sample this is, which no field of the sample can forge. False if unknown.
+using ParticipantKey = std::array<uint8_t, 16>;
+bool publicationParticipant(dds_entity_t reader, dds_instance_handle_t publication, ParticipantKey* out);
 /// The value of key `key` in "k1=v1;k2=v2;" user data ("" if absent).
 std::string userDataValue(const std::string& user_data, const std::string& key);
 /// True once a reader whose user data has clientid == `clientid` has matched `writer`.
@@ -44,6 +49,11 @@ class ServiceServer {
                                 max);
   }
   bool waitForRequest(std::chrono::milliseconds timeout) const { return request_reader_.waitForData(timeout); }
+  /// The participant that wrote a request (`requester`: its publication handle); false if
+  /// discovery no longer knows the writer.
+  bool requesterParticipant(dds_instance_handle_t requester, ParticipantKey* out) const {
+    return publicationParticipant(request_reader_.get(), requester, out);
+  }
 
   /// Sends a reply (its guid_ and seq_ must be the request's). `requester` is the request's
   /// publication handle. Returns false if the client's reply reader never matched.

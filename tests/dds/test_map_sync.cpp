@@ -1,14 +1,18 @@
 // OccupancyMapSync (services/map_sync.hpp) against an in-process MappingService fed depth images of
 // builtin:house (80x60 px, few views, 0.4 m map): early and late joiners end with the service's
 // voxel states, a lost update is recovered from the latched map, malformed updates are rejected,
-// the service publishes no empty update, a restarted service's map replaces the sync's. Each DDS
-// test case has its own domain, 181-185, away from the other tests' (a mapping service of another
-// test on the same domain would be a second source of updates). Maps are compared voxel by voxel
-// over all of space (both trees walked together: every leaf of each).
+// the service publishes no empty update, the sync is caught up only once the drone's images are
+// in, a restarted service's map replaces the sync's, and a live plan equals the offline plan on
+// the same images. Each DDS test case has its own domain (181-185, 46), away from the other
+// tests' (a mapping service of another test on the same domain would be a second source of
+// updates). Maps are compared voxel by voxel over all of space (both trees walked together).
 #include <catch2/catch.hpp>
 
 #include "running.hpp"
+#include "../house_fixture.hpp"
 
+#include <filesystem>
+#include <fstream>
 #include <map>
 #include <thread>
 
@@ -19,6 +23,11 @@
 #include "services/dds/types.hpp"
 #include "services/map_sync.hpp"
 #include "services/mapping.hpp"
+#include "services/planner.hpp"
+#include "services/requests.hpp"
+#include "services/dds/service.hpp"
+#include "io/options_json.hpp"
+#include "pipeline/plan_job.hpp"
 
 using namespace plan3d;
 using namespace std::chrono_literals;
@@ -122,18 +131,32 @@ class Camera {
     REQUIRE(poses_.waitForMatch(1, 10s));
   }
   void send(const PosedDepth& image) {
+    sendPoseOnly(image);
+    sendRest(image);
+  }
+  /// The pose of the next image alone (a new stamp); sendRest sends its image and camera info.
+  void sendPoseOnly(const PosedDepth& image) {
+    ++stamp_;
+    write(image, false);
+  }
+  void sendRest(const PosedDepth& image) { write(image, true); }
+  int32_t stampS() const { return stamp_; }
+
+ private:
+  void write(const PosedDepth& image, bool image_parts) {
     dds::Owned<sensor_msgs_msg_dds__Image_> im;
     dds::Owned<sensor_msgs_msg_dds__CameraInfo_> info;
     dds::Owned<geometry_msgs_msg_dds__PoseStamped_> pose;
     dds::toMsgs(image, &*im, &*info, &*pose);
-    ++stamp_;
     for (auto* h : {&im->header_, &info->header_, &pose->header_}) h->stamp_ = {stamp_, 0};
-    images_.write(*im);
-    infos_.write(*info);
-    poses_.write(*pose);
+    if (image_parts) {
+      images_.write(*im);
+      infos_.write(*info);
+    } else {
+      poses_.write(*pose);
+    }
   }
 
- private:
   int32_t stamp_ = 0;
   dds::Topic<sensor_msgs_msg_dds__Image_> image_topic_;
   dds::Topic<sensor_msgs_msg_dds__CameraInfo_> info_topic_;
@@ -460,10 +483,36 @@ TEST_CASE("mapping service: no occupancy update without a change, sequences cont
     });
   };
   Camera camera(client);
+  // Caught up means the drone's images are in: the pose of an image whose other parts have not
+  // come yet makes the sync wait for it.
+  REQUIRE(sync.waitForMap(10s));
+  CHECK(sync.caughtUp());  // no image sent yet
+  double sent_s = 0, in_s = 0;
+  auto poseArrived = [&] {  // the sync has the camera's latest pose (it is on its way)
+    const auto until = std::chrono::steady_clock::now() + 10s;
+    while (std::chrono::steady_clock::now() < until) {
+      sync.caughtUp(&sent_s, &in_s);
+      if (sent_s == camera.stampS()) return true;
+      std::this_thread::sleep_for(20ms);
+    }
+    return false;
+  };
+  camera.sendPoseOnly(scan.images[0]);
+  REQUIRE(poseArrived());
+  CHECK_FALSE(sync.caughtUp());
+  CHECK_FALSE(sync.waitForQuiet(100ms, 1s));  // quiet, but the image is not in
+  camera.sendRest(scan.images[0]);
+  CHECK(sync.waitForQuiet(100ms, 30s));
+  CHECK(sync.caughtUp(&sent_s, &in_s));
+  CHECK(in_s == camera.stampS());
   // The same image twice: the second changes no voxel's state (one more miss keeps a voxel that
-  // one miss made non-free non-free, one more hit keeps an occupied one occupied).
+  // one miss made non-free non-free, one more hit keeps an occupied one occupied). Caught up all
+  // the same: the map after it carries its stamp.
   camera.send(scan.images[0]);
-  camera.send(scan.images[0]);
+  REQUIRE(poseArrived());
+  CHECK(sync.waitForQuiet(100ms, 30s));
+  CHECK(sync.caughtUp(&sent_s, &in_s));
+  CHECK(in_s == camera.stampS());
   synced(sync, 2);  // the second scan's count comes with the latched map's sequence sample
   drain();
   camera.send(scan.images[1]);
@@ -481,6 +530,10 @@ TEST_CASE("mapping service: no occupancy update without a change, sequences cont
   }
   CHECK(got[0].scans_ == 1);
   CHECK(got[1].scans_ == 3);  // scan 2 made none
+  // Stamped with the newest image in them (the sensor's clock, here 1, 2, 3 s).
+  CHECK(got[0].header_.stamp_.sec_ == 1);
+  CHECK(got[1].header_.stamp_.sec_ == 3);
+  CHECK(got[1].header_.stamp_.nanosec_ == 0);
   CHECK(s.sequence == 2);
   CHECK(sync.resyncs() == 0);
 }
@@ -518,4 +571,109 @@ TEST_CASE("map sync: a restarted mapping service's map replaces the sync's", "[d
   requireSameStates(second.map(), *s.map, "the second service's");
   CHECK(sync.resyncs() == 1);
   CHECK(sync.rejected() == 0);
+}
+
+TEST_CASE("a live plan equals the plan on the map the same images built offline: same map, same graph, same plan",
+          "[dds][sync][planner]") {
+  // The images of the house's initial scan go to a mapping service over DDS; a planner with the
+  // house's site plans on its live map. The same images, with their poses as the wire gives them
+  // (a pose travels as a quaternion: R -> q -> R'), integrated offline, saved, and planned on as
+  // a file map with the same site and seeds must give the same map, graph and plan.
+  constexpr dds_domainid_t kDomain = 46;
+  PrepareOptions o = test::smallHouseOptions(400);
+  o.graph.normals = "map";  // what a map without a mesh gives
+  o.scoring_camera.reset();  // a request scores with its flight camera: one ray per pixel
+  Preparation scene(o);
+  const std::vector<PosedDepth>& images = scene.scan().images;
+  REQUIRE(images.size() >= 6);
+  const std::filesystem::path dir = std::filesystem::temp_directory_path() / "plan3d_test_live_equals_offline";
+  std::filesystem::create_directories(dir);
+  const Job& job = scene.job();
+  {
+    std::ofstream site(dir / "site.json");
+    site << Json{{"roi", toJson(job.roi)},
+                 {"flight_space",
+                  {{"box", toJson(job.space.bounds)},
+                   {"ground_z_m", job.space.ground_z_m},
+                   {"min_altitude_m", job.space.min_altitude_m}}}}
+                .dump();
+  }
+  services::MappingOptions mo;  // the service's defaults: 0.2 m, 120 m
+  mo.publish_period_s = 0;
+  OccupancyMap offline(mo.map);
+  std::vector<ViewPose> seeds;
+  for (const PosedDepth& im : images) {
+    dds::Owned<sensor_msgs_msg_dds__Image_> m;
+    dds::Owned<sensor_msgs_msg_dds__CameraInfo_> info;
+    dds::Owned<geometry_msgs_msg_dds__PoseStamped_> pose;
+    dds::toMsgs(im, &*m, &*info, &*pose);
+    const PosedDepth wire = dds::fromMsgs(*m, *info, *pose);
+    offline.integrate(wire);
+    seeds.push_back(viewPoseOf(wire.world_from_camera));
+  }
+  offline.save((dir / "map.ot").string());
+
+  const dds::Participant service_side(kDomain);
+  services::StatusPublisher mapping_status(service_side, "mapping"), planner_status(service_side, "planner");
+  services::MappingService mapping(service_side, mapping_status, mo);
+  const Running mapping_running(mapping);
+  services::PlannerOptions po = services::PlannerOptions::localScoring();
+  po.site.site_file = (dir / "site.json").string();
+  services::PlannerService planner(service_side, planner_status, po);
+  const Running planner_running(planner);
+
+  const dds::Participant client(kDomain);
+  Camera camera(client);
+  const services::OccupancyMapSync sync(client);
+  REQUIRE(sync.waitForService(10s));
+  for (size_t i = 0; i < images.size(); ++i) {  // one at a time: the service's readers keep 10
+    camera.send(images[i]);
+    REQUIRE(sync.waitForScans(static_cast<uint32_t>(i + 1), 60s));
+  }
+  CHECK(compare(offline, *sync.snapshot().map).differing == 0);
+
+  services::PlanRequestOptions request;
+  request.map_source = services::MapSource::kLive;
+  request.prepare = o;
+  request.prepare.site = SiteOptions();
+  request.plan.budget = {Budget::Kind::kDistance, 120.0};
+  request.plan.optimiser.local_search_moves = 20;
+  dds::Owned<plan3d_msgs_srv_dds__Plan_Request_> req;
+  services::toRequest(request, req);
+  dds::ServiceClient<plan3d_msgs_srv_dds__Plan_Request_, plan3d_msgs_srv_dds__Plan_Response_> plans(
+      client, dds::topics::kPlanService);
+  REQUIRE(plans.waitForService(10s));
+  Plan live;
+  std::string error;
+  uint32_t scans = 0;
+  REQUIRE(plans.waitForReply(plans.send(*req), 300s, [&](const plan3d_msgs_srv_dds__Plan_Response_& r) {
+    error = dds::str(r.error_);
+    scans = r.map_scans_;
+    if (r.ok_) live = dds::fromMsg(r.plan_);
+  }));
+  INFO(error);
+  REQUIRE(error.empty());
+  CHECK(scans == images.size());
+
+  PrepareOptions f = o;
+  f.site.site_file = (dir / "site.json").string();
+  f.map_file = (dir / "map.ot").string();
+  f.graph.seeds = seeds;
+  Preparation file(f);
+  file.useJob(loadSiteJob(f.site, "map map.ot"));
+  file.useScan(InitialScan{"map map.ot", {}, {}, {}});
+  const PlanJobResult offline_plan = planJob(file, request.plan);
+  CHECK(offline_plan.check_errors.empty());
+  REQUIRE(live.viewpoints.size() == offline_plan.plan.viewpoints.size());
+  REQUIRE(live.viewpoints.size() > 5);
+  for (size_t i = 0; i < live.viewpoints.size(); ++i) {
+    INFO("view " << i);
+    CHECK(live.viewpoints[i].pose.position_m == offline_plan.plan.viewpoints[i].pose.position_m);
+    CHECK(live.viewpoints[i].node == offline_plan.plan.viewpoints[i].node);
+    // The plan message carries the angles in degrees: rad -> deg -> rad moves them by an ulp.
+    CHECK(std::fabs(live.viewpoints[i].pose.yaw_rad - offline_plan.plan.viewpoints[i].pose.yaw_rad) < 1e-12);
+    CHECK(std::fabs(live.viewpoints[i].pose.pitch_rad - offline_plan.plan.viewpoints[i].pose.pitch_rad) < 1e-12);
+  }
+  CHECK(live.objective == offline_plan.plan.objective);
+  std::filesystem::remove_all(dir);
 }

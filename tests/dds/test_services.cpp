@@ -178,6 +178,8 @@ TEST_CASE("malformed plan requests get an error reply naming the field, and the 
       {"NaN minimum altitude", [&](auto& a) { a.prepare.site.min_altitude_m = nan; }, {}, "request.min_altitude_m"},
       {"unknown scene", [](auto& a) { a.prepare.site.scene = "builtin:castle"; }, {}, "scene"},
       {"huge scene name", [](auto& a) { a.prepare.site.scene = std::string(100000, 'x'); }, {}, "request.scene"},
+      {"a scene file of the service's", [](auto& a) { a.prepare.site.scene = "/etc/passwd"; }, {},
+       "request.scene = /etc/passwd: is not a built-in scene"},
       {"options not JSON", {}, [](Request& r) { r.options_ = dds::dupString("{\"plan\": "); }, "request.options"},
       {"unknown setting", {}, [](Request& r) { r.options_ = dds::dupString(R"({"plan": {"warp": 9}})"); },
        "request.options.plan.warp"},
@@ -264,11 +266,28 @@ TEST_CASE("malformed plan requests get an error reply naming the field, and the 
     CHECK(r.plan.length_m <= a.plan.budget.value + 1e-6);
   }
 
-  // Still serving: a good request gets a plan within its budget that passed the recheck.
+  // Still serving: a good request gets a plan within its budget that passed the recheck. Cancels
+  // of it from another participant (its guid and seq are on the public progress topic) are ignored.
   services::PlanRequestOptions a = smallRequest();
   dds::Owned<Request> req;
   services::toRequest(a, req);
-  const Reply good = call(client, req, 300s);
+  const dds::Participant forger_side(kDomain);
+  const dds::Topic<plan3d_msgs_msg_dds__Cancel_> forged_topic(forger_side, dds::topics::kCancel);
+  const dds::Writer<plan3d_msgs_msg_dds__Cancel_> forged(forger_side, forged_topic, dds::Qos());
+  REQUIRE(forged.waitForMatch(1, 10s));
+  const size_t rejected_before = planner.rejectedCancels();
+  const int64_t good_seq = client.send(*req);
+  std::this_thread::sleep_for(300ms);  // the request is in (planning it takes seconds)
+  forged.write(plan3d_msgs_msg_dds__Cancel_{client.guid(), good_seq});
+  forged.write(plan3d_msgs_msg_dds__Cancel_{client.guid(), -1});  // "all of this client's"
+  Reply good;
+  REQUIRE(client.waitForReply(good_seq, 300s, [&](const Response& m) {
+    good.ok = m.ok_;
+    good.plan = dds::fromMsg(m.plan_, &good.check_errors);
+    good.options = parseJson(dds::str(m.plan_.options_), "options");
+  }));
+  CHECK(planner.rejectedCancels() >= rejected_before + 2);
+  CHECK(good.plan.status == PlanStatus::kComplete);
   REQUIRE(good.ok);
   CHECK(good.plan.captures() > 0);
   CHECK(good.plan.length_m <= a.plan.budget.value + 1e-6);
@@ -337,6 +356,91 @@ TEST_CASE("two scoring workers give the same observations as the local scorer", 
   CHECK(differs > 100);  // the parameters matter: a worker that ignored them would be caught
   CHECK(observed > 1000);  // the views do see the house
   CHECK(stats.views == views.size());
+}
+
+TEST_CASE("forged scoring results and a spoofed worker status are rejected: the coordinator scores as the local scorer",
+          "[dds][services][security]") {
+  // Another participant on the domain answers every task first, in the real worker's name, with
+  // plausible observations (only whose writer it is gives it away), and publishes statuses in
+  // that worker's name. A writer on the worker's own participant (a broken or compromised worker)
+  // answers first too, with voxel ids past the surface (which would index past the objective's
+  // arrays) or another discount. None of it is taken.
+  constexpr dds_domainid_t kDomain = 47;
+  PrepareOptions o;
+  o.scan.views = 10;
+  o.scan.camera = {160, 120, 92};
+  Preparation job(o);
+  std::vector<ViewPose> views;
+  for (int i = 0; i < 96; ++i) {  // 3 tasks of 32 views
+    const double a = 2 * M_PI * i / 96;
+    ViewPose v;
+    v.position_m = Vec3(22 * std::cos(a), 22 * std::sin(a), 7);
+    v.yaw_rad = a + M_PI;
+    v.pitch_rad = -0.3;
+    views.push_back(v);
+  }
+  const std::vector<ViewObservations> local = job.scoring().scorer->scoreAll(views);
+
+  const dds::Participant coordinator_side(kDomain);
+  services::StatusMonitor monitor(coordinator_side);
+  services::ScoringCoordinator coordinator(coordinator_side, monitor, /*wait_workers=*/1, 30s);
+  const dds::Participant worker_side(kDomain);
+  services::StatusPublisher worker_status(worker_side, "scoring");
+  services::ScoringWorker worker(worker_side, worker_status);
+  const Running running(worker);
+  REQUIRE(monitor.waitFor("scoring", 1, 30s));
+
+  const dds::Participant forger(kDomain);
+  services::StatusPublisher spoofed(forger, "scoring", worker_status.instance());  // its name, not its participant
+  const dds::Topic<plan3d_msgs_msg_dds__ScoringTask_> task_topic(forger, dds::topics::kScoringTasks);
+  const dds::Topic<plan3d_msgs_msg_dds__ScoringResult_> result_topic(forger, dds::topics::kScoringResults);
+  const dds::Reader<plan3d_msgs_msg_dds__ScoringTask_> tasks(forger, task_topic, dds::Qos(dds::Profile::kWorkQueue));
+  const dds::Writer<plan3d_msgs_msg_dds__ScoringResult_> results(forger, result_topic,
+                                                                 dds::Qos(dds::Profile::kWorkQueue));
+  const dds::Topic<plan3d_msgs_msg_dds__ScoringResult_> worker_result_topic(worker_side, dds::topics::kScoringResults);
+  const dds::Writer<plan3d_msgs_msg_dds__ScoringResult_> broken(worker_side, worker_result_topic,
+                                                                dds::Qos(dds::Profile::kWorkQueue));
+  REQUIRE(results.waitForMatch(1, 10s));
+  REQUIRE(broken.waitForMatch(1, 10s));
+  std::atomic<bool> stop{false};
+  std::atomic<size_t> forged{0};
+  const double discount = job.scoring().params.discount;
+  std::thread answer([&] {
+    while (!stop) {
+      tasks.take([&](const plan3d_msgs_msg_dds__ScoringTask_& t, const dds_sample_info_t&) {
+        for (int kind = 0; kind < 3; ++kind) {
+          dds::Owned<plan3d_msgs_msg_dds__ScoringResult_> r;
+          r->job_ = t.job_;
+          r->task_ = t.task_;
+          r->first_ = t.first_;
+          r->worker_ = dds::dupString(dds::str(t.worker_));
+          dds::allocSequence<dds_sequence_plan3d_msgs_msg_dds__ScoredView_, plan3d_msgs_msg_dds__ScoredView_>(
+              r->views_, t.views_._length);
+          const ViewObservations bad = kind == 0   ? ViewObservations({{1, 0.5f}}, {1}, discount)
+                                       : kind == 1 ? ViewObservations({{4000000000u, 0.5f}}, {1}, discount)
+                                                   : ViewObservations({{1, 0.5f}}, {1}, discount + 1);
+          for (uint32_t i = 0; i < t.views_._length; ++i) dds::toMsg(bad, &r->views_._buffer[i]);
+          (kind == 0 ? results : broken).write(*r);
+          ++forged;
+        }
+      });
+      spoofed.publish();
+      tasks.waitForData(20ms);
+    }
+  });
+  ScoringStats stats;
+  const std::vector<ViewObservations> remote = coordinator.scorerFor(job)(views, &stats);
+  stop = true;
+  answer.join();
+  REQUIRE(remote.size() == local.size());
+  for (size_t i = 0; i < views.size(); ++i) {
+    INFO("view " << i);
+    REQUIRE(remote[i] == local[i]);
+  }
+  CHECK(forged >= 9);  // each task was answered three times
+  CHECK(coordinator.rejected() > 0);  // (one that came after the real answer is just late)
+  CHECK(monitor.rejected() > 0);
+  CHECK(monitor.participantOf(worker_status.instance()).has_value());
 }
 
 TEST_CASE("the mapping service's incremental updates rebuild its map exactly", "[dds][services]") {

@@ -72,7 +72,7 @@ void scoringResultMsg(const uint8_t* d, size_t n) {
   withSample<plan3d_msgs_msg_dds__ScoringResult_>(d, n, [](const auto& r) {
     for (uint32_t i = 0; i < r.views_._length; ++i) {
       try {
-        const ViewObservations o = dds::fromMsg(r.views_._buffer[i]);
+        const ViewObservations o = dds::fromMsg(r.views_._buffer[i], 1 << 20, 3.0, "scoring_result.views[i]");
         o.forEachVoxel([](uint32_t, float) {});
       } catch (const InputError&) {
         if (strict()) throw;

@@ -93,6 +93,13 @@ void PlannerService::progress(const Job& job, const std::string& stage, double f
   progress_.write(*m);
 }
 
+namespace {
+/// A request refused for load, not for what it says.
+struct Busy : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+}  // namespace
+
 void PlannerService::run(const std::atomic<bool>& stop) {
   log("planner", "serving plan3d/plan (" + std::string(coordinator_ ? "distributed" : "local") + " scoring)");
   while (!stop) {
@@ -108,7 +115,20 @@ void PlannerService::run(const std::atomic<bool>& stop) {
         if (!server_.requesterParticipant(requester, &job->owner))
           throw InputError("request", "its writer", "is unknown to discovery (the client left)");
         job->options = fromRequest(req);
+        const double cost = requestCost(job->options);
+        if (cost > options_.max_cost)
+          throw InputError("request.cost", toText(cost),
+                           "candidates x pixels x budget (m) is above this planner's limit " +
+                               toText(options_.max_cost) + " (--max-cost)");
         std::lock_guard<std::mutex> lock(mutex_);
+        size_t own = running_ && running_->owner == job->owner ? 1 : 0;
+        for (const auto& j : queue_) own += j->owner == job->owner;
+        if (own >= options_.max_per_client)
+          throw Busy("busy: this client has " + toText(own) + " requests waiting or planned (--max-per-client " +
+                     toText(options_.max_per_client) + ")");
+        if (queue_.size() >= options_.max_queued)
+          throw Busy("busy: " + toText(queue_.size()) + " requests are waiting (--max-queued " +
+                     toText(options_.max_queued) + ")");
         for (const EarlyCancel& c : early_cancels_)
           if (c.guid == job->guid && c.seq == job->seq && c.from == job->owner) job->cancel = true;
         queue_.push_back(job);
@@ -188,10 +208,22 @@ std::chrono::milliseconds toMs(double s) { return std::chrono::milliseconds(stat
 
 }  // namespace
 
+double requestCost(const PlanRequestOptions& r) {
+  const CameraSettings& camera = r.prepare.scoring_camera ? *r.prepare.scoring_camera : r.prepare.scan.camera;
+  const double budget_m = r.plan.budget.kind == Budget::Kind::kDistance
+                              ? r.plan.budget.value
+                              : r.plan.budget.value * r.plan.assembly.trajectory.cruise_speed_m_s;
+  return static_cast<double>(r.prepare.graph.candidates.max_count) * static_cast<double>(camera.width_px) *
+         static_cast<double>(camera.height_px) * budget_m;
+}
+
 void PlannerOptions::check() const {
   requireInRange(graph_timeout_s, 0.0, 86400.0, "graph_timeout_s");
   requireInRange(live_quiet_s, 0.0, 60.0, "live_quiet_s");
   requireInRange(live_wait_s, 0.0, 3600.0, "live_wait_s");
+  requireInRange(max_queued, size_t(0), size_t(100000), "max_queued");
+  requireInRange(max_per_client, size_t(1), size_t(100000), "max_per_client");
+  requireInRange(max_cost, 1.0, 1e18, "max_cost");
   if (!graph_dir.empty() && !std::filesystem::is_directory(graph_dir))
     throw InputError("graph_dir", graph_dir, "is not a folder");
 }

@@ -43,6 +43,15 @@ struct PlannerOptions {
   /// on a loaded ground station can be a minute behind the drone; an image it dropped never
   /// comes in.
   double live_wait_s = 180;
+  /// Requests waiting at most (besides the one planned): a full queue gets an immediate "busy"
+  /// reply, so a flood cannot grow memory or delay an operator's request for hours.
+  size_t max_queued = 16;
+  /// Requests one participant may have waiting or planned at once; more get "busy".
+  size_t max_per_client = 4;
+  /// A request's cost, candidates x scoring pixels x budget (m; a time budget at the cruise
+  /// speed), at most this: the defaults (10000 x 600 x 450 x 900 m) cost 2.4e12, the paper's
+  /// largest settings (10000 candidates, 3 km) 8.1e12.
+  double max_cost = 2e13;
   void check() const;
   /// A planner that scores alone (tests, one-machine setups).
   static PlannerOptions localScoring() {
@@ -68,9 +77,17 @@ struct PlannerOptions {
             "long (s)"},
       live_quiet_s);
     v(Field{"live_wait_s", "live-wait", "but at most this long (s)"}, live_wait_s);
+    v(Field{"max_queued", "max-queued", "requests waiting at most; more get a busy reply"}, max_queued);
+    v(Field{"max_per_client", "max-per-client", "requests one client may have waiting or planned at once"},
+      max_per_client);
+    v(Field{"max_cost", "max-cost", "a request's cost (candidates x pixels x budget m) at most this"}, max_cost);
   }
 };
 
+
+/// What a request asks of the planner: candidates x scoring pixels x budget (m; a time budget
+/// at the cruise speed). Scoring grows with the first two, the search with the last.
+double requestCost(const PlanRequestOptions& request);
 
 class PlannerService {
  public:

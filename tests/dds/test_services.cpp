@@ -443,6 +443,46 @@ TEST_CASE("forged scoring results and a spoofed worker status are rejected: the 
   CHECK(monitor.participantOf(worker_status.instance()).has_value());
 }
 
+TEST_CASE("bounded work: a full queue and a client with too many requests get busy at once, a costly request is refused",
+          "[dds][services][security]") {
+  constexpr dds_domainid_t kDomain = 48;
+  const dds::Participant server_side(kDomain);
+  services::StatusPublisher status(server_side, "planner");
+  services::PlannerOptions po = services::PlannerOptions::localScoring();
+  po.max_queued = 1;
+  po.max_per_client = 2;
+  po.max_cost = 1e9;  // smallRequest costs 300 x 120 x 90 x 150 m = 4.9e8
+  services::PlannerService planner(server_side, status, po);
+  const Running running(planner);
+  const dds::Participant a_side(kDomain), b_side(kDomain);
+  dds::ServiceClient<Request, Response> a(a_side, dds::topics::kPlanService), b(b_side, dds::topics::kPlanService);
+  REQUIRE(a.waitForService(10s));
+  REQUIRE(b.waitForService(10s));
+  dds::Owned<Request> req;
+  services::toRequest(smallRequest(), req);
+  auto error = [](dds::ServiceClient<Request, Response>& c, int64_t seq) {
+    std::string e = "no reply";
+    c.waitForReply(seq, 300s, [&](const Response& r) { e = r.ok_ ? "" : dds::str(r.error_); });
+    return e;
+  };
+  const int64_t a1 = a.send(*req);
+  std::this_thread::sleep_for(500ms);  // planned now (it takes seconds)
+  const int64_t a2 = a.send(*req);     // waits: the queue holds one
+  std::this_thread::sleep_for(200ms);
+  const int64_t a3 = a.send(*req);  // a's third at once: busy
+  CHECK(error(a, a3).find("busy: this client has 2 requests waiting or planned (--max-per-client 2)") == 0);
+  const int64_t b1 = b.send(*req);  // another client, but the queue is full: busy
+  CHECK(error(b, b1).find("busy: 1 requests are waiting (--max-queued 1)") == 0);
+  services::PlanRequestOptions costly = smallRequest();
+  costly.prepare.graph.candidates.max_count = 3000;
+  dds::Owned<Request> costly_req;
+  services::toRequest(costly, costly_req);
+  CHECK(error(b, b.send(*costly_req)).find("request.cost = 4860000000: candidates x pixels x budget") == 0);
+  CHECK(error(a, a1).empty());
+  CHECK(error(a, a2).empty());
+  CHECK(error(b, b.send(*req)).empty());  // served again once the queue has room
+}
+
 TEST_CASE("the mapping service's incremental updates rebuild its map exactly", "[dds][services]") {
   constexpr dds_domainid_t kDomain = 45;
   const Job job = loadJob(SiteOptions());

@@ -143,6 +143,8 @@ GraphService::Built GraphService::build(OccupancyMapSync::Snapshot snapshot, con
   dds::toMarkers(g, &*markers);
   markers_.write(*markers);
   last_ = b;
+  // A graph on this update exists now (on request or on change): no rebuild on change for it.
+  checked_sequence_ = b.sequence;
   ++builds_;
   status_.handled();
   log("graph", "graph of " + toText(b.views) + " candidates, " + toText(b.edges) + " edges on map update " +

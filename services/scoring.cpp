@@ -127,9 +127,11 @@ StatusMonitor::StatusMonitor(const dds::Participant& p)
             const auto now = std::chrono::steady_clock::now();
             std::lock_guard<std::mutex> lock(mutex_);
             auto it = seen_.find(instance);
-            if (it != seen_.end() && it->second.participant != from && it->second.alive && now - it->second.at <= kFresh) {
+            if (it != seen_.end() && it->second.participant != from && now - it->second.at <= kFresh) {
+              it->second.contested_until = now + kFresh;
               if (++rejected_ % 100 == 1)
-                log("status", "rejected status: instance = " + instance + ": another participant holds it");
+                log("status", "rejected status: instance = " + instance +
+                                  ": another participant holds it (contested: not used while claimed twice)");
               return;
             }
             if (it == seen_.end() && seen_.size() >= kMaxInstances) {
@@ -138,7 +140,11 @@ StatusMonitor::StatusMonitor(const dds::Participant& p)
                 if (j->second.at < stalest->second.at) stalest = j;
               seen_.erase(stalest);
             }
-            seen_[instance] = {dds::str(s.service_), s.alive_, now, from};
+            Seen& e = seen_[instance];  // (a contest outlives the owner's next status)
+            e.service = dds::str(s.service_);
+            e.alive = s.alive_;
+            e.at = now;
+            e.participant = from;
           },
           64);
       reader_.waitForData(100ms);
@@ -154,7 +160,7 @@ StatusMonitor::~StatusMonitor() {
 std::optional<dds::ParticipantKey> StatusMonitor::participantOf(const std::string& instance) const {
   std::lock_guard<std::mutex> lock(mutex_);
   const auto it = seen_.find(instance);
-  if (it == seen_.end()) return std::nullopt;
+  if (it == seen_.end() || std::chrono::steady_clock::now() < it->second.contested_until) return std::nullopt;
   return it->second.participant;
 }
 
@@ -163,7 +169,7 @@ std::vector<std::string> StatusMonitor::alive(const std::string& service, std::c
   std::vector<std::string> out;
   const auto now = std::chrono::steady_clock::now();
   for (const auto& [instance, s] : seen_)
-    if (s.service == service && s.alive && now - s.at <= fresh) out.push_back(instance);
+    if (s.service == service && s.alive && now - s.at <= fresh && now >= s.contested_until) out.push_back(instance);
   return out;
 }
 

@@ -54,9 +54,11 @@ class ScoringWorker {
 };
 
 /// Tracks the services' status topic: which instances are alive, and which participant each
-/// one is (its status writer's, from discovery). An instance belongs to the first participant
-/// heard for it: a status naming it from another one, while it is alive and fresh, is a spoof
-/// and rejected (after kFresh of silence another participant may take the name: a restart).
+/// one is (its status writer's, from discovery). A name claimed by a second participant while
+/// its first one is fresh is contested (a spoof, or two instances with one name) for kFresh
+/// after the last such status: it is not alive and has no participant, so nothing is sent to it
+/// and no result in its name is taken (a spoofer can only make the planner score without that
+/// worker). A name silent for kFresh may pass to another participant (a restart).
 class StatusMonitor {
  public:
   explicit StatusMonitor(const dds::Participant& p);
@@ -65,7 +67,7 @@ class StatusMonitor {
   std::vector<std::string> alive(const std::string& service, std::chrono::milliseconds fresh) const;
   /// Blocks until at least n instances of `service` are alive (or the timeout).
   bool waitFor(const std::string& service, size_t n, std::chrono::milliseconds timeout) const;
-  /// The participant whose status names `instance`; nullopt if none is known.
+  /// The participant whose status names `instance`; nullopt if none is known or it is contested.
   std::optional<dds::ParticipantKey> participantOf(const std::string& instance) const;
   /// Status samples rejected (an instance another participant holds, malformed).
   size_t rejected() const { return rejected_; }
@@ -82,6 +84,7 @@ class StatusMonitor {
     bool alive;
     std::chrono::steady_clock::time_point at;
     dds::ParticipantKey participant;
+    std::chrono::steady_clock::time_point contested_until{};
   };
   std::map<std::string, Seen> seen_;
   std::atomic<size_t> rejected_{0};

@@ -41,7 +41,7 @@ target_compile_definitions(test_dds PRIVATE PLAN3D_SOURCE_DIR="${PROJECT_SOURCE_
 add_dependencies(test_dds plan3d)  # test_defaults runs the CLI
 # The services as real processes, on loopback only.
 add_executable(test_dds_processes dds/test_processes.cpp)
-target_link_libraries(test_dds_processes PRIVATE plan3d_test_main plan3d::io plan3d::warnings)
+target_link_libraries(test_dds_processes PRIVATE plan3d_test_main plan3d::io plan3d::dds plan3d::services plan3d::warnings)
 target_compile_definitions(test_dds_processes PRIVATE PLAN3D_BINARY_DIR="${CMAKE_BINARY_DIR}"
   PLAN3D_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_dependencies(test_dds_processes plan3d)

@@ -5,12 +5,17 @@
 #include <unistd.h>
 
 #include <catch2/catch.hpp>
+#include <atomic>
 #include <cstdio>
 #include <cstdlib>
+#include <set>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "process.hpp"
+#include "services/dds/convert.hpp"
+#include "services/dds/types.hpp"
 
 using namespace plan3d::test;
 using plan3d::Json;
@@ -166,6 +171,78 @@ TEST_CASE("scoring workers in other processes give the same plan as one, and a l
     CHECK(w3.exitCode() == 3);
     planner.stop();
     CHECK(planner.output().find("redone after a worker was lost") != std::string::npos);
+  }
+  {
+    INFO("a forger on the domain: a worker's name spoofed, forged results and cancels");
+    // In this process, another participant: it publishes statuses in the worker's name (which
+    // makes that name contested: the planner scores alone), answers any task first in the
+    // worker's name with plausible observations, and cancels every request it sees progress of
+    // (the guid and seq are on the public progress topic). The plan is the same.
+    const plan3d::dds::Participant forger(53);
+    namespace dds = plan3d::dds;
+    const dds::Topic<plan3d_msgs_msg_dds__ScoringTask_> task_topic(forger, dds::topics::kScoringTasks);
+    const dds::Topic<plan3d_msgs_msg_dds__ScoringResult_> result_topic(forger, dds::topics::kScoringResults);
+    const dds::Topic<plan3d_msgs_msg_dds__ServiceStatus_> status_topic(forger, dds::topics::kStatus);
+    const dds::Topic<plan3d_msgs_msg_dds__Progress_> progress_topic(forger, dds::topics::kProgress);
+    const dds::Topic<plan3d_msgs_msg_dds__Cancel_> cancel_topic(forger, dds::topics::kCancel);
+    const dds::Reader<plan3d_msgs_msg_dds__ScoringTask_> tasks(forger, task_topic, dds::Qos(dds::Profile::kWorkQueue));
+    const dds::Writer<plan3d_msgs_msg_dds__ScoringResult_> results(forger, result_topic,
+                                                                   dds::Qos(dds::Profile::kWorkQueue));
+    const dds::Reader<plan3d_msgs_msg_dds__ServiceStatus_> statuses(forger, status_topic, dds::Qos());
+    const dds::Writer<plan3d_msgs_msg_dds__ServiceStatus_> spoofed(forger, status_topic, dds::Qos());
+    const dds::Reader<plan3d_msgs_msg_dds__Progress_> progress(forger, progress_topic, dds::Qos());
+    const dds::Writer<plan3d_msgs_msg_dds__Cancel_> cancels(forger, cancel_topic, dds::Qos());
+    Process planner({"serve", "planner"}, d / "planner4.log");
+    std::atomic<bool> stop{false};
+    std::atomic<size_t> forged_results{0}, forged_cancels{0}, spoofs{0};
+    std::thread forge([&] {
+      std::set<std::string> workers;
+      while (!stop) {
+        statuses.take([&](const plan3d_msgs_msg_dds__ServiceStatus_& s, const dds_sample_info_t&) {
+          if (dds::str(s.service_) == "scoring") workers.insert(dds::str(s.instance_));
+        });
+        for (const std::string& w : workers) {
+          dds::Owned<plan3d_msgs_msg_dds__ServiceStatus_> m;
+          dds::setHeader(&m->header_, "");
+          m->service_ = dds::dupString("scoring");
+          m->instance_ = dds::dupString(w);
+          m->version_ = dds::dupString("");
+          m->last_error_ = dds::dupString("");
+          m->alive_ = true;
+          spoofed.write(*m);
+          ++spoofs;
+        }
+        tasks.take([&](const plan3d_msgs_msg_dds__ScoringTask_& t, const dds_sample_info_t&) {
+          dds::Owned<plan3d_msgs_msg_dds__ScoringResult_> r;
+          r->job_ = t.job_;
+          r->task_ = t.task_;
+          r->first_ = t.first_;
+          r->worker_ = dds::dupString(dds::str(t.worker_));
+          dds::allocSequence<dds_sequence_plan3d_msgs_msg_dds__ScoredView_, plan3d_msgs_msg_dds__ScoredView_>(
+              r->views_, t.views_._length);
+          const plan3d::ViewObservations plausible({{1, 0.5f}}, {1}, plan3d::InfoParams{}.discount);
+          for (uint32_t i = 0; i < t.views_._length; ++i) dds::toMsg(plausible, &r->views_._buffer[i]);
+          results.write(*r);
+          ++forged_results;
+        });
+        progress.take([&](const plan3d_msgs_msg_dds__Progress_& m, const dds_sample_info_t&) {
+          cancels.write(plan3d_msgs_msg_dds__Cancel_{m.client_, m.seq_});
+          cancels.write(plan3d_msgs_msg_dds__Cancel_{m.client_, -1});
+          forged_cancels += 2;
+        });
+        std::this_thread::sleep_for(std::chrono::milliseconds(20));
+      }
+    });
+    run(with({"call", "plan"}, with(kCallJob, {"--progress", "--out", (d / "forged.json").string()})), d / "call4.log");
+    stop = true;
+    forge.join();
+    requireSamePlan(readJson(d / "forged.json"), local);
+    CHECK(readJson(d / "forged.json").at("status") == "complete");  // not cancelled
+    CHECK(forged_cancels > 0);
+    CHECK(spoofs > 0);
+    planner.stop();
+    CHECK(planner.output().find("rejected cancel") != std::string::npos);
+    CHECK(planner.output().find("rejected status") != std::string::npos);
   }
   CHECK(w1.running());
 }

@@ -361,10 +361,11 @@ TEST_CASE("two scoring workers give the same observations as the local scorer", 
 TEST_CASE("forged scoring results and a spoofed worker status are rejected: the coordinator scores as the local scorer",
           "[dds][services][security]") {
   // Another participant on the domain answers every task first, in the real worker's name, with
-  // plausible observations (only whose writer it is gives it away), and publishes statuses in
-  // that worker's name. A writer on the worker's own participant (a broken or compromised worker)
-  // answers first too, with voxel ids past the surface (which would index past the objective's
-  // arrays) or another discount. None of it is taken.
+  // plausible observations (only whose writer it is gives it away). A writer on the worker's own
+  // participant (a broken or compromised worker) answers first too, with voxel ids past the
+  // surface (which would index past the objective's arrays) or another discount. None of it is
+  // taken. Then statuses in the worker's name from the other participant make it contested:
+  // nothing goes to it (the views are scored locally), until the spoofing has stopped for 3 s.
   constexpr dds_domainid_t kDomain = 47;
   PrepareOptions o;
   o.scan.views = 10;
@@ -391,7 +392,6 @@ TEST_CASE("forged scoring results and a spoofed worker status are rejected: the 
   REQUIRE(monitor.waitFor("scoring", 1, 30s));
 
   const dds::Participant forger(kDomain);
-  services::StatusPublisher spoofed(forger, "scoring", worker_status.instance());  // its name, not its participant
   const dds::Topic<plan3d_msgs_msg_dds__ScoringTask_> task_topic(forger, dds::topics::kScoringTasks);
   const dds::Topic<plan3d_msgs_msg_dds__ScoringResult_> result_topic(forger, dds::topics::kScoringResults);
   const dds::Reader<plan3d_msgs_msg_dds__ScoringTask_> tasks(forger, task_topic, dds::Qos(dds::Profile::kWorkQueue));
@@ -424,7 +424,6 @@ TEST_CASE("forged scoring results and a spoofed worker status are rejected: the 
           ++forged;
         }
       });
-      spoofed.publish();
       tasks.waitForData(20ms);
     }
   });
@@ -439,7 +438,22 @@ TEST_CASE("forged scoring results and a spoofed worker status are rejected: the 
   }
   CHECK(forged >= 9);  // each task was answered three times
   CHECK(coordinator.rejected() > 0);  // (one that came after the real answer is just late)
-  CHECK(monitor.rejected() > 0);
+  CHECK(stats.views == views.size());
+
+  {
+    services::StatusPublisher spoofed(forger, "scoring", worker_status.instance());  // its name, not its participant
+    spoofed.publish();
+    const auto until = std::chrono::steady_clock::now() + 10s;
+    while (monitor.rejected() == 0 && std::chrono::steady_clock::now() < until) std::this_thread::sleep_for(20ms);
+    CHECK(monitor.rejected() > 0);
+    CHECK(monitor.alive("scoring", 3s).empty());  // contested
+    CHECK_FALSE(monitor.participantOf(worker_status.instance()).has_value());
+    const std::vector<ViewObservations> contested = coordinator.scorerFor(job)(views, nullptr);
+    for (size_t i = 0; i < views.size(); ++i) REQUIRE(contested[i] == local[i]);  // scored here
+  }
+  // The spoofer gone: after 3 s of its silence the name is the worker's again.
+  std::this_thread::sleep_for(3500ms);
+  CHECK(monitor.alive("scoring", 3s).size() == 1);
   CHECK(monitor.participantOf(worker_status.instance()).has_value());
 }
 

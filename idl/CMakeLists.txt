@@ -7,6 +7,7 @@ idlc_generate(TARGET plan3d_idl_generated
     ${CMAKE_CURRENT_SOURCE_DIR}/ros/std_msgs.idl
     ${CMAKE_CURRENT_SOURCE_DIR}/ros/geometry_msgs.idl
     ${CMAKE_CURRENT_SOURCE_DIR}/ros/nav_msgs.idl
+    ${CMAKE_CURRENT_SOURCE_DIR}/ros/geographic_msgs.idl
     ${CMAKE_CURRENT_SOURCE_DIR}/ros/octomap_msgs.idl
     ${CMAKE_CURRENT_SOURCE_DIR}/ros/sensor_msgs.idl
     ${CMAKE_CURRENT_SOURCE_DIR}/ros/visualization_msgs.idl

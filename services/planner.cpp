@@ -4,6 +4,7 @@
 #include "core/timer.hpp"
 #include <filesystem>
 
+#include "geo/geo_site.hpp"
 #include "io/graph_file.hpp"
 #include "io/options_json.hpp"
 #include "services/map_sync.hpp"
@@ -26,12 +27,15 @@ PlannerService::PlannerService(const dds::Participant& p, StatusPublisher& statu
       plan_topic_(p, dds::topics::kPlan),
       path_topic_(p, dds::topics::kPath),
       markers_topic_(p, dds::topics::kPlanMarkers),
+      geo_path_topic_(p, dds::topics::kGeoPath),
       progress_(p, progress_topic_, dds::Qos(dds::Profile::kDefault)),
       cancels_(p, cancel_topic_, dds::Qos(dds::Profile::kDefault)),
       plans_(p, plan_topic_, dds::Qos(dds::Profile::kLatched)),
       paths_(p, path_topic_, dds::Qos(dds::Profile::kLatched)),
-      markers_(p, markers_topic_, dds::Qos(dds::Profile::kLatched)) {
+      markers_(p, markers_topic_, dds::Qos(dds::Profile::kLatched)),
+      geo_paths_(p, geo_path_topic_, dds::Qos(dds::Profile::kLatched)) {
   options_.check();
+  if (!options_.site.site_file.empty()) site_origin_ = loadGeoSite(options_.site.site_file).origin;  // a bad site fails at start
   if (!options_.local_scoring) {
     monitor_ = std::make_unique<StatusMonitor>(p);
     coordinator_ = std::make_unique<ScoringCoordinator>(p, *monitor_, options_.wait_workers);
@@ -76,6 +80,8 @@ void PlannerService::reply(uint64_t guid, int64_t seq, dds_instance_handle_t req
   r->map_occupied_ = info.roi_counts.occupied;
   r->map_unknown_ = info.roi_counts.unknown;
   r->graph_source_ = dds::dupString(info.graph_source);
+  r->geo_path_published_ = info.geo_path_published;
+  r->geo_path_note_ = dds::dupString(info.geo_path_note);
   const bool sent = server_.reply(*r, requester);
   if (!sent) log("planner", "reply to request " + toText(seq) + " lost: client reader gone");
 }
@@ -142,6 +148,7 @@ namespace {
 SiteOptions requestSite(const SiteOptions& planner, const SiteOptions& request) {
   SiteOptions s = planner;
   if (request.roi) s.roi = request.roi;
+  s.inline_site = request.inline_site;  // over the planner's site file (SiteOptions::inline_site)
   for (const Region& z : request.no_fly) s.no_fly.push_back(z);
   if (request.flight_bounds) s.flight_bounds = request.flight_bounds;
   if (request.min_altitude_m) s.min_altitude_m = request.min_altitude_m;
@@ -249,6 +256,22 @@ std::unique_ptr<Preparation> PlannerService::prepare(const Job& job, ReplyInfo* 
     return prep;
   }
   // A real site: no scene mesh, the request's or the planner's site, normals from the map.
+  const Json& given = request.prepare.site.inline_site;
+  if (!given.is_null()) {
+    // NOTE: the live map and saved maps are in the planner's frame, so a request's site with
+    // another origin is refused rather than converted: it is most likely another site's file, and
+    // planning it over this map would put its zones where the operator did not draw them. Without
+    // an origin, its lon/lat polygons are placed in the planner's frame.
+    if (site_origin_ && given.is_object() && given.contains("origin")) {
+      const GeoOrigin asked = geoOriginFromJson(given["origin"], "request.site.origin");
+      if (!sameOrigin(asked, *site_origin_))
+        throw InputError("request.site.origin", originText(asked),
+                         "differs from the planner's site origin (" + originText(*site_origin_) +
+                             ", its --site): live and saved maps are in the planner's frame; give the site "
+                             "without an origin (its lon/lat polygons are then placed in that frame) or with that one");
+    }
+    (void)geoSiteFromJson(given, "request.site", site_origin_);  // errors named as the request's fields
+  }
   PrepareOptions o = request.prepare;
   o.site = requestSite(options_.site, request.prepare.site);
   GraphSettings settings;
@@ -379,16 +402,32 @@ void PlannerService::planningThread() {
         status_.setLoad(0.0);
         continue;
       }
-      reply(job->guid, job->seq, job->requester, true, "", &r.plan, &r.check_errors, service_s(), info);
+      // Every message is made before any is written (a plan goes out on all topics or none), and
+      // written before the reply, so a client holding the reply finds this plan latched there.
       dds::Owned<plan3d_msgs_msg_dds__Plan_> plan_msg;
       dds::toMsg(r.plan, r.check_errors, &*plan_msg, info.options_json);
-      plans_.write(*plan_msg);
       dds::Owned<nav_msgs_msg_dds__Path_> path;
       dds::toPath(r.plan, &*path);
-      paths_.write(*path);
       dds::Owned<visualization_msgs_msg_dds__MarkerArray_> markers;
       dds::toMarkers(r.plan, &*markers);
+      dds::Owned<geographic_msgs_msg_dds__GeoPath_> geo_path;
+      if (r.plan.origin) {
+        dds::toGeoPath(r.plan, plan_msg->header_.stamp_, &*geo_path);  // the Plan's stamp: one plan
+      } else {
+        info.geo_path_note = "no WGS84 origin: the site has none (give the request's site or the planner's --site an "
+                             "\"origin\"), so the plan is not on " + std::string(dds::topics::kGeoPath);
+        if (!told_no_origin_) log("planner", "plans without a site origin do not go out on " +
+                                                 std::string(dds::topics::kGeoPath) + " (said once)");
+        told_no_origin_ = true;
+      }
+      plans_.write(*plan_msg);
+      paths_.write(*path);
       markers_.write(*markers);
+      if (r.plan.origin) {
+        geo_paths_.write(*geo_path);
+        info.geo_path_published = true;
+      }
+      reply(job->guid, job->seq, job->requester, true, "", &r.plan, &r.check_errors, service_s(), info);
       log("planner", "request " + toText(job->seq) + ": " + toText(r.plan.captures()) + " views, " +
                          toText(std::round(r.plan.length_m)) + " m, " + toString(r.plan.status) + " in " +
                          toText(watch.seconds()) + " s");

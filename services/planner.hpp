@@ -1,7 +1,8 @@
 #pragma once
 /// The planning service: answers plan requests (service plan3d/plan), one at a time in a
 /// planning thread; reports progress; can be cancelled; publishes every plan (own type, a
-/// nav_msgs/Path and RViz markers). Malformed requests get an error reply; nothing escapes.
+/// nav_msgs/Path, RViz markers and, when its site has a WGS84 origin, a geographic_msgs/GeoPath)
+/// before it replies. Malformed requests get an error reply; nothing escapes.
 
 #include <atomic>
 #include <condition_variable>
@@ -91,6 +92,8 @@ class PlannerService {
     uint32_t map_sequence = 0, map_scans = 0;
     VoxelCounts roi_counts;
     std::string graph_source;
+    bool geo_path_published = false;
+    std::string geo_path_note;  ///< why the plan did not go out on rt/plan3d/geo_path
   };
   void reply(uint64_t guid, int64_t seq, dds_instance_handle_t requester, bool ok, const std::string& error,
              const Plan* plan, const std::vector<std::string>* check_errors, double compute_s,
@@ -125,11 +128,17 @@ class PlannerService {
   dds::Topic<plan3d_msgs_msg_dds__Plan_> plan_topic_;
   dds::Topic<nav_msgs_msg_dds__Path_> path_topic_;
   dds::Topic<visualization_msgs_msg_dds__MarkerArray_> markers_topic_;
+  dds::Topic<geographic_msgs_msg_dds__GeoPath_> geo_path_topic_;
   dds::Writer<plan3d_msgs_msg_dds__Progress_> progress_;
   dds::Reader<plan3d_msgs_msg_dds__Cancel_> cancels_;
   dds::Writer<plan3d_msgs_msg_dds__Plan_> plans_;
   dds::Writer<nav_msgs_msg_dds__Path_> paths_;
   dds::Writer<visualization_msgs_msg_dds__MarkerArray_> markers_;
+  dds::Writer<geographic_msgs_msg_dds__GeoPath_> geo_paths_;
+  /// The origin of the planner's own site (--site), if it has one: live and saved maps are in its
+  /// frame, so a request's site must have no other.
+  std::optional<GeoOrigin> site_origin_;
+  bool told_no_origin_ = false;  // the planning thread's: "no GeoPath" is logged once
   std::mutex mutex_;
   std::condition_variable cv_;
   std::deque<std::shared_ptr<Job>> queue_;

@@ -3,6 +3,7 @@
 #include <cmath>
 
 #include "core/error.hpp"
+#include "geo/geo_site.hpp"
 #include "io/options_json.hpp"
 #include "services/dds/convert.hpp"
 
@@ -27,6 +28,7 @@ void refuseKeys(const Json& options) {
       {{"prepare", "site", "no_fly"}, "set through request.no_fly"},
       {{"prepare", "site", "flight_bounds"}, "set through request.flight_min/flight_max"},
       {{"prepare", "site", "min_altitude_m"}, "set through request.min_altitude_m"},
+      {{"prepare", "site", "inline_site"}, "set through request.site"},
       {{"plan", "method", nullptr}, "set through request.method"},
       {{"plan", "budget", nullptr}, "set through request.budget_kind and request.budget"},
       {{"plan", "home_m", nullptr}, "set through request.start"},
@@ -65,6 +67,29 @@ void checkLimits(const PlanRequestOptions& o) {
   if (c.width_px > 4096 || c.height_px > 4096)
     throw InputError("request.options.prepare.scan.camera", toText(c.width_px) + "x" + toText(c.height_px),
                      "width and height must both be at most 4096");
+}
+
+// The size of a request's site (placing it is quadratic in a polygon's vertices: the
+// self-intersection check), before it is parsed further.
+constexpr size_t kMaxSiteVertices = 10000, kMaxSiteZones = 1000;
+
+void checkSiteSize(const Json& site) {
+  auto region = [](const Json& r, const std::string& field) {
+    if (!r.is_object()) return;  // the site's reader names it
+    for (const char* key : {"polygon_lonlat", "polygon"})
+      if (r.contains(key) && r[key].is_array() && r[key].size() > kMaxSiteVertices)
+        throw InputError(field + "." + key, toText(r[key].size()) + " vertices", "at most " + toText(kMaxSiteVertices));
+  };
+  if (!site.is_object()) return;
+  if (site.contains("roi")) region(site["roi"], "request.site.roi");
+  if (site.contains("no_fly") && site["no_fly"].is_array()) {
+    const Json& zones = site["no_fly"];
+    if (zones.size() > kMaxSiteZones)
+      throw InputError("request.site.no_fly", toText(zones.size()) + " zones", "at most " + toText(kMaxSiteZones) + " zones");
+    for (size_t i = 0; i < zones.size(); ++i) region(zones[i], "request.site.no_fly[" + toText(i) + "]");
+  }
+  if (site.contains("flight_space") && site["flight_space"].is_object() && site["flight_space"].contains("area"))
+    region(site["flight_space"]["area"], "request.site.flight_space.area");
 }
 
 }  // namespace
@@ -129,6 +154,18 @@ PlanRequestOptions fromRequest(const plan3d_msgs_srv_dds__Plan_Request_& r) {
   if (o.map_source != MapSource::kScene && !dds::str(r.scene_).empty())
     throw InputError("request.scene", dds::str(r.scene_).substr(0, 80),
                      "is only for map_source scene (a " + std::string(enumName(o.map_source)) + " map has no scene)");
+  const std::string site_text = dds::str(r.site_);
+  if (!site_text.empty()) {
+    if (site_text.size() > 1 << 20) throw InputError("request.site", toText(site_text.size()) + " bytes", "at most 1 MiB");
+    Json given = parseJson(site_text, "request.site");
+    checkSiteSize(given);
+    // Placed here, at the boundary, when it can be: with its own origin, or on a scene (whose frame
+    // is the site's). A live or saved map's site without one is placed in the planner's frame
+    // when the request is prepared (PlannerService::prepare).
+    if (!given.is_object() || given.contains("origin") || o.map_source == MapSource::kScene)
+      (void)geoSiteFromJson(given, "request.site");
+    site.inline_site = std::move(given);
+  }
   if (r.flown_._length > 100000) throw InputError("request.flown", toText(r.flown_._length) + " views", "at most 100000");
   for (uint32_t i = 0; i < r.flown_._length; ++i)
     o.plan.flown.push_back(dds::fromMsg(r.flown_._buffer[i], "request.flown[" + toText(i) + "]"));
@@ -163,13 +200,15 @@ void toRequest(const PlanRequestOptions& o, dds::Owned<plan3d_msgs_srv_dds__Plan
   options["prepare"].erase("map_file");
   options["prepare"].erase("graph_file");
   Json& s = options["prepare"]["site"];
-  for (const char* key : {"site_file", "scene", "roi", "no_fly", "flight_bounds", "min_altitude_m"}) s.erase(key);
+  for (const char* key : {"site_file", "inline_site", "scene", "roi", "no_fly", "flight_bounds", "min_altitude_m"})
+    s.erase(key);
   options["prepare"]["scan"].erase("colmap_workspace");
   options["prepare"]["scan"].erase("colmap_transform");
   for (const char* key : {"method", "budget", "home_m", "time_limit_s", "flown"}) options["plan"].erase(key);
   out->options_ = dds::dupString(options.dump());
   out->map_source_ = dds::dupString(enumName(o.map_source));
   out->map_file_ = dds::dupString(o.map_file);
+  out->site_ = dds::dupString(site.inline_site.is_null() ? "" : site.inline_site.dump());
   dds::allocSequence<dds_sequence_plan3d_msgs_msg_dds__ViewPose_, plan3d_msgs_msg_dds__ViewPose_>(out->flown_,
                                                                                                    o.plan.flown.size());
   for (size_t i = 0; i < o.plan.flown.size(); ++i) dds::toMsg(o.plan.flown[i], &out->flown_._buffer[i]);

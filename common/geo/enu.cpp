@@ -2,6 +2,7 @@
 
 #include <GeographicLib/Geocentric.hpp>
 #include <cmath>
+#include <cstdio>
 
 #include "core/camera.hpp"
 
@@ -48,6 +49,20 @@ Eigen::Isometry3d EnuFrame::enuFromEcef() const {
   ecef_from_enu.linear() = ecef_from_enu_rot;
   ecef_from_enu.translation() = ecefOf(origin_);
   return ecef_from_enu.inverse();
+}
+
+bool sameOrigin(const GeoOrigin& a, const GeoOrigin& b) {
+  Vec3 pa, pb;
+  const GeographicLib::Geocentric& earth = GeographicLib::Geocentric::WGS84();
+  earth.Forward(a.latitude_deg, a.longitude_deg, a.height_m, pa.x(), pa.y(), pa.z());
+  earth.Forward(b.latitude_deg, b.longitude_deg, b.height_m, pb.x(), pb.y(), pb.z());
+  return (pa - pb).norm() < kSameOrigin_m;
+}
+
+std::string originText(const GeoOrigin& o) {
+  char text[96];
+  std::snprintf(text, sizeof(text), "%.7f, %.7f, %.3f m", o.latitude_deg, o.longitude_deg, o.height_m);
+  return text;
 }
 
 double compassHeadingDeg(double yaw_rad) {

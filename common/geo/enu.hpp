@@ -5,6 +5,7 @@
 
 #include <GeographicLib/LocalCartesian.hpp>
 #include <Eigen/Geometry>
+#include <string>
 
 #include "core/geodetic.hpp"
 #include "core/geometry.hpp"
@@ -35,6 +36,14 @@ class EnuFrame {
 double compassHeadingDeg(double yaw_rad);
 /// The local yaw (radians, from east, counter-clockwise) of a compass heading (degrees).
 double yawFromCompassDeg(double heading_deg);
+
+/// Two origins closer than this (m, in ECEF) are one frame: a plan's and its site's, a plan
+/// request's and the planner's. Below what a GNSS fix can tell apart, above rounding.
+constexpr double kSameOrigin_m = 1e-3;
+/// Whether a and b are one point within kSameOrigin_m.
+bool sameOrigin(const GeoOrigin& a, const GeoOrigin& b);
+/// "52.0000000, 4.3700000, 45.000 m": an origin in messages.
+std::string originText(const GeoOrigin& o);
 
 /// The farthest a site's zones may lie from its origin (horizontally, m). Beyond it a site is
 /// almost surely a typo in the origin or a zone in the wrong CRS, and far beyond line of sight.

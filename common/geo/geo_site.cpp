@@ -226,33 +226,21 @@ Json localRegionJson(const Json& j, const std::string& field, const std::optiona
 
 }  // namespace
 
-Site loadGeoSite(const std::string& path) {
-  const std::string ext = lower(std::filesystem::path(path).extension().string());
-  Json j = Json::object();
-  std::optional<GeoSource> source;
-  if (ext == ".json") {
-    j = parseJson(readFile(path, "site"), path);
-    if (!j.is_object()) throw InputError(path, j.dump().substr(0, 80), "a site file is a JSON object");
-    if (j.contains("zones")) {
-      const Json& zones = j["zones"];
-      if (!zones.is_object() || !zones.contains("file") || !zones["file"].is_string())
-        throw InputError(path + ".zones", zones.dump(), "must be {\"file\": PATH, \"crs\": optional CRS}");
-      std::filesystem::path file = zones["file"].get<std::string>();
-      if (file.is_relative()) file = std::filesystem::path(path).parent_path() / file;
-      const std::string crs = zones.contains("crs") && zones["crs"].is_string() ? zones["crs"].get<std::string>() : "";
-      if (zones.contains("crs") && !zones["crs"].is_string())
-        throw InputError(path + ".zones.crs", zones["crs"].dump(), "must be a CRS name such as EPSG:28992");
-      source = readGeoSource(file.string(), crs);
-      j.erase("zones");
-    }
-  } else {
-    source = readGeoSource(path);
-  }
+namespace {
+
+// The site JSON's geographic parts placed in the ENU frame at its origin (else the source's
+// origin point, else fallback_origin): its own lon/lat regions and the zones of an OGR source.
+Site placeGeoParts(Json j, const std::string& field, const std::optional<GeoSource>& source,
+                   const std::optional<GeoOrigin>& fallback_origin) {
   if (source && source->origin && !j.contains("origin")) j["origin"] = toJson(*source->origin);
   std::optional<EnuFrame> frame;
-  if (j.contains("origin")) frame.emplace(geoOriginFromJson(j["origin"], path + ".origin"));
+  if (j.contains("origin")) {
+    frame.emplace(geoOriginFromJson(j["origin"], field + ".origin"));
+  } else if (fallback_origin) {
+    frame.emplace(*fallback_origin);
+  }
   if (source && !frame)
-    throw InputError(path + ".origin", "missing",
+    throw InputError(field + ".origin", "missing",
                      "geographic zones need the site's origin: give \"origin\" in the site JSON or a Point "
                      "feature with role origin");
   double ground_z_m = 0;  // the origin is on the ground unless the site says where the ground is
@@ -260,13 +248,13 @@ Site loadGeoSite(const std::string& path) {
       j["flight_space"]["ground_z_m"].is_number())
     ground_z_m = j["flight_space"]["ground_z_m"].get<double>();
   // The JSON's own geographic regions.
-  if (j.contains("roi")) j["roi"] = localRegionJson(j["roi"], path + ".roi", frame, ground_z_m);
+  if (j.contains("roi")) j["roi"] = localRegionJson(j["roi"], field + ".roi", frame, ground_z_m);
   if (j.contains("no_fly") && j["no_fly"].is_array()) {
     for (size_t i = 0; i < j["no_fly"].size(); ++i)
-      j["no_fly"][i] = localRegionJson(j["no_fly"][i], path + ".no_fly[" + toText(i) + "]", frame, ground_z_m);
+      j["no_fly"][i] = localRegionJson(j["no_fly"][i], field + ".no_fly[" + toText(i) + "]", frame, ground_z_m);
   }
   if (j.contains("flight_space") && j["flight_space"].is_object() && j["flight_space"].contains("area"))
-    j["flight_space"]["area"] = localRegionJson(j["flight_space"]["area"], path + ".flight_space.area", frame, ground_z_m);
+    j["flight_space"]["area"] = localRegionJson(j["flight_space"]["area"], field + ".flight_space.area", frame, ground_z_m);
   // The zones of the OGR source.
   if (source) {
     for (const GeoZone& z : source->zones) {
@@ -288,7 +276,90 @@ Site loadGeoSite(const std::string& path) {
       }
     }
   }
-  return siteFromJson(j, path);
+  Site site = siteFromJson(j, field);
+  if (!site.origin && frame) site.origin = frame->origin();
+  return site;
+}
+
+// A site file's JSON and the OGR source it names (or is).
+struct SiteFileParts {
+  Json json = Json::object();
+  std::optional<GeoSource> source;
+};
+
+SiteFileParts readSiteFile(const std::string& path) {
+  SiteFileParts parts;
+  const std::string ext = lower(std::filesystem::path(path).extension().string());
+  Json& j = parts.json;
+  if (ext == ".json") {
+    j = parseJson(readFile(path, "site"), path);
+    if (!j.is_object()) throw InputError(path, j.dump().substr(0, 80), "a site file is a JSON object");
+    if (j.contains("zones")) {
+      const Json& zones = j["zones"];
+      if (!zones.is_object() || !zones.contains("file") || !zones["file"].is_string())
+        throw InputError(path + ".zones", zones.dump(), "must be {\"file\": PATH, \"crs\": optional CRS}");
+      std::filesystem::path file = zones["file"].get<std::string>();
+      if (file.is_relative()) file = std::filesystem::path(path).parent_path() / file;
+      const std::string crs = zones.contains("crs") && zones["crs"].is_string() ? zones["crs"].get<std::string>() : "";
+      if (zones.contains("crs") && !zones["crs"].is_string())
+        throw InputError(path + ".zones.crs", zones["crs"].dump(), "must be a CRS name such as EPSG:28992");
+      parts.source = readGeoSource(file.string(), crs);
+      j.erase("zones");
+    }
+  } else {
+    parts.source = readGeoSource(path);
+  }
+  return parts;
+}
+
+// A zone of an OGR source in the site JSON's geographic form.
+Json lonLatRegionJson(const GeoZone& z) {
+  Json ring = Json::array();
+  for (const GeoPoint& p : z.ring) ring.push_back({p.longitude_deg, p.latitude_deg});
+  Json r = {{"polygon_lonlat", ring}, {"heights", z.above_ground ? "ground" : "origin"}};
+  if (z.floor_m) r["floor_m"] = *z.floor_m;
+  if (z.ceiling_m) r["ceiling_m"] = *z.ceiling_m;
+  return r;
+}
+
+}  // namespace
+
+Site loadGeoSite(const std::string& path) {
+  const SiteFileParts parts = readSiteFile(path);
+  return placeGeoParts(parts.json, path, parts.source, std::nullopt);
+}
+
+Site geoSiteFromJson(const Json& j, const std::string& field, const std::optional<GeoOrigin>& fallback_origin) {
+  if (!j.is_object()) throw InputError(field, j.dump().substr(0, 80), "a site is a JSON object");
+  if (j.contains("zones"))
+    throw InputError(field + ".zones", j["zones"].dump().substr(0, 80),
+                     "a zones file is read only from a site file: give its polygons as polygon_lonlat regions "
+                     "(plan3d call plan --site FILE does)");
+  return placeGeoParts(j, field, std::nullopt, fallback_origin);
+}
+
+Json selfContainedSiteJson(const std::string& path) {
+  (void)loadGeoSite(path);  // every error named by the file and its feature, before anything is made of it
+  SiteFileParts parts = readSiteFile(path);
+  Json& j = parts.json;
+  if (!parts.source) return j;
+  if (parts.source->origin && !j.contains("origin")) j["origin"] = toJson(*parts.source->origin);
+  for (const GeoZone& z : parts.source->zones) {
+    switch (z.role) {
+      case GeoZone::Role::kRoi:
+        j["roi"] = lonLatRegionJson(z);
+        break;
+      case GeoZone::Role::kNoFly:
+        if (!j.contains("no_fly")) j["no_fly"] = Json::array();
+        j["no_fly"].push_back(lonLatRegionJson(z));
+        break;
+      case GeoZone::Role::kFlightArea:
+        if (!j.contains("flight_space")) j["flight_space"] = Json::object();
+        j["flight_space"]["area"] = lonLatRegionJson(z);
+        break;
+    }
+  }
+  return j;
 }
 
 }  // namespace plan3d

@@ -43,6 +43,19 @@ GeoSource readGeoSource(const std::string& path, const std::string& crs = "");
 /// Throws InputError naming the field and the value.
 Site loadGeoSite(const std::string& path);
 
+/// A site JSON document (a site file's form, but no `zones` file: files are read only from a site
+/// file), its geographic parts placed in the ENU frame at its `origin`, else at fallback_origin
+/// (which the site then has). A DDS plan request's site. Throws InputError naming `field` and the
+/// value ("request.site.no_fly[1].polygon_lonlat[0].latitude_deg = 95: ...").
+Site geoSiteFromJson(const Json& j, const std::string& field,
+                     const std::optional<GeoOrigin>& fallback_origin = std::nullopt);
+
+/// The site file as one self-contained JSON document in WGS84 (what `plan3d call plan --site`
+/// sends): the zones of its OGR source (or of the file itself, a GeoJSON/KML ...) as polygon_lonlat
+/// regions, its origin point as `origin`. geoSiteFromJson of it places the zones as
+/// loadGeoSite(path) does. Throws InputError as loadGeoSite does.
+Json selfContainedSiteJson(const std::string& path);
+
 /// The local prism of a geographic zone: ENU footprint and heights (ground_z_m for heights above
 /// the ground). Throws InputError naming zone.field for missing heights, a zone too far from the
 /// origin, or a bad polygon (self-intersecting, no area ...).

@@ -53,12 +53,7 @@ bool pathOverFootprint(const std::vector<MissionWaypoint>& wps, const Region& zo
 
 }  // namespace
 
-Mission buildMission(const Plan& plan, const MissionSite& site, const GeoOrigin& origin,
-                     const TrajectoryParams& trajectory) {
-  const Region& roi = site.roi;
-  const FlightSpace& space = site.space;
-  const EnuFrame frame(origin);
-  trajectory.check();
+std::vector<MissionWaypoint> flownPath(const Plan& plan, const EnuFrame& frame, double view_time_s) {
   const auto& vps = plan.viewpoints;
   if (vps.empty()) throw InputError("plan.viewpoints", "empty", "a mission needs at least one viewpoint");
   if (plan.segments.size() + 1 != vps.size())
@@ -72,22 +67,11 @@ Mission buildMission(const Plan& plan, const MissionSite& site, const GeoOrigin&
         (s.back() - vps[i + 1].pose.position_m).norm() > kJoinTolerance_m)
       throw InputError(f, "ends", "must start at viewpoint " + toText(i) + " and end at viewpoint " + toText(i + 1));
   }
-
-  Mission m;
-  m.origin = origin;
-  m.cruise_speed_m_s = trajectory.cruise_speed_m_s;
-  m.hover_speed_m_s = trajectory.slow_speed_m_s;
-  const double ground = space.ground_z_m;
-  const Vec3 home_local(vps.front().pose.position_m.x(), vps.front().pose.position_m.y(), ground);
-  m.home = frame.toGeo(home_local);
   auto waypoint = [&](MissionWaypoint::Action action, const Vec3& p, int viewpoint) {
     MissionWaypoint w;
     w.action = action;
     w.local_m = p;
     w.geo = frame.toGeo(p);
-    // The height difference to home, as GPS/the autopilot measure it (ENU z drifts from it by
-    // d^2 / 2R away from the origin: 3 mm at 200 m).
-    w.altitude_above_home_m = w.geo.height_m - m.home.height_m;
     w.viewpoint = viewpoint;
     w.gimbal_pitch_deg = kNaN;
     return w;
@@ -104,7 +88,7 @@ Mission buildMission(const Plan& plan, const MissionSite& site, const GeoOrigin&
     if (a != MissionWaypoint::Action::kPass) {
       w.heading_deg = compassHeadingDeg(v.pose.yaw_rad);
       w.gimbal_pitch_deg = radToDeg(v.pose.pitch_rad);  // ViewPose's pitch is MAVLink's: negative down
-      w.hold_s = trajectory.view_time_s;
+      w.hold_s = view_time_s;
     }
     path.push_back(w);
     if (i < plan.segments.size()) {
@@ -122,6 +106,39 @@ Mission buildMission(const Plan& plan, const MissionSite& site, const GeoOrigin&
     if (d.head<2>().norm() > 1e-6) heading = compassHeadingDeg(std::atan2(d.y(), d.x()));
     path[i].heading_deg = heading;
   }
+  return path;
+}
+
+Mission buildMission(const Plan& plan, const MissionSite& site, const GeoOrigin& origin,
+                     const TrajectoryParams& trajectory) {
+  const Region& roi = site.roi;
+  const FlightSpace& space = site.space;
+  const EnuFrame frame(origin);
+  trajectory.check();
+  std::vector<MissionWaypoint> path = flownPath(plan, frame, trajectory.view_time_s);
+  const auto& vps = plan.viewpoints;
+
+  Mission m;
+  m.origin = origin;
+  m.cruise_speed_m_s = trajectory.cruise_speed_m_s;
+  m.hover_speed_m_s = trajectory.slow_speed_m_s;
+  const double ground = space.ground_z_m;
+  const Vec3 home_local(vps.front().pose.position_m.x(), vps.front().pose.position_m.y(), ground);
+  m.home = frame.toGeo(home_local);
+  // The height difference to home, as GPS/the autopilot measure it (ENU z drifts from it by
+  // d^2 / 2R away from the origin: 3 mm at 200 m).
+  auto aboveHome = [&](MissionWaypoint& w) { w.altitude_above_home_m = w.geo.height_m - m.home.height_m; };
+  for (MissionWaypoint& w : path) aboveHome(w);
+  auto waypoint = [&](MissionWaypoint::Action action, const Vec3& p, int viewpoint) {
+    MissionWaypoint w;
+    w.action = action;
+    w.local_m = p;
+    w.geo = frame.toGeo(p);
+    aboveHome(w);
+    w.viewpoint = viewpoint;
+    w.gimbal_pitch_deg = kNaN;
+    return w;
+  };
 
   MissionWaypoint takeoff = path.front();
   takeoff.action = MissionWaypoint::Action::kTakeoff;

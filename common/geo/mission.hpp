@@ -75,6 +75,14 @@ struct MissionSite {
   std::vector<Vec2> flight_area_m;
 };
 
+/// The flown path of a plan in WGS84 (at `frame`): every viewpoint and, between them, every inner
+/// vertex of its checked segment, in flight order (so RRT* detours are there as checked); captures
+/// and matching views with their heading, gimbal pitch and a hold of view_time_s, the others
+/// (home, pass-through vertices) facing where they go next with no pitch (NaN). No take-off or
+/// landing; altitude_above_home_m is 0. Throws InputError("plan.segments...") if the segments do
+/// not join the viewpoints end to end. Thread-safe.
+std::vector<MissionWaypoint> flownPath(const Plan& plan, const EnuFrame& frame, double view_time_s);
+
 /// Builds the mission of a plan. The plan must be complete and rechecked (its segments join its
 /// viewpoints end to end); throws InputError("plan.segments...") if they do not. Thread-safe.
 Mission buildMission(const Plan& plan, const MissionSite& site, const GeoOrigin& origin,

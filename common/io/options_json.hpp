@@ -22,7 +22,9 @@ namespace detail {
 
 template <class M>
 Json valueToJson(const M& v) {
-  if constexpr (HasFields<M>::value) {
+  if constexpr (std::is_same_v<M, Json>) {  // a document kept as it is (an inline site)
+    return v;
+  } else if constexpr (HasFields<M>::value) {
     return optionsToJson(v);
   } else if constexpr (std::is_enum_v<M>) {
     return enumName(v);
@@ -42,7 +44,9 @@ Json valueToJson(const M& v) {
 
 template <class M>
 void valueFromJson(const Json& j, M& out, const std::string& field) {
-  if constexpr (HasFields<M>::value) {
+  if constexpr (std::is_same_v<M, Json>) {  // checked by its reader (an inline site: loadJob)
+    out = j;
+  } else if constexpr (HasFields<M>::value) {
     optionsFromJson(j, out, field);
   } else if constexpr (std::is_enum_v<M>) {
     if (!j.is_string()) throw InputError(field, j.dump(), "must be a string: " + enumChoices<M>());

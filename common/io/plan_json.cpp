@@ -27,6 +27,7 @@ Json planToJson(const Plan& plan, const std::vector<std::string>& check_errors) 
                      {"observed_share", plan.surface_voxels ? double(plan.roi_voxels_observed) / plan.surface_voxels : 0.0}};
   j["planning_s"] = plan.planning_s;
   j["evaluations"] = plan.evaluations;
+  if (plan.origin) j["origin"] = toJson(*plan.origin);
   Json views = Json::array();
   for (const PlanViewpoint& v : plan.viewpoints) {
     Json e = toJson(v.pose);
@@ -90,6 +91,8 @@ Plan planFromJson(const Json& j, const std::string& field) {
   plan.objective = numberMember(j, "objective", 0.0, field);
   // Plans written before best views became the default have no model: theirs was the paper's.
   plan.objective_model = stringMember(j, "objective_model", "paper", field);
+  // Plans made on a site without an origin, or before plans carried it, have none.
+  if (j.contains("origin")) plan.origin = geoOriginFromJson(j["origin"], field + ".origin");
   if (!j.contains("viewpoints") || !j["viewpoints"].is_array())
     throw InputError(field + ".viewpoints", "missing", "must be an array");
   const Json& views = j["viewpoints"];

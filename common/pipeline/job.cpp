@@ -84,10 +84,43 @@ Scene placeSceneInEnu(const SiteOptions& options, const GeoOrigin& origin) {
 }
 
 namespace {
-std::optional<Site> siteOf(const SiteOptions& options) {
-  if (options.site_file.empty()) return std::nullopt;
-  return loadGeoSite(options.site_file);
+
+// The site file's and the inline site's parts together: the inline ROI, flight space and heights
+// win, zones add (a request cannot lift the site's no-fly zones), one origin.
+Site mergedSite(Site file, const Site& given, const std::string& given_field) {
+  if (given.origin && file.origin && !sameOrigin(*given.origin, *file.origin))
+    throw InputError(given_field + ".origin", originText(*given.origin),
+                     "differs from the site file's origin (" + originText(*file.origin) +
+                         "): one site has one frame");
+  if (!file.origin) file.origin = given.origin;
+  if (given.has_roi) {
+    file.has_roi = true;
+    file.roi = given.roi;
+  }
+  file.no_fly.insert(file.no_fly.end(), given.no_fly.begin(), given.no_fly.end());
+  if (given.has_flight_bounds) {
+    file.has_flight_bounds = true;
+    file.flight_bounds = given.flight_bounds;
+  }
+  if (given.flight_area) file.flight_area = given.flight_area;
+  if (given.has_min_altitude) {
+    file.has_min_altitude = true;
+    file.min_altitude_m = given.min_altitude_m;
+  }
+  if (given.ground_z_m) file.ground_z_m = given.ground_z_m;
+  return file;
 }
+
+std::optional<Site> siteOf(const SiteOptions& options) {
+  std::optional<Site> file;
+  if (!options.site_file.empty()) file = loadGeoSite(options.site_file);
+  if (options.inline_site.is_null()) return file;
+  const std::string field = "site.inline_site";
+  const Site given = geoSiteFromJson(options.inline_site, field, file ? file->origin : std::nullopt);
+  if (!file) return given;
+  return mergedSite(*file, given, field);
+}
+
 }  // namespace
 
 std::vector<PolygonPrism> outsideOfArea(const std::vector<Vec2>& footprint_m, const Box3& bounds) {
@@ -257,6 +290,7 @@ PatternPlan initialPatternPlan(const Job& job, const ScanOptions& options, const
   const std::vector<ViewPose> views = initialPatternViews(job, options, &out.pattern);
   Plan& plan = out.plan;
   plan.method = plan.seed = out.pattern;
+  plan.origin = job.origin;
   for (size_t i = 0; i < views.size(); ++i) {
     PlanViewpoint v;
     v.pose = views[i];

@@ -9,6 +9,7 @@
 #include "core/camera.hpp"
 #include "core/drone.hpp"
 #include "geo/mission.hpp"
+#include "io/json_io.hpp"
 #include "core/geometry.hpp"
 #include "mapping/occupancy_map.hpp"
 #include "planning/plan.hpp"
@@ -21,6 +22,10 @@ struct SiteOptions {
   std::string scene = "builtin:house";  ///< "builtin:NAME" or a mesh file
   MeshLoadOptions mesh;
   std::string site_file;                ///< optional JSON site file (see docs/FORMATS.md)
+  /// A site given in place (a site file's JSON, e.g. a DDS request's site in WGS84; no zones
+  /// file); null: none. With site_file too, its ROI and flight space win, zones add, and the
+  /// origins must agree (one frame); without an origin of its own it takes site_file's.
+  Json inline_site;
   std::optional<Region> roi;            ///< overrides the scene's default and the site file
   std::vector<Region> no_fly;           ///< added to the site file's zones
   std::optional<Box3> flight_bounds;
@@ -35,6 +40,7 @@ struct SiteOptions {
     v(Field{"site_file", "site",
             "site: JSON (local or WGS84 zones, origin), or GeoJSON/KML/any OGR source (docs/FORMATS.md)"},
       site_file);
+    v(Field{"inline_site", "", "a site given in place (a site file's JSON), e.g. by a plan request"}, inline_site);
     v(Field{"scene_crs", "crs", "the scene mesh's CRS (e.g. EPSG:28992): placed at the site's origin"}, scene_crs);
     v(Field{"scene_offset_m", "crs-offset", "added to the mesh's coordinates before --crs (the tile's origin, m)"},
       scene_offset_m);

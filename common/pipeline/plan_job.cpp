@@ -127,6 +127,7 @@ PlanJobResult planJob(Preparation& prep, const PlanJobOptions& o, const PlannerC
   result.plan.objective_model = o.objective.model;
   result.graph_nodes = graph.nodeCount();
   result.plan.seed = seed;
+  result.plan.origin = prep.job().origin;  // the frame its positions are in, on WGS84
   if (pg.home) {
     for (PlanViewpoint& v : result.plan.viewpoints)
       if (v.node == *pg.home) v.type = PlanViewpoint::Type::kHome;

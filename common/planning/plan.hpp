@@ -2,9 +2,11 @@
 /// A flyable plan: capture viewpoints, the matching views SfM needs between them, and the
 /// free-space segments joining them, with its length, estimated flight time and objective.
 
+#include <optional>
 #include <string>
 #include <vector>
 
+#include "core/geodetic.hpp"
 #include "motion/graph.hpp"
 #include "planning/problem.hpp"
 #include "planning/trajectory.hpp"
@@ -40,6 +42,9 @@ struct Plan {
   std::vector<std::vector<Vec3>> segments;  ///< segments[i]: viewpoint i to i + 1 (ends included)
   double planning_s = 0;
   size_t evaluations = 0;
+  /// Where its local frame (East-North-Up, the positions' frame) sits on WGS84: the site's origin,
+  /// if the site has one. The one source of it for the exports and the DDS messages.
+  std::optional<GeoOrigin> origin;
   size_t captures() const;
 };
 

@@ -6,6 +6,7 @@
 #include <sstream>
 
 #include "core/error.hpp"
+#include "geo/mission.hpp"
 #include "io/options_json.hpp"
 #include "mapping/octree_data.hpp"
 
@@ -49,9 +50,17 @@ ViewPose fromMsg(const plan3d_msgs_msg_dds__ViewPose_& m, const std::string& fie
   return v;
 }
 
+namespace {
+// The ROS body frame (x forward, y left, z up) of a view: yaw about z, then the pitch about y
+// (ROS pitch is positive nose-down, so it is minus plan3d's). Its x axis is the view direction.
+Eigen::Quaterniond bodyOrientation(double yaw_rad, double pitch_rad) {
+  return Eigen::Quaterniond(Eigen::AngleAxisd(yaw_rad, Vec3::UnitZ()) * Eigen::AngleAxisd(-pitch_rad, Vec3::UnitY()));
+}
+}  // namespace
+
 void toMsg(const ViewPose& v, geometry_msgs_msg_dds__Pose_* out) {
   toMsg(v.position_m, &out->position_);
-  const Eigen::Quaterniond q = Eigen::AngleAxisd(v.yaw_rad, Vec3::UnitZ()) * Eigen::AngleAxisd(-v.pitch_rad, Vec3::UnitY());
+  const Eigen::Quaterniond q = bodyOrientation(v.yaw_rad, v.pitch_rad);
   out->orientation_.x_ = q.x();
   out->orientation_.y_ = q.y();
   out->orientation_.z_ = q.z();
@@ -131,6 +140,11 @@ void toMsg(const Plan& plan, const std::vector<std::string>& errors, plan3d_msgs
   allocSequence<dds_sequence_string, char*>(out->check_errors_, errors.size());
   for (size_t i = 0; i < errors.size(); ++i) out->check_errors_._buffer[i] = dupString(errors[i]);
   out->planning_s_ = plan.planning_s;
+  out->has_origin_ = plan.origin.has_value();
+  const GeoOrigin o = plan.origin.value_or(GeoOrigin{});
+  out->origin_latitude_deg_ = o.latitude_deg;
+  out->origin_longitude_deg_ = o.longitude_deg;
+  out->origin_height_m_ = o.height_m;
 }
 
 Plan fromMsg(const plan3d_msgs_msg_dds__Plan_& m, std::vector<std::string>* check_errors) {
@@ -149,6 +163,10 @@ Plan fromMsg(const plan3d_msgs_msg_dds__Plan_& m, std::vector<std::string>* chec
   p.surface_voxels = m.surface_voxels_;
   p.roi_voxels_observed = m.observed_voxels_;
   p.planning_s = m.planning_s_;
+  if (m.has_origin_) {
+    p.origin = GeoOrigin{m.origin_latitude_deg_, m.origin_longitude_deg_, m.origin_height_m_};
+    p.origin->check("plan.origin");  // a NaN or out-of-range origin would place the plan anywhere
+  }
   const std::string status = str(m.status_);
   for (PlanStatus s : {PlanStatus::kComplete, PlanStatus::kTimeout, PlanStatus::kCancelled, PlanStatus::kInvalidStart,
                        PlanStatus::kBudgetTooSmall})
@@ -186,6 +204,43 @@ void toPath(const Plan& plan, nav_msgs_msg_dds__Path_* out) {
     ps.header_.stamp_ = out->header_.stamp_;
     ps.header_.frame_id_ = dupString("world");
     toMsg(plan.viewpoints[i].pose, &ps.pose_);
+  }
+}
+
+namespace {
+const char* geoPoseKind(const Plan& plan, const MissionWaypoint& w) {
+  if (w.viewpoint < 0) return "path";
+  switch (plan.viewpoints[static_cast<size_t>(w.viewpoint)].type) {
+    case PlanViewpoint::Type::kCapture: return "capture";
+    case PlanViewpoint::Type::kMatching: return "matching";
+    case PlanViewpoint::Type::kHome: return "home";
+  }
+  return "path";
+}
+}  // namespace
+
+void toGeoPath(const Plan& plan, const Time& stamp, geographic_msgs_msg_dds__GeoPath_* out) {
+  if (!plan.origin) throw std::logic_error("toGeoPath: a plan without an origin has no WGS84 path");
+  const EnuFrame frame(*plan.origin);
+  const std::vector<MissionWaypoint> path = flownPath(plan, frame, 0.0);
+  setHeader(&out->header_, kGeoPathFrame);
+  out->header_.stamp_ = stamp;
+  allocSequence<dds_sequence_geographic_msgs_msg_dds__GeoPoseStamped_, geographic_msgs_msg_dds__GeoPoseStamped_>(
+      out->poses_, path.size());
+  for (size_t i = 0; i < path.size(); ++i) {
+    const MissionWaypoint& w = path[i];
+    auto& ps = out->poses_._buffer[i];
+    ps.header_.stamp_ = stamp;
+    ps.header_.frame_id_ = dupString(geoPoseKind(plan, w));
+    ps.pose_.position_ = {w.geo.latitude_deg, w.geo.longitude_deg, w.geo.height_m};
+    // Captures and matching views: the camera's pose (x along its optical axis); the others face
+    // where the drone flies next, level (the heading the mission exports give them).
+    const bool view = w.action == MissionWaypoint::Action::kCapture || w.action == MissionWaypoint::Action::kMatch;
+    const Eigen::Quaterniond q =
+        view ? bodyOrientation(plan.viewpoints[static_cast<size_t>(w.viewpoint)].pose.yaw_rad,
+                               plan.viewpoints[static_cast<size_t>(w.viewpoint)].pose.pitch_rad)
+             : bodyOrientation(yawFromCompassDeg(w.heading_deg), 0.0);
+    ps.pose_.orientation_ = {q.x(), q.y(), q.z(), q.w()};
   }
 }
 

@@ -39,6 +39,17 @@ void toMsg(const Plan& plan, const std::vector<std::string>& check_errors, plan3
 /// The plan, and its recheck's errors if asked (a plan whose check failed without a reason gets one).
 Plan fromMsg(const plan3d_msgs_msg_dds__Plan_& p, std::vector<std::string>* check_errors = nullptr);
 void toPath(const Plan& plan, nav_msgs_msg_dds__Path_* out);
+/// frame_id of a GeoPath's header: the poses are WGS84 latitude, longitude, ellipsoidal height.
+constexpr const char* kGeoPathFrame = "wgs84";
+/// The plan in WGS84 (rt/plan3d/geo_path), for a plan with an origin (else a logic_error): one
+/// pose per vertex of the flown path in flight order, every viewpoint and every inner vertex of
+/// every checked segment (geo/mission.hpp flownPath, what the exports fly), each pose's
+/// header.frame_id saying what it is: "capture", "matching", "home" or "path" (a vertex between
+/// viewpoints). Orientation in East-North-Up, as geographic_msgs/GeoPose defines it, of the body
+/// frame x forward, y left, z up (ROS REP 103): captures and matching views the camera's (x along
+/// its optical axis: yaw from east counter-clockwise, pitch below the horizon, no roll); the
+/// others face where the drone flies next, level. Every stamp is `stamp` (the plan's).
+void toGeoPath(const Plan& plan, const Time& stamp, geographic_msgs_msg_dds__GeoPath_* out);
 /// RViz: the path (line strip), capture views (red spheres), matching views (orange).
 void toMarkers(const Plan& plan, visualization_msgs_msg_dds__MarkerArray_* out);
 /// RViz: candidates as points coloured by their information.

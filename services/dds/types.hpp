@@ -2,6 +2,7 @@
 /// The idlc-generated message types, registered with the C++ layer.
 
 #include "builtin_interfaces.h"
+#include "geographic_msgs.h"
 #include "services/dds/dds.hpp"
 #include "geometry_msgs.h"
 #include "nav_msgs.h"
@@ -15,6 +16,7 @@ namespace plan3d::dds {
 
 PLAN3D_DDS_TYPE(geometry_msgs_msg_dds__PoseStamped_);
 PLAN3D_DDS_TYPE(nav_msgs_msg_dds__Path_);
+PLAN3D_DDS_TYPE(geographic_msgs_msg_dds__GeoPath_);
 PLAN3D_DDS_TYPE(octomap_msgs_msg_dds__Octomap_);
 PLAN3D_DDS_TYPE(sensor_msgs_msg_dds__PointCloud2_);
 PLAN3D_DDS_TYPE(sensor_msgs_msg_dds__Image_);
@@ -51,6 +53,9 @@ constexpr const char* kCandidateMarkers = "rt/plan3d/candidates";
 constexpr const char* kPlan = "rt/plan3d/plan";
 constexpr const char* kPath = "rt/plan3d/path";
 constexpr const char* kPlanMarkers = "rt/plan3d/plan_markers";
+/// Latched: the plan in WGS84 (geographic_msgs/GeoPath), when its site has an origin. See
+/// docs/DDS.md, "The plan in WGS84".
+constexpr const char* kGeoPath = "rt/plan3d/geo_path";
 constexpr const char* kProgress = "rt/plan3d/progress";
 constexpr const char* kCancel = "rt/plan3d/cancel";
 constexpr const char* kStatus = "rt/plan3d/status";

@@ -10,6 +10,7 @@
 #include <thread>
 
 #include "cli_common.hpp"
+#include "geo/geo_site.hpp"
 #include "core/timer.hpp"
 #include "services/dds/convert.hpp"
 #include "services/dds/ros_graph.hpp"
@@ -166,6 +167,11 @@ void bindRequest(CLI::App& cmd, services::PlanRequestOptions& r, std::optional<V
       },
       "plan.json of a flight made: its views count as captured, and the plan starts where it ended (unless "
       "--home); repeatable");
+  cmd.add_option_function<std::string>(
+      "--site",
+      [&r](const std::string& path) { r.prepare.site.inline_site = selfContainedSiteJson(path); },
+      "site file (JSON, GeoJSON, KML, any OGR source; docs/FORMATS.md): sent in the request as its JSON in WGS84 "
+      "(zones files inlined); the planner places it in its East-North-Up frame");
   bindFields(cmd, r.prepare.site, {"scene", "mesh", "roi", "no_fly", "flight_bounds", "min_altitude_m"});
   bindFields(cmd, r.prepare.scan, {"pattern", "views", "radius_m", "altitude_m", "extent_m", "camera"});
   bindFields(cmd, r.prepare, {"resolution_m", "max_range_m", "bounded_map", "graph"});
@@ -206,7 +212,7 @@ void addCallCommand(CLI::App& app) {
     const int64_t seq = client.send(*req);
     bool ok = false;
     std::string error, options;
-    Json map_info;
+    Json map_info, geo_path;
     Plan plan;
     std::vector<std::string> check_errors;
     double compute_s = 0, round_trip_s = 0;
@@ -224,6 +230,7 @@ void addCallCommand(CLI::App& app) {
           map_info = {{"source", dds::str(r.map_source_)}, {"sequence", r.map_sequence_}, {"scans", r.map_scans_},
                       {"roi_voxels", {{"free", r.map_free_}, {"occupied", r.map_occupied_}, {"unknown", r.map_unknown_}}},
                       {"graph_source", dds::str(r.graph_source_)}};
+          geo_path = {{"published", r.geo_path_published_}, {"note", dds::str(r.geo_path_note_)}};
         }
       });
       if (a->progress)
@@ -237,6 +244,7 @@ void addCallCommand(CLI::App& app) {
     Json pj = planToJson(plan, check_errors);
     if (!options.empty()) pj["options"] = parseJson(options, "reply.plan.options");
     pj["map"] = map_info;
+    pj["geo_path"] = geo_path;
     writeJsonFile(a->out, pj);
     char line[512];
     std::snprintf(line, sizeof(line),
@@ -247,6 +255,10 @@ void addCallCommand(CLI::App& app) {
                   map_info["source"].get<std::string>().c_str(), map_info["sequence"].get<unsigned>(),
                   map_info["scans"].get<unsigned>(), a->out.c_str());
     say(line);
+    say(plan.origin ? "origin " + originText(*plan.origin) + (geo_path["published"].get<bool>()
+                                                                    ? "; the plan is also on rt/plan3d/geo_path (WGS84)"
+                                                                    : "")
+                    : "no origin: " + geo_path["note"].get<std::string>());
     if (!check_errors.empty()) {
       for (const auto& e : check_errors) std::fprintf(stderr, "recheck: %s\n", e.c_str());
       throw std::runtime_error("the service's plan failed its recheck");
@@ -332,7 +344,8 @@ void addEchoCommand(CLI::App& app) {
   auto a = std::make_shared<EchoArgs>();
   CLI::App* cmd = app.add_subcommand("echo", "Print samples of a plan3d topic (a one-line JSON summary each)");
   cmd->add_option("topic", a->topic,
-                  "octomap | occupancy_updates | graph | plan | path | progress | status (or the DDS name, rt/plan3d/...)")
+                  "octomap | occupancy_updates | graph | plan | path | geo_path | progress | status (or the DDS name, "
+                  "rt/plan3d/...)")
       ->required();
   cmd->add_option("--count", a->count, "samples to print, then exit")->capture_default_str();
   cmd->add_option("--timeout", a->timeout_s, "give up after this many seconds")->capture_default_str();
@@ -400,9 +413,13 @@ void addEchoCommand(CLI::App& app) {
       n = echoTopic<plan3d_msgs_msg_dds__Plan_>(
           p, name, Profile::kLatched, a->count, a->timeout_s, since,
           [](const plan3d_msgs_msg_dds__Plan_& m) {
-            return Json{{"method", str(m.method_)}, {"status", str(m.status_)}, {"viewpoints", m.viewpoints_._length},
-                        {"length_m", m.length_m_}, {"flight_time_s", m.flight_time_s_}, {"objective", m.objective_},
-                        {"check_ok", m.check_ok_}};
+            Json j{{"stamp_s", stampSeconds(m.header_)}, {"method", str(m.method_)}, {"status", str(m.status_)},
+                   {"viewpoints", m.viewpoints_._length}, {"length_m", m.length_m_},
+                   {"flight_time_s", m.flight_time_s_}, {"objective", m.objective_}, {"check_ok", m.check_ok_}};
+            if (m.has_origin_)
+              j["origin"] = {{"latitude_deg", m.origin_latitude_deg_}, {"longitude_deg", m.origin_longitude_deg_},
+                             {"height_m", m.origin_height_m_}};
+            return j;
           },
           &last);
     } else if (t == "path") {
@@ -410,6 +427,28 @@ void addEchoCommand(CLI::App& app) {
           p, name, Profile::kLatched, a->count, a->timeout_s, since,
           [](const nav_msgs_msg_dds__Path_& m) {
             return Json{{"frame", str(m.header_.frame_id_)}, {"poses", m.poses_._length}};
+          },
+          &last);
+    } else if (t == "geo_path") {
+      n = echoTopic<geographic_msgs_msg_dds__GeoPath_>(
+          p, name, Profile::kLatched, a->count, a->timeout_s, since,
+          [](const geographic_msgs_msg_dds__GeoPath_& m) {
+            std::map<std::string, size_t> kinds;
+            Json poses = Json::array();
+            for (uint32_t i = 0; i < m.poses_._length; ++i) {
+              const auto& ps = m.poses_._buffer[i];
+              const std::string kind = str(ps.header_.frame_id_);
+              ++kinds[kind];
+              const auto& g = ps.pose_.position_;
+              const auto& q = ps.pose_.orientation_;
+              poses.push_back({{"kind", kind},
+                               {"latitude_deg", g.latitude_},
+                               {"longitude_deg", g.longitude_},
+                               {"height_m", g.altitude_},
+                               {"orientation_xyzw", {q.x_, q.y_, q.z_, q.w_}}});
+            }
+            return Json{{"stamp_s", stampSeconds(m.header_)}, {"frame", str(m.header_.frame_id_)},
+                        {"poses", m.poses_._length}, {"kinds", kinds}, {"path", poses}};
           },
           &last);
     } else if (t == "progress") {
@@ -430,7 +469,8 @@ void addEchoCommand(CLI::App& app) {
           },
           &last);
     } else {
-      throw InputError("topic", a->topic, "must be octomap, occupancy_updates, graph, plan, path, progress or status");
+      throw InputError("topic", a->topic,
+                       "must be octomap, occupancy_updates, graph, plan, path, geo_path, progress or status");
     }
     if (!a->json.empty() && n > 0) writeJsonFile(a->json, last);
     if (n < a->count)

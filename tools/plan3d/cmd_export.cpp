@@ -35,6 +35,19 @@ const GeoOrigin& requireOrigin(const Job& job, const SiteOptions& site) {
   return *job.origin;
 }
 
+// The plan's origin is where its positions are (the one source); its site's, if it has one,
+// must be the same point. A plan without one (made on a site without an origin, or before plans
+// carried it) takes its site's.
+GeoOrigin exportOrigin(const Plan& plan, const std::string& plan_file, const Job& job, const SiteOptions& site) {
+  if (!plan.origin) return requireOrigin(job, site);
+  if (job.origin && !sameOrigin(*plan.origin, *job.origin))
+    throw InputError(plan_file + ".origin", originText(*plan.origin),
+                     "differs from the site's origin (" + originText(*job.origin) +
+                         (site.site_file.empty() ? "" : ", " + site.site_file) +
+                         "): the plan was made in another frame; export it with the site it was planned on");
+  return *plan.origin;
+}
+
 void report(const Mission& m, const std::string& out, ExportFormat format) {
   for (const std::string& w : m.warnings) std::fprintf(stderr, "export: warning: %s\n", w.c_str());
   size_t captures = 0;
@@ -90,7 +103,8 @@ void runExport(const ExportArgs& a, const CLI::App& cmd) {
     if (o.contains("plan")) optionsFromJson(o["plan"], planned, a.plan_file + ".options.plan");
   }
   const Job job = loadJob(site);
-  const Mission m = buildMission(plan, job.missionSite(), requireOrigin(job, site), planned.assembly.trajectory);
+  const Mission m =
+      buildMission(plan, job.missionSite(), exportOrigin(plan, a.plan_file, job, site), planned.assembly.trajectory);
   writeMission(m, format, a.out);
   report(m, a.out, format);
 }

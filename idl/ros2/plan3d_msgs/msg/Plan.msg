@@ -19,3 +19,7 @@ uint32 roi_voxels        # non-free ROI voxels (occupied or unknown)
 uint64 evaluations       # gain evaluations
 string seed              # the path the method kept (portfolio: recursive | cost-benefit | greedy-tour | greedy)
 string options           # the settings it was planned with (JSON, as plan.json's "options")
+bool has_origin                 # the site's WGS84 origin of the East-North-Up frame positions are in
+float64 origin_latitude_deg
+float64 origin_longitude_deg
+float64 origin_height_m         # above the WGS84 ellipsoid

@@ -68,6 +68,7 @@
           <topic>rt/plan3d/plan</topic>
           <topic>rt/plan3d/path</topic>
           <topic>rt/plan3d/plan_markers</topic>
+          <topic>rt/plan3d/geo_path</topic>
           <topic>rt/plan3d/status</topic>
           <topic>rt/plan3d/scoring/jobs</topic>
           <topic>rt/plan3d/scoring/tasks</topic>
@@ -127,6 +128,7 @@
           <topic>rt/plan3d/plan</topic>
           <topic>rt/plan3d/path</topic>
           <topic>rt/plan3d/plan_markers</topic>
+          <topic>rt/plan3d/geo_path</topic>
           <topic>rt/plan3d/scoring/jobs</topic>
           <topic>rt/plan3d/scoring/tasks</topic>
           <topic>rq/plan3d/graphRequest</topic>
@@ -169,6 +171,7 @@
           <topic>rt/plan3d/plan</topic>
           <topic>rt/plan3d/path</topic>
           <topic>rt/plan3d/plan_markers</topic>
+          <topic>rt/plan3d/geo_path</topic>
           <topic>rt/plan3d/octomap</topic>
           <topic>rt/plan3d/octomap/sequence</topic>
           <topic>rt/plan3d/occupancy_updates</topic>
@@ -193,6 +196,7 @@
           <topic>rt/plan3d/plan</topic>
           <topic>rt/plan3d/path</topic>
           <topic>rt/plan3d/plan_markers</topic>
+          <topic>rt/plan3d/geo_path</topic>
           <topic>rt/plan3d/progress</topic>
           <topic>rt/plan3d/octomap</topic>
           <topic>rt/plan3d/octomap/sequence</topic>

@@ -267,12 +267,12 @@ TEST_CASE("ros_discovery_info lists each service's node with the gids of its rea
                               "rr/plan3d/graphReply"});
   CHECK(topicsOf(pl->writers, writers) ==
         std::set<std::string>{"rr/plan3d/planReply", "rt/plan3d/progress", "rt/plan3d/plan", "rt/plan3d/path",
-                              "rq/plan3d/graphRequest",
+                              "rt/plan3d/geo_path", "rq/plan3d/graphRequest",
                               "rt/plan3d/plan_markers", "rt/plan3d/status", "rt/plan3d/scoring/jobs",
                               "rt/plan3d/scoring/tasks"});
   CHECK(topicsOf(sc->readers, readers) == std::set<std::string>{"rt/plan3d/scoring/jobs", "rt/plan3d/scoring/tasks"});
   CHECK(topicsOf(sc->writers, writers) == std::set<std::string>{"rt/plan3d/scoring/results", "rt/plan3d/status"});
-  CHECK(pl->writers.size() == 9);  // one status writer per service, each in its own node
+  CHECK(pl->writers.size() == 10);  // one status writer per service, each in its own node
   CHECK(m->writers.size() == 4);
 
   // The writer's own view is the published one.

@@ -150,6 +150,8 @@ TEST_CASE("the security templates cover exactly plan3d's topics", "[dds][securit
   CHECK(published["rt/plan3d/scoring/results"] == std::set<std::string>{"scoring"});
   CHECK(published["rt/plan3d/octomap"] == (std::set<std::string>{"mapping", "station"}));
   CHECK(published["rt/plan3d/path"] == (std::set<std::string>{"planner", "station"}));
+  CHECK(published["rt/plan3d/geo_path"] == (std::set<std::string>{"planner", "station"}));
+  CHECK(subscribed["rt/plan3d/geo_path"] == (std::set<std::string>{"operator", "viewer"}));
   CHECK(subscribed["rq/plan3d/planRequest"] == (std::set<std::string>{"planner", "station"}));
 }
 

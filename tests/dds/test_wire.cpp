@@ -379,6 +379,8 @@ TEST_CASE("the plan service request has the rmw_cyclonedds request layout (guid,
   r->map_file_ = dupString("");
   allocSequence<dds_sequence_plan3d_msgs_msg_dds__ViewPose_, plan3d_msgs_msg_dds__ViewPose_>(r->flown_, 1);
   r->flown_._buffer[0] = {{1.5, -2, 12}, 90, -30};
+  const std::string site = R"({"origin":{"latitude_deg":52.0,"longitude_deg":4.37,"height_m":45.0}})";
+  r->site_ = dupString(site);
 
   CdrBytes e;
   e.put<uint64_t>(0x0123456789abcdefULL).put<int64_t>(42);  // the 16-byte request header
@@ -390,6 +392,7 @@ TEST_CASE("the plan service request has the rmw_cyclonedds request layout (guid,
   e.put<uint8_t>(1).point(-30, 0, 10).put(120.0);
   e.str(options).str("live").str("");
   e.put<uint32_t>(1).point(1.5, -2, 12).put(90.0).put(-30.0);  // flown: one ViewPose
+  e.str(site);                                                    // appended: the site's JSON
   // The first 16 payload bytes are exactly the guid and seq, little endian.
   const std::vector<uint8_t> head(e.bytes().begin() + 4, e.bytes().begin() + 20);
   CHECK(head == std::vector<uint8_t>{0xef, 0xcd, 0xab, 0x89, 0x67, 0x45, 0x23, 0x01, 42, 0, 0, 0, 0, 0, 0, 0});
@@ -403,6 +406,103 @@ TEST_CASE("the plan service request has the rmw_cyclonedds request layout (guid,
   CHECK(std::string(decoded->map_source_) == "live");
   REQUIRE(decoded->flown_._length == 1);
   CHECK(decoded->flown_._buffer[0].pitch_deg_ == -30.0);
+  CHECK(std::string(decoded->site_) == site);
+}
+
+TEST_CASE("the plan's origin (Plan_, Plan_Response_) and the reply's GeoPath note have the rmw_cyclonedds layout",
+          "[dds][wire][geo]") {
+  const Participant p(kDomain);
+  Plan plan;
+  plan.method = "circle";
+  plan.seed = "circle";
+  plan.objective_model = "paper";
+  plan.origin = GeoOrigin{52.0, 4.37, 45.25};
+  Owned<plan3d_msgs_msg_dds__Plan_> m;
+  toMsg(plan, {}, &*m, "{}");
+  m->header_.stamp_ = {1700000000, 5};
+  // Every member before the origin, of an empty plan (checked member by member elsewhere: the
+  // .msg test), then the four appended ones.
+  auto planBytes = [&](CdrBytes& e, bool has_origin, double lat, double lon, double h) {
+    e.header(1700000000, 5, "world").str("circle").str("complete").str("distance");
+    e.put(0.0).put(0.0).put(0.0).put(0.0).put(0.0);   // budget, length, flight and total time, objective
+    e.put<uint32_t>(0).put<uint32_t>(0);               // surface and observed voxels
+    e.put<uint32_t>(0).put<uint32_t>(0);               // viewpoints, segments: none
+    e.put<uint8_t>(1).put<uint32_t>(0).put(0.0);       // check ok, no errors, planning_s
+    e.str("paper").put<uint32_t>(0).put<uint64_t>(0).str("circle").str("{}");
+    e.put<uint8_t>(has_origin ? 1 : 0).put(lat).put(lon).put(h);
+  };
+  CdrBytes e;
+  planBytes(e, true, 52.0, 4.37, 45.25);
+  std::vector<uint8_t> rmw = e.bytes();
+  Owned<plan3d_msgs_msg_dds__Plan_> decoded;
+  requireSameWire(serialize(p, *m, "rt/wire/plan", &rmw, &*decoded), e.bytes());
+  const Plan back = fromMsg(*decoded);
+  REQUIRE(back.origin.has_value());
+  CHECK(*back.origin == *plan.origin);
+
+  // The reply: its plan_ carries the origin; then the GeoPath flag and note, appended.
+  Owned<plan3d_msgs_srv_dds__Plan_Response_> r;
+  r->guid_ = 9;
+  r->seq_ = 2;
+  r->ok_ = true;
+  r->error_ = dupString("");
+  r->compute_s_ = 1.5;
+  plan.origin.reset();
+  toMsg(plan, {}, &r->plan_, "{}");
+  r->plan_.header_.stamp_ = {1700000000, 5};
+  r->map_source_ = dupString("scene");
+  r->graph_source_ = dupString("built");
+  r->geo_path_published_ = false;
+  const std::string note = "no WGS84 origin";
+  r->geo_path_note_ = dupString(note);
+  CdrBytes er;
+  er.put<uint64_t>(9).put<int64_t>(2).put<uint8_t>(1).str("").put(1.5);
+  planBytes(er, false, 0.0, 0.0, 0.0);
+  er.str("scene").put<uint32_t>(0).put<uint32_t>(0).put<uint64_t>(0).put<uint64_t>(0).put<uint64_t>(0).str("built");
+  er.put<uint8_t>(0).str(note);
+  rmw = er.bytes();
+  Owned<plan3d_msgs_srv_dds__Plan_Response_> dr;
+  requireSameWire(serialize(p, *r, "rr/wire/planReply", &rmw, &*dr), er.bytes());
+  CHECK_FALSE(dr->plan_.has_origin_);
+  CHECK_FALSE(fromMsg(dr->plan_).origin.has_value());
+  CHECK(std::string(dr->geo_path_note_) == note);
+
+  SECTION("an origin out of range is refused at the boundary, naming the field") {
+    decoded->origin_latitude_deg_ = 91;
+    CHECK_THROWS_WITH(fromMsg(*decoded), Catch::Contains("plan.origin.latitude_deg = 91"));
+    decoded->origin_latitude_deg_ = std::nan("");
+    CHECK_THROWS_WITH(fromMsg(*decoded), Catch::Contains("plan.origin.latitude_deg"));
+  }
+}
+
+TEST_CASE("geographic_msgs/GeoPath has the rmw_cyclonedds byte layout", "[dds][wire][geo]") {
+  const Participant p(kDomain);
+  Owned<geographic_msgs_msg_dds__GeoPath_> g;
+  g->header_.stamp_ = {1700000000, 123456789};
+  g->header_.frame_id_ = dupString("wgs84");
+  allocSequence<dds_sequence_geographic_msgs_msg_dds__GeoPoseStamped_, geographic_msgs_msg_dds__GeoPoseStamped_>(
+      g->poses_, 2);
+  g->poses_._buffer[0].header_.stamp_ = {1700000000, 123456789};
+  g->poses_._buffer[0].header_.frame_id_ = dupString("capture");
+  g->poses_._buffer[0].pose_.position_ = {52.0001, 4.3702, 57.5};
+  g->poses_._buffer[0].pose_.orientation_ = {0.0, 0.25881904510252074, 0.0, 0.9659258262890683};
+  g->poses_._buffer[1].header_.stamp_ = {1700000000, 123456789};
+  g->poses_._buffer[1].header_.frame_id_ = dupString("path");  // 4 + 5 bytes: the doubles need padding
+  g->poses_._buffer[1].pose_.position_ = {-33.5, -70.25, -12.0};
+  g->poses_._buffer[1].pose_.orientation_ = {0.0, 0.0, 0.0, 1.0};
+  CdrBytes e;
+  e.header(1700000000, 123456789, "wgs84").put<uint32_t>(2);
+  e.header(1700000000, 123456789, "capture").put(52.0001).put(4.3702).put(57.5);  // latitude, longitude, altitude
+  e.put(0.0).put(0.25881904510252074).put(0.0).put(0.9659258262890683);         // orientation x, y, z, w
+  e.header(1700000000, 123456789, "path").put(-33.5).put(-70.25).put(-12.0);
+  e.put(0.0).put(0.0).put(0.0).put(1.0);
+  std::vector<uint8_t> rmw = e.bytes();
+  Owned<geographic_msgs_msg_dds__GeoPath_> decoded;
+  requireSameWire(serialize(p, *g, "rt/wire/geo_path", &rmw, &*decoded), e.bytes());
+  REQUIRE(decoded->poses_._length == 2);
+  CHECK(std::string(decoded->poses_._buffer[1].header_.frame_id_) == "path");
+  CHECK(decoded->poses_._buffer[1].pose_.position_.longitude_ == -70.25);
+  CHECK(decoded->poses_._buffer[0].pose_.orientation_.y_ == 0.25881904510252074);
 }
 
 TEST_CASE("the graph service call and the graph's new members have the rmw_cyclonedds layout", "[dds][wire]") {
@@ -465,6 +565,8 @@ TEST_CASE("topic and type names follow ROS 2's mapping", "[dds][wire]") {
   CHECK(std::string(geometry_msgs_msg_dds__PoseStamped__desc.m_typename) == "geometry_msgs::msg::dds_::PoseStamped_");
   CHECK(std::string(octomap_msgs_msg_dds__Octomap__desc.m_typename) == "octomap_msgs::msg::dds_::Octomap_");
   CHECK(std::string(nav_msgs_msg_dds__Path__desc.m_typename) == "nav_msgs::msg::dds_::Path_");
+  CHECK(std::string(geographic_msgs_msg_dds__GeoPath__desc.m_typename) == "geographic_msgs::msg::dds_::GeoPath_");
+  CHECK(std::string(topics::kGeoPath) == "rt/plan3d/geo_path");
   CHECK(std::string(plan3d_msgs_srv_dds__Plan_Request__desc.m_typename) == "plan3d_msgs::srv::dds_::Plan_Request_");
   CHECK(std::string(plan3d_msgs_srv_dds__Plan_Response__desc.m_typename) == "plan3d_msgs::srv::dds_::Plan_Response_");
   CHECK(std::string(topics::kOctomap) == "rt/plan3d/octomap");
@@ -494,7 +596,7 @@ TEST_CASE("plan3d's names follow ROS 2's naming rules (nodes, namespace, topics)
   // Every plan3d topic is a valid ROS 2 topic name once rmw's prefix is taken off.
   for (const char* t : {topics::kOctomap, topics::kOccupancyUpdates, topics::kDepthImage, topics::kDepthCameraInfo,
                         topics::kDepthPose, topics::kPoints, topics::kPointsOrigin, topics::kGraph,
-                        topics::kCandidateMarkers, topics::kPlan, topics::kPath, topics::kPlanMarkers,
+                        topics::kCandidateMarkers, topics::kPlan, topics::kPath, topics::kPlanMarkers, topics::kGeoPath,
                         topics::kProgress, topics::kCancel, topics::kStatus, topics::kScoringJobs,
                         topics::kScoringTasks, topics::kScoringResults, topics::kPlanService}) {
     INFO(t);
@@ -610,6 +712,25 @@ TEST_CASE("the ROS 2 package's .msg and .srv files match the IDL member by membe
     for (const auto& f : msgFields(srv.substr(split + 4))) response.push_back(f);
     CHECK(request == idlFields(idl, service + "_Request_"));
     CHECK(response == idlFields(idl, service + "_Response_"));
+  }
+}
+
+TEST_CASE("geographic_msgs' .msg files (ros2 branch, Humble) match idl/ros/geographic_msgs.idl member by member",
+          "[dds][wire][ros][geo]") {
+  // geographic_msgs/msg/*.msg on the ros2 branch of ros-geographic-info/geographic_info, comments left out.
+  const std::map<std::string, std::string> msgs = {
+      {"GeoPoint", "float64 latitude\nfloat64 longitude\nfloat64 altitude\n"},
+      {"GeoPose", "GeoPoint position\ngeometry_msgs/Quaternion orientation\n"},
+      {"GeoPoseStamped", "std_msgs/Header header\ngeographic_msgs/GeoPose pose\n"},
+      {"GeoPath", "std_msgs/Header header\ngeographic_msgs/GeoPoseStamped[] poses\n"}};
+  std::string idl = readText(std::string(PLAN3D_SOURCE_DIR) + "/idl/ros/geographic_msgs.idl");
+  // This package's own types, qualified in the .msg or not, are unqualified in its IDL.
+  idl = std::regex_replace(idl, std::regex("geographic_msgs::msg::dds_::"), "");
+  for (const auto& [type, text] : msgs) {
+    INFO(type << ".msg");
+    std::vector<std::pair<std::string, std::string>> fields = msgFields(text);
+    for (auto& f : fields) f.first = std::regex_replace(f.first, std::regex("geographic_msgs::msg::dds_::"), "");
+    CHECK(fields == idlFields(idl, type + "_"));
   }
 }
 

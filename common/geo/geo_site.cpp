@@ -168,7 +168,7 @@ PolygonPrism localPrism(const GeoZone& zone, const EnuFrame& frame, double groun
     const Vec3 local = frame.toLocal(g);
     const double d = local.head<2>().norm();
     if (d > kMaxSiteRadius_m) {
-      throw InputError(zone.field + ".polygon[" + toText(k) + "]",
+      throw InputError(zone.field + "." + zone.vertices_key + "[" + toText(k) + "]",
                        toText(g.longitude_deg) + ", " + toText(g.latitude_deg),
                        "lies " + toText(std::round(d / 100.0) / 10.0) + " km from the site's origin (at most " +
                            toText(kMaxSiteRadius_m / 1000.0) + " km): check the origin and the zone's CRS");
@@ -190,6 +190,7 @@ Json localRegionJson(const Json& j, const std::string& field, const std::optiona
   if (!frame) throw InputError(field + ".polygon_lonlat", "present", "a geographic polygon needs the site's origin");
   GeoZone z;
   z.field = field;
+  z.vertices_key = "polygon_lonlat";
   const Json& poly = j["polygon_lonlat"];
   if (!poly.is_array()) throw InputError(field + ".polygon_lonlat", poly.dump(), "must be an array of [lon, lat]");
   for (size_t i = 0; i < poly.size(); ++i) {

@@ -19,6 +19,7 @@ struct GeoZone {
   Role role = Role::kNoFly;
   std::string name;                                 ///< the feature's, for messages
   std::string field;                                ///< "FILE feature N (ROLE)", for errors
+  std::string vertices_key = "polygon";             ///< the vertices' name in errors (FIELD.KEY[k])
   std::vector<GeoPoint> ring;                       ///< outer ring, WGS84, not closed
   std::optional<double> floor_m, ceiling_m;
   bool above_ground = true;                         ///< heights above the ground, else above the origin

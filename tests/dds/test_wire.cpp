@@ -18,6 +18,7 @@
 #include <string>
 #include <vector>
 
+#include "geo/enu.hpp"
 #include "services/dds/convert.hpp"
 #include "services/dds/ros_graph.hpp"
 #include "services/dds/types.hpp"
@@ -747,4 +748,72 @@ TEST_CASE("rmw_dds_common's .msg files (Humble) match idl/ros/rmw_dds_common.idl
     CHECK(msgFields(text) == idlFields(idl, type + "_"));
   }
   CHECK(idlFields(idl, "Gid_") == std::vector<std::pair<std::string, std::string>>{{"octet", "data_[24]"}});
+}
+
+TEST_CASE("the plan in WGS84 (GeoPath): every vertex of the flown path through common/geo, views marked, the camera's x axis in ENU",
+          "[dds][geo]") {
+  const GeoOrigin origin{52.0, 4.37, 45.0};
+  const EnuFrame frame(origin);
+  Plan plan;
+  plan.origin = origin;
+  auto view = [](PlanViewpoint::Type type, Vec3 p, double yaw_deg, double pitch_deg) {
+    PlanViewpoint v;
+    v.type = type;
+    v.pose.position_m = p;
+    v.pose.yaw_rad = degToRad(yaw_deg);
+    v.pose.pitch_rad = degToRad(pitch_deg);
+    return v;
+  };
+  plan.viewpoints = {view(PlanViewpoint::Type::kHome, Vec3(-20, 0, 5), 0, 0),
+                     view(PlanViewpoint::Type::kCapture, Vec3(0, -15, 12), 90, -30),  // facing north, 30 deg down
+                     view(PlanViewpoint::Type::kMatching, Vec3(15, 0, 12), 180, -10),
+                     view(PlanViewpoint::Type::kCapture, Vec3(0, 15, 8), -90, -90)};  // straight down
+  plan.segments = {{Vec3(-20, 0, 5), Vec3(-10, -10, 9), Vec3(0, -15, 12)},          // an RRT* detour's vertices
+                   {Vec3(0, -15, 12), Vec3(15, 0, 12)},
+                   {Vec3(15, 0, 12), Vec3(10, 10, 10), Vec3(5, 14, 9), Vec3(0, 15, 8)}};
+  const Time stamp{1700000000, 42};
+  Owned<geographic_msgs_msg_dds__GeoPath_> g;
+  toGeoPath(plan, stamp, &*g);
+  CHECK(str(g->header_.frame_id_) == "wgs84");
+  CHECK(g->header_.stamp_.sec_ == 1700000000);
+  const std::vector<std::pair<std::string, Vec3>> expected = {
+      {"home", Vec3(-20, 0, 5)},     {"path", Vec3(-10, -10, 9)}, {"capture", Vec3(0, -15, 12)},
+      {"matching", Vec3(15, 0, 12)}, {"path", Vec3(10, 10, 10)},  {"path", Vec3(5, 14, 9)},
+      {"capture", Vec3(0, 15, 8)}};
+  REQUIRE(g->poses_._length == expected.size());
+  auto xAxis = [](const geographic_msgs_msg_dds__GeoPoseStamped_& ps, const Vec3& axis) {
+    const auto& q = ps.pose_.orientation_;
+    return Vec3(Eigen::Quaterniond(q.w_, q.x_, q.y_, q.z_) * axis);
+  };
+  for (size_t i = 0; i < expected.size(); ++i) {
+    INFO("pose " << i);
+    const auto& ps = g->poses_._buffer[i];
+    CHECK(str(ps.header_.frame_id_) == expected[i].first);
+    CHECK(ps.header_.stamp_.nanosec_ == 42u);
+    const GeoPoint at{ps.pose_.position_.latitude_, ps.pose_.position_.longitude_, ps.pose_.position_.altitude_};
+    CHECK((frame.toLocal(at) - expected[i].second).norm() < 1e-6);  // ellipsoidal altitude, as GeoPoint says
+    const auto& q = ps.pose_.orientation_;
+    CHECK(std::abs(std::sqrt(q.x_ * q.x_ + q.y_ * q.y_ + q.z_ * q.z_ + q.w_ * q.w_) - 1) < 1e-12);
+    CHECK(std::abs(xAxis(ps, Vec3::UnitY()).z()) < 1e-12);  // y stays level: no roll
+  }
+  // A capture: x along the optical axis, in ENU (x east, y north, z up).
+  CHECK((xAxis(g->poses_._buffer[2], Vec3::UnitX()) - Vec3(0, std::cos(degToRad(30)), -0.5)).norm() < 1e-12);
+  CHECK((xAxis(g->poses_._buffer[3], Vec3::UnitX()) - Vec3(-std::cos(degToRad(10)), 0, -std::sin(degToRad(10)))).norm() < 1e-12);
+  CHECK((xAxis(g->poses_._buffer[6], Vec3::UnitX()) - Vec3(0, 0, -1)).norm() < 1e-12);
+  // The others face where the drone flies next, level: the detour vertex towards the capture.
+  const Vec3 travel = Vec3(10, -5, 0).normalized();
+  CHECK((xAxis(g->poses_._buffer[1], Vec3::UnitX()) - travel).norm() < 1e-9);
+  CHECK((xAxis(g->poses_._buffer[0], Vec3::UnitX()) - Vec3(10, -10, 0).normalized()).norm() < 1e-9);
+
+  SECTION("the captures are the plan's, in flight order, as the Plan_ on rt/plan3d/plan numbers them") {
+    std::vector<size_t> views;
+    for (size_t i = 0; i < g->poses_._length; ++i)
+      if (str(g->poses_._buffer[i].header_.frame_id_) != "path") views.push_back(i);
+    CHECK(views == std::vector<size_t>{0, 2, 3, 6});
+  }
+  SECTION("a plan without an origin has no WGS84 path (the planner does not ask)") {
+    plan.origin.reset();
+    Owned<geographic_msgs_msg_dds__GeoPath_> none;
+    CHECK_THROWS_AS(toGeoPath(plan, stamp, &*none), std::logic_error);
+  }
 }

@@ -294,3 +294,160 @@ TEST_CASE("scene crs: a mesh in EPSG:28992 plus its tile offset lands at the sit
   o.scene_crs = "EPSG:4326";  // read as degrees, the block lands far away
   CHECK_THROWS_WITH(placeSceneInEnu(o, GeoOrigin{lat, lon, 43.3}), Catch::Contains("scene_crs = EPSG:4326"));
 }
+
+namespace {
+
+// The same regions, vertex by vertex, within tol_m.
+void requireSameRegion(const Region& a, const Region& b, double tol_m) {
+  REQUIRE(a.kind == b.kind);
+  if (a.kind == Region::Kind::kBox) {
+    CHECK((a.box.min_m - b.box.min_m).norm() <= tol_m);
+    CHECK((a.box.max_m - b.box.max_m).norm() <= tol_m);
+    return;
+  }
+  REQUIRE(a.prism.footprint_m.size() == b.prism.footprint_m.size());
+  for (size_t i = 0; i < a.prism.footprint_m.size(); ++i)
+    CHECK((a.prism.footprint_m[i] - b.prism.footprint_m[i]).norm() <= tol_m);
+  CHECK(std::abs(a.prism.z_min_m - b.prism.z_min_m) <= tol_m);
+  CHECK(std::abs(a.prism.z_max_m - b.prism.z_max_m) <= tol_m);
+}
+
+void requireSameSite(const Site& a, const Site& b) {
+  REQUIRE(a.origin.has_value() == b.origin.has_value());
+  if (a.origin) CHECK(*a.origin == *b.origin);
+  REQUIRE(a.has_roi == b.has_roi);
+  if (a.has_roi) requireSameRegion(a.roi, b.roi, 1e-9);
+  REQUIRE(a.no_fly.size() == b.no_fly.size());
+  for (size_t i = 0; i < a.no_fly.size(); ++i) requireSameRegion(a.no_fly[i], b.no_fly[i], 1e-9);
+  REQUIRE(a.flight_area.has_value() == b.flight_area.has_value());
+  if (a.flight_area) requireSameRegion(Region::fromPrism(*a.flight_area), Region::fromPrism(*b.flight_area), 1e-9);
+  CHECK(a.ground_z_m == b.ground_z_m);
+}
+
+}  // namespace
+
+TEST_CASE("geo site: a site file as one JSON in WGS84 (a plan request's) places its zones as the file does", "[geo]") {
+  const EnuFrame f(kOrigin);
+  SECTION("a GeoJSON site: origin point, ROI, no-fly zone, flight area") {
+    const std::string path = writeTemp(
+        "sent.geojson",
+        collection({originFeature(kOrigin),
+                    feature(R"({"role":"roi","floor_m":0,"ceiling_m":12})", ringAround(f, 0, 0, 10)),
+                    feature(R"({"role":"no_fly","floor_m":2,"ceiling_m":30,"heights":"origin"})", ringAround(f, 25, 5, 3)),
+                    feature(R"({"role":"flight_area","floor_m":0,"ceiling_m":60})", ringAround(f, 0, 0, 60))}));
+    const Json sent = selfContainedSiteJson(path);
+    CHECK_FALSE(sent.contains("zones"));
+    CHECK(sent.at("roi").contains("polygon_lonlat"));
+    CHECK(sent.at("no_fly").at(0).at("heights") == "origin");
+    // Through text, as a request carries it.
+    requireSameSite(geoSiteFromJson(Json::parse(sent.dump()), "request.site"), loadGeoSite(path));
+  }
+  SECTION("a site JSON naming a zones file, its own box and ground") {
+    const std::string zones = writeTemp(
+        "sent_zones.geojson",
+        collection({feature(R"({"role":"roi","floor_m":0,"ceiling_m":12})", ringAround(f, 0, 0, 10)),
+                    feature(R"({"role":"no_fly","floor_m":0,"ceiling_m":5})", ringAround(f, 30, 0, 2))}));
+    const std::string path = writeTemp("sent_site.json", R"({"origin":{"latitude_deg":52.0,"longitude_deg":4.37,"height_m":43},
+      "flight_space":{"ground_z_m":-2.5},"no_fly":[{"box":{"min":[20,20,0],"max":[25,25,10]}}],"zones":{"file":")" + zones +
+                                                             R"("}})");
+    const Json sent = selfContainedSiteJson(path);
+    CHECK_FALSE(sent.contains("zones"));
+    REQUIRE(sent.at("no_fly").size() == 2);
+    requireSameSite(geoSiteFromJson(Json::parse(sent.dump()), "request.site"), loadGeoSite(path));
+  }
+  SECTION("a local site JSON goes as it is") {
+    const std::string path = writeTemp("sent_local.json", R"({"roi":{"box":{"min":[-5,-5,0],"max":[5,5,9]}}})");
+    CHECK(selfContainedSiteJson(path) == Json::parse(R"({"roi":{"box":{"min":[-5,-5,0],"max":[5,5,9]}}})"));
+  }
+  SECTION("a bad file is named as the file, before anything is sent") {
+    const std::string path = writeTemp("sent_noheight.geojson",
+                                       collection({originFeature(kOrigin), feature(R"({"role":"no_fly"})", ringAround(f, 5, 5, 2))}));
+    CHECK_THROWS_WITH(selfContainedSiteJson(path), Catch::Contains("sent_noheight.geojson feature 1 (no_fly).floor_m = missing"));
+  }
+}
+
+TEST_CASE("geo site: a site in place is checked at the boundary, naming the request's field and value", "[geo]") {
+  const EnuFrame f(kOrigin);
+  const std::string origin = R"("origin":{"latitude_deg":52.0,"longitude_deg":4.37,"height_m":43})";
+  auto site = [](const std::string& text) { return Json::parse(text); };
+  SECTION("an origin's latitude out of range") {
+    CHECK_THROWS_WITH(geoSiteFromJson(site(R"({"origin":{"latitude_deg":123,"longitude_deg":4.37}})"), "request.site"),
+                      Catch::Contains("request.site.origin.latitude_deg = 123") && Catch::Contains("[-90, 90]"));
+  }
+  SECTION("a polygon vertex's latitude out of range") {
+    CHECK_THROWS_WITH(
+        geoSiteFromJson(site("{" + origin + R"(,"roi":{"polygon_lonlat":[[4.37,52],[4.371,52],[4.371,95]],"floor_m":0,"ceiling_m":9}})"),
+                        "request.site"),
+        Catch::Contains("request.site.roi.polygon_lonlat[2].latitude_deg = 95"));
+  }
+  SECTION("a self-intersecting polygon") {
+    std::string bow = "[";
+    const double c[4][2] = {{-10, -10}, {10, 10}, {10, -10}, {-10, 10}};
+    for (int i = 0; i < 4; ++i) {
+      const GeoPoint g = f.toGeo(Vec3(c[i][0], c[i][1], 0));
+      bow += (i ? "," : "") + std::string("[") + toText(g.longitude_deg) + "," + toText(g.latitude_deg) + "]";
+    }
+    bow += "]";
+    CHECK_THROWS_WITH(
+        geoSiteFromJson(site("{" + origin + R"(,"no_fly":[{"polygon_lonlat":)" + bow + R"(,"floor_m":0,"ceiling_m":9}]})"),
+                        "request.site"),
+        Catch::Contains("request.site.no_fly[0].footprint") && Catch::Contains("intersects itself"));
+  }
+  SECTION("zones kilometres from the origin") {
+    CHECK_THROWS_WITH(geoSiteFromJson(site("{" + origin + R"(,"roi":{"polygon_lonlat":)" + ringAround(f, 0, 7000, 10) +
+                                           R"(,"floor_m":0,"ceiling_m":9}})"),
+                                      "request.site"),
+                      Catch::Contains("request.site.roi.polygon_lonlat[0]") && Catch::Contains("7 km from the site's origin"));
+  }
+  SECTION("lon/lat polygons without an origin, and a zones file (files are not sent)") {
+    CHECK_THROWS_WITH(geoSiteFromJson(site(R"({"roi":{"polygon_lonlat":)" + ringAround(f, 0, 0, 10) +
+                                           R"(,"floor_m":0,"ceiling_m":9}})"),
+                                      "request.site"),
+                      Catch::Contains("request.site.roi.polygon_lonlat = present") && Catch::Contains("origin"));
+    CHECK_THROWS_WITH(geoSiteFromJson(site("{" + origin + R"(,"zones":{"file":"/etc/passwd"}})"), "request.site"),
+                      Catch::Contains("request.site.zones") && Catch::Contains("read only from a site file"));
+  }
+  SECTION("without an origin of its own, it takes the one given (the planner's) and lands in that frame") {
+    const Site s = geoSiteFromJson(site(R"({"roi":{"polygon_lonlat":)" + ringAround(f, 5, -5, 8) +
+                                        R"(,"floor_m":0,"ceiling_m":15}})"),
+                                   "request.site", kOrigin);
+    REQUIRE(s.origin);
+    CHECK(*s.origin == kOrigin);
+    CHECK((s.roi.bounds().center() - Vec3(5, -5, 7.5)).norm() < 2e-3);
+  }
+}
+
+TEST_CASE("origins: one frame within a millimetre", "[geo]") {
+  const EnuFrame f(kOrigin);
+  CHECK(sameOrigin(kOrigin, kOrigin));
+  CHECK(sameOrigin(kOrigin, GeoOrigin{kOrigin.latitude_deg, kOrigin.longitude_deg, kOrigin.height_m + 0.0005}));
+  CHECK_FALSE(sameOrigin(kOrigin, GeoOrigin{kOrigin.latitude_deg, kOrigin.longitude_deg, kOrigin.height_m + 0.002}));
+  CHECK(sameOrigin(kOrigin, f.toGeo(Vec3(0.0007, 0, 0))));
+  CHECK_FALSE(sameOrigin(kOrigin, f.toGeo(Vec3(0, 0.0015, 0))));
+  CHECK(originText(kOrigin) == "52.0000000, 4.3700000, 43.000 m");
+}
+
+TEST_CASE("site options: a site in place over a site file: its ROI wins, zones add, one origin", "[geo]") {
+  const EnuFrame f(kOrigin);
+  const std::string file = writeTemp("merge_file.json", R"({"origin":{"latitude_deg":52.0,"longitude_deg":4.37,"height_m":43},
+    "roi":{"box":{"min":[-5,-5,0],"max":[5,5,9]}},"no_fly":[{"box":{"min":[20,20,0],"max":[25,25,10]}}],
+    "flight_space":{"box":{"min":[-40,-40,0],"max":[40,40,30]},"ground_z_m":0}})");
+  SiteOptions o;
+  o.site_file = file;
+  o.inline_site = Json::parse(R"({"roi":{"polygon_lonlat":)" + ringAround(f, 2, 2, 3) +
+                              R"(,"floor_m":0,"ceiling_m":6},"no_fly":[{"polygon_lonlat":)" + ringAround(f, -20, -20, 2) +
+                              R"(,"floor_m":0,"ceiling_m":20}]})");
+  const Job job = loadSiteJob(o, "merged");
+  REQUIRE(job.origin);
+  CHECK(*job.origin == kOrigin);
+  CHECK(job.roi.kind == Region::Kind::kPrism);
+  CHECK((job.roi.bounds().center() - Vec3(2, 2, 3)).norm() < 2e-3);
+  REQUIRE(job.space.no_fly.size() == 2);  // the file's, then the one given
+  CHECK((job.space.no_fly[1].bounds().center() - Vec3(-20, -20, 10)).norm() < 2e-3);
+  CHECK(job.space.bounds.max_m.x() == Approx(40));  // the file's flight box stays
+  SECTION("another origin is refused, naming both") {
+    o.inline_site["origin"] = {{"latitude_deg", 52.001}, {"longitude_deg", 4.37}, {"height_m", 43}};
+    CHECK_THROWS_WITH(loadSiteJob(o, "merged"), Catch::Contains("site.inline_site.origin = 52.0010000, 4.3700000") &&
+                                                    Catch::Contains("differs from the site file's origin (52.0000000"));
+  }
+}

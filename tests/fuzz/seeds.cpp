@@ -169,6 +169,11 @@ void writeSeeds(const std::string& dir) {
     dds::Owned<plan3d_msgs_msg_dds__Plan_> plan;
     dds::toMsg(planned.plan, planned.check_errors, &*plan);
     put(dir, "dds_plan", "house", toCdr(*plan));
+    Plan placed = planned.plan;  // on a site with an origin (rt/plan3d/plan carries it)
+    placed.origin = GeoOrigin{52.0, 4.37, 45.0};
+    dds::Owned<plan3d_msgs_msg_dds__Plan_> placed_msg;
+    dds::toMsg(placed, planned.check_errors, &*placed_msg);
+    put(dir, "dds_plan", "house_origin", toCdr(*placed_msg));
     dds::Owned<plan3d_msgs_srv_dds__Plan_Response_> reply;
     reply->ok_ = planned.check_errors.empty();
     reply->error_ = dds::dupString("");
@@ -192,6 +197,21 @@ void writeSeeds(const std::string& dir) {
     dds::Owned<plan3d_msgs_srv_dds__Plan_Request_> rq;
     services::toRequest(request, rq);
     put(dir, "dds_plan_request", "house", toCdr(*rq));
+    // A site in WGS84 (request.site): an origin, a lon/lat ROI and no-fly zone, a flight area.
+    services::PlanRequestOptions geo = request;
+    geo.prepare.site.roi.reset();
+    geo.prepare.site.no_fly.clear();
+    geo.prepare.site.inline_site = Json::parse(R"({"origin": {"latitude_deg": 52.0, "longitude_deg": 4.37, "height_m": 45.0},
+      "roi": {"polygon_lonlat": [[4.3699, 51.99993], [4.3702, 51.99993], [4.3702, 52.00005], [4.3699, 52.00005]],
+              "floor_m": 0, "ceiling_m": 11},
+      "no_fly": [{"polygon_lonlat": [[4.3704, 52.0001], [4.3705, 52.0001], [4.3705, 52.00015]], "floor_m": 0,
+                  "ceiling_m": 30, "heights": "ground"}],
+      "flight_space": {"area": {"polygon_lonlat": [[4.3694, 51.9997], [4.3707, 51.9997], [4.3707, 52.0003],
+                                                   [4.3694, 52.0003]], "floor_m": 0, "ceiling_m": 35},
+                       "min_altitude_m": 2}})");
+    dds::Owned<plan3d_msgs_srv_dds__Plan_Request_> geo_rq;
+    services::toRequest(geo, geo_rq);
+    put(dir, "dds_plan_request", "house_wgs84", toCdr(*geo_rq));
   }
   {
     dds::Owned<plan3d_msgs_msg_dds__OccupancyUpdate_> update;

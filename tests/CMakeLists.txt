@@ -47,6 +47,14 @@ target_compile_definitions(test_dds_processes PRIVATE PLAN3D_BINARY_DIR="${CMAKE
 add_dependencies(test_dds_processes plan3d)
 catch_discover_tests(test_dds_processes PROPERTIES LABELS test_dds_processes
   ENVIRONMENT ${PLAN3D_LOOPBACK_DDS} SKIP_RETURN_CODE 77)
+# The plan in WGS84 over DDS (rt/plan3d/geo_path) with the planner and the CLI as processes on
+# loopback, the test itself as the ground station reading the topics.
+add_executable(test_geo_dds dds/test_geo_dds.cpp)
+target_link_libraries(test_geo_dds PRIVATE plan3d_test_main plan3d::services plan3d::warnings)
+target_compile_definitions(test_geo_dds PRIVATE PLAN3D_BINARY_DIR="${CMAKE_BINARY_DIR}"
+  PLAN3D_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+add_dependencies(test_geo_dds plan3d)
+catch_discover_tests(test_geo_dds PROPERTIES LABELS "test_geo_dds;test_dds_processes" ENVIRONMENT ${PLAN3D_LOOPBACK_DDS})
 # DDS Security (deploy/security, tools/make-security) with real processes on loopback; needs openssl.
 find_program(PLAN3D_OPENSSL openssl)
 if(PLAN3D_BUILD_DDS AND PLAN3D_OPENSSL)

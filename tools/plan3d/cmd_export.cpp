@@ -98,6 +98,8 @@ void runExport(const ExportArgs& a, const CLI::App& cmd) {
       keys.fields([&](const Field& f, auto&) {
         if (f.flag[0] != '\0' && cmd.count(std::string("--") + f.flag) > 0) merged[f.key] = given[f.key];
       });
+      // A site file given here is the site, in place of the one the request sent (a DDS plan's).
+      if (cmd.count("--site") > 0) merged["inline_site"] = nullptr;
       optionsFromJson(merged, site, a.plan_file + ".options.prepare.site");
     }
     if (o.contains("plan")) optionsFromJson(o["plan"], planned, a.plan_file + ".options.plan");

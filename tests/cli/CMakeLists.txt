@@ -107,6 +107,9 @@ if(PLAN3D_BUILD_DDS)
     serve scoring --site site.json)
   plan3d_cli_error_test(call_plan_bad_home "--home = 1,2,z: \"z\" is not a number"
     call plan --home 1,2,z --wait-service 0)
+  # A site for a request is read and checked here, before anything is sent.
+  plan3d_cli_error_test(call_plan_bad_site "origin.latitude_deg = 95: must be within \\[-90, 90\\]"
+    call plan --site ${CMAKE_CURRENT_SOURCE_DIR}/../data/geo/bad_latitude.json --wait-service 0)
   # plan3d fly refuses bad input before it joins the domain (no DDS traffic from these).
   plan3d_cli_error_test(fly_missing_plan "plan = /nonexistent/p.json: no such file"
     fly --scene builtin:house --plan /nonexistent/p.json)
@@ -160,6 +163,18 @@ set_tests_properties(cli.export_without_origin PROPERTIES FIXTURES_REQUIRED smal
 plan3d_cli_error_test(export_failed_plan "check.ok = false: the plan failed its safety recheck"
   export --plan ${CLI_OUT}/rejected/plan.rejected.json --site ${GEO_SITE} --out ${CLI_OUT}/export_failed/plan.plan)
 set_tests_properties(cli.export_failed_plan PROPERTIES FIXTURES_REQUIRED rejected_plan)
+# A plan carries its site's origin (plan.json "origin"): it exports without the site file, and
+# not with a site of another origin (issue 16 part 5).
+plan3d_cli_test(plan_geo "plan: .*recheck ok" plan ${SMALL_JOB} --budget-m 120 --site ${GEO_SITE}
+  --out ${CLI_OUT}/geo/plan.json)
+set_tests_properties(cli.plan_geo PROPERTIES FIXTURES_SETUP geo_plan)
+plan3d_cli_test(export_with_plan_origin "export: [0-9]+ waypoints .*home 5[12][.][0-9]+, 4[.]3[67]" export --plan ${CLI_OUT}/geo/plan.json
+  --out ${CLI_OUT}/geo/plan.plan)
+set_tests_properties(cli.export_with_plan_origin PROPERTIES FIXTURES_REQUIRED geo_plan)
+plan3d_cli_error_test(export_other_origin "plan.json.origin = 52.0000000, 4.3700000, 45.000 m: differs from the site's origin \\(52.0005000"
+  export --plan ${CLI_OUT}/geo/plan.json --site ${CMAKE_CURRENT_SOURCE_DIR}/../data/geo/other_origin.json
+  --out ${CLI_OUT}/export_other_origin/plan.plan)
+set_tests_properties(cli.export_other_origin PROPERTIES FIXTURES_REQUIRED geo_plan)
 plan3d_cli_error_test(export_bad_format "--format: gpx not in" export --plan ${CLI_OUT}/plan.json --format gpx
   --out ${CLI_OUT}/export_gpx/plan.gpx)
 plan3d_cli_test(pattern_circle "pattern: circle, 20 views.*check ok.*wrote" pattern --site ${GEO_SITE}

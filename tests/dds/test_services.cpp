@@ -230,6 +230,33 @@ TEST_CASE("malformed plan requests get an error reply naming the field, and the 
        },
        "request.no_fly[0]"},
       {"unknown region kind", {}, [](Request& r) { r.roi_.kind_ = 9; r.has_roi_ = true; }, "request.roi"},
+      // The site in WGS84 (request.site): checked and placed at the boundary.
+      {"a site that is not JSON", {}, [](Request& r) { r.site_ = dds::dupString("{\"origin\": "); }, "request.site"},
+      {"a site origin's latitude out of range", {},
+       [](Request& r) { r.site_ = dds::dupString(R"({"origin": {"latitude_deg": 123, "longitude_deg": 4.37}})"); },
+       "request.site.origin.latitude_deg = 123"},
+      {"a lon/lat polygon without an origin", {},
+       [](Request& r) {
+         r.site_ = dds::dupString(
+             R"({"roi": {"polygon_lonlat": [[4.37, 52], [4.3701, 52], [4.3701, 52.0001]], "floor_m": 0, "ceiling_m": 9}})");
+       },
+       "request.site.roi.polygon_lonlat = present: a geographic polygon needs the site's origin"},
+      {"a zones file in the site", {},
+       [](Request& r) {
+         r.site_ = dds::dupString(R"({"origin": {"latitude_deg": 52, "longitude_deg": 4.37}, "zones": {"file": "/etc/passwd"}})");
+       },
+       "request.site.zones"},
+      {"a polygon of too many vertices", {},
+       [](Request& r) {
+         std::string ring = "[";
+         for (int i = 0; i < 10001; ++i) ring += std::string(i ? "," : "") + "[4.37, 52]";
+         r.site_ = dds::dupString(R"({"origin": {"latitude_deg": 52, "longitude_deg": 4.37}, "roi": {"polygon_lonlat": )" +
+                                  ring + R"(], "floor_m": 0, "ceiling_m": 9}})");
+       },
+       "request.site.roi.polygon_lonlat = 10001 vertices"},
+      {"the site through options", {},
+       [](Request& r) { r.options_ = dds::dupString(R"({"prepare": {"site": {"inline_site": {}}}})"); },
+       "request.options.prepare.site.inline_site"},
   };
   for (const Bad& b : bad) {
     INFO(b.what);
@@ -280,6 +307,45 @@ TEST_CASE("malformed plan requests get an error reply naming the field, and the 
   CHECK(good.plan.evaluations > 0);
   CHECK(good.check_errors.empty());
   CHECK(good.options["prepare"]["graph"]["candidates"]["max_count"] == 300);
+}
+
+TEST_CASE("a planner with a site of its own refuses a request's site of another origin, and places one without an origin in its frame",
+          "[dds][services][geo]") {
+  constexpr dds_domainid_t kDomain = 46;
+  const dds::Participant server_side(kDomain);
+  services::StatusPublisher status(server_side, "planner");
+  services::PlannerOptions options = services::PlannerOptions::localScoring();
+  options.site.site_file = std::string(PLAN3D_SOURCE_DIR) + "/deploy/sites/house_delft.json";  // 52.0 N, 4.37 E, 45 m
+  options.live = false;
+  services::PlannerService planner(server_side, status, options);
+  const Running running(planner);
+  const dds::Participant client_side(kDomain);
+  dds::ServiceClient<Request, Response> client(client_side, dds::topics::kPlanService);
+  REQUIRE(client.waitForService(10s));
+  // A saved map's request (the planner's frame); the planner has no data folder, which it says
+  // only once the site has been taken.
+  auto request = [&](const std::string& site) {
+    services::PlanRequestOptions a = smallRequest();
+    a.map_source = services::MapSource::kFile;
+    a.map_file = "site.ot";
+    dds::Owned<Request> req;
+    services::toRequest(a, req);
+    dds_string_free(req->site_);
+    req->site_ = dds::dupString(site);
+    return call(client, req, 60s);
+  };
+  const std::string roi = R"("roi": {"polygon_lonlat": [[4.3699, 51.99993], [4.3702, 51.99993], [4.3702, 52.00005]], "floor_m": 0, "ceiling_m": 9})";
+  const Reply other = request(R"({"origin": {"latitude_deg": 52.001, "longitude_deg": 4.37, "height_m": 45}, )" + roi + "}");
+  CHECK_FALSE(other.ok);
+  CHECK(other.error.find("request.site.origin = 52.0010000, 4.3700000, 45.000 m: differs from the planner's site origin "
+                         "(52.0000000, 4.3700000, 45.000 m") != std::string::npos);
+  const Reply same = request(R"({"origin": {"latitude_deg": 52.0, "longitude_deg": 4.37, "height_m": 45.0004}, )" + roi + "}");
+  CHECK(same.error.find("request.map_file = site.ot: this planner has no data folder") != std::string::npos);
+  const Reply none = request("{" + roi + "}");  // placed at the planner's origin
+  CHECK(none.error.find("request.map_file = site.ot: this planner has no data folder") != std::string::npos);
+  const Reply bad = request(R"({"no_fly": [{"polygon_lonlat": [[4.37, 52], [4.3701, 52.0001], [4.3701, 52], [4.37, 52.0001]], "floor_m": 0, "ceiling_m": 9}]})");
+  CHECK(bad.error.find("request.site.no_fly[0].footprint") != std::string::npos);
+  CHECK(bad.error.find("intersects itself") != std::string::npos);
 }
 
 TEST_CASE("two scoring workers give the same observations as the local scorer", "[dds][services]") {

@@ -10,6 +10,8 @@ PLAN3D_APT_PACKAGES=(
 )
 # Only for tools/fuzz (installed on demand there): clang with its libFuzzer + sanitizer runtimes.
 PLAN3D_FUZZ_APT_PACKAGES=(clang-14 libclang-rt-14-dev)
+# Only for tools/test: COLMAP, whose commands docs/FIELD.md names (cli.field_colmap_commands).
+PLAN3D_TEST_APT_PACKAGES=(colmap)
 
 # plan3d_install_deps [PACKAGES...]: installs what is missing (default: PLAN3D_APT_PACKAGES).
 plan3d_install_deps() {

@@ -205,3 +205,13 @@ if(EXISTS ${DELFSHAVEN})
     pattern ${DELFSHAVEN_PLACE} --views 16 --out ${CLI_OUT}/delfshaven_crane/initial.plan)
   set_tests_properties(cli.pattern_delfshaven_crane PROPERTIES LABELS "cli;shared")
 endif()
+
+# docs/FIELD.md's COLMAP commands name subcommands and options this machine's colmap has.
+find_program(PLAN3D_COLMAP colmap)
+find_package(Python3 COMPONENTS Interpreter)
+if(PLAN3D_COLMAP AND Python3_Interpreter_FOUND)
+  add_test(NAME cli.field_colmap_commands
+           COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/colmap_commands.py
+                   ${PROJECT_SOURCE_DIR}/docs/FIELD.md ${PLAN3D_COLMAP})
+  set_tests_properties(cli.field_colmap_commands PROPERTIES LABELS cli)
+endif()

@@ -19,7 +19,7 @@ export CYCLONEDDS_URI=file://$PWD/deploy/cyclonedds/loopback.xml
 export ROS_DOMAIN_ID=${ROS_DOMAIN_ID:-77}
 # A copy of the binary: a rebuild while this runs must not change what is measured.
 plan3d=$out/plan3d
-cp build/bin/plan3d "$plan3d"
+[ "${REPORT_ONLY:-0}" = 1 ] || cp build/bin/plan3d "$plan3d"
 half=$(python3 -c "print($budget / 2)")
 now() { date +%s.%N; }
 
@@ -44,10 +44,13 @@ run_variant() {  # run_variant DIR BUDGET ITERATIONS SEED
   $plan3d eval --scene "$scene" "${plans[@]}" --with-initial --json "$d/eval.json" > "$d/eval.log" 2>&1
 }
 
-for seed in $seeds; do
-  run_variant "$out/seed$seed/one_plan" "$budget" 1 "$seed"
-  run_variant "$out/seed$seed/two_halves" "$half" 2 "$seed"
-done
+# REPORT_ONLY=1: the tables again from the runs in out/ (nothing is run).
+if [ "${REPORT_ONLY:-0}" != 1 ]; then
+  for seed in $seeds; do
+    run_variant "$out/seed$seed/one_plan" "$budget" 1 "$seed"
+    run_variant "$out/seed$seed/two_halves" "$half" 2 "$seed"
+  done
+fi
 python3 - "$out" "$results/$name" "$scene" "$budget" $seeds <<'PY'
 import json, sys
 out, base, scene, budget = sys.argv[1:5]
@@ -77,8 +80,8 @@ for _, label in labels:
         return {"mean": round(sum(vals) / len(vals), 2), "min": min(vals), "max": max(vals)}
     summary.append({"variant": label, "seeds": len(rs), "fscore": span("fscore"), "recall": span("recall"),
                     "objective": span("objective"), "reply_s": {"mean": round(sum(sum(r["reply_s"]) for r in rs) / len(rs), 2),
-                                                                 "min": min(sum(r["reply_s"]) for r in rs),
-                                                                 "max": max(sum(r["reply_s"]) for r in rs)}})
+                                                                 "min": round(min(sum(r["reply_s"]) for r in rs), 2),
+                                                                 "max": round(max(sum(r["reply_s"]) for r in rs), 2)}})
 a, b = summary
 def verdict(key, what):
     if a[key]["min"] > b[key]["max"]:

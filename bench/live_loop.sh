@@ -84,6 +84,8 @@ for _, label in labels:
                                                                  "max": round(max(sum(r["reply_s"]) for r in rs), 2)}})
 a, b = summary
 def verdict(key, what):
+    if len(seeds) < 2:
+        return f"{what}: no verdict (one seed: no spread to compare with)"
     if a[key]["min"] > b[key]["max"]:
         return f"{what}: {a['variant']} wins (its lowest over the seeds is above the other's highest)"
     if b[key]["min"] > a[key]["max"]:

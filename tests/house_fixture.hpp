@@ -2,12 +2,26 @@
 // builtin:house prepared by the pipeline's own stages (pipeline/prepare.hpp), with low-resolution
 // cameras so the tests stay fast: a 200 x 150 initial scan, 120 x 90 scoring rays. Each stage is
 // built when a test first asks for it, once per test process and candidate count.
+#include <filesystem>
+#include <fstream>
 #include <map>
 #include <memory>
 
+#include "io/json_io.hpp"
 #include "pipeline/prepare.hpp"
 
 namespace plan3d::test {
+
+/// A site file of a job (its ROI and flight space, no mesh): what a real site's planner reads.
+inline void writeSiteFile(const Job& job, const std::filesystem::path& file) {
+  std::ofstream site(file);
+  site << Json{{"roi", toJson(job.roi)},
+               {"flight_space",
+                {{"box", toJson(job.space.bounds)},
+                 {"ground_z_m", job.space.ground_z_m},
+                 {"min_altitude_m", job.space.min_altitude_m}}}}
+              .dump();
+}
 
 inline PrepareOptions smallHouseOptions(int max_candidates, int scan_views = CirclePattern::kDefaultViews) {
   PrepareOptions o;

@@ -589,15 +589,7 @@ TEST_CASE("a live plan equals the plan on the map the same images built offline:
   const std::filesystem::path dir = std::filesystem::temp_directory_path() / "plan3d_test_live_equals_offline";
   std::filesystem::create_directories(dir);
   const Job& job = scene.job();
-  {
-    std::ofstream site(dir / "site.json");
-    site << Json{{"roi", toJson(job.roi)},
-                 {"flight_space",
-                  {{"box", toJson(job.space.bounds)},
-                   {"ground_z_m", job.space.ground_z_m},
-                   {"min_altitude_m", job.space.min_altitude_m}}}}
-                .dump();
-  }
+  test::writeSiteFile(job, dir / "site.json");
   services::MappingOptions mo;  // the service's defaults: 0.2 m, 120 m
   mo.publish_period_s = 0;
   OccupancyMap offline(mo.map);

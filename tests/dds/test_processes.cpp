@@ -13,6 +13,7 @@
 #include <thread>
 #include <vector>
 
+#include "forge.hpp"
 #include "process.hpp"
 #include "services/dds/convert.hpp"
 #include "services/dds/types.hpp"
@@ -213,16 +214,7 @@ TEST_CASE("scoring workers in other processes give the same plan as one, and a l
           ++spoofs;
         }
         tasks.take([&](const plan3d_msgs_msg_dds__ScoringTask_& t, const dds_sample_info_t&) {
-          dds::Owned<plan3d_msgs_msg_dds__ScoringResult_> r;
-          r->job_ = t.job_;
-          r->task_ = t.task_;
-          r->first_ = t.first_;
-          r->worker_ = dds::dupString(dds::str(t.worker_));
-          dds::allocSequence<dds_sequence_plan3d_msgs_msg_dds__ScoredView_, plan3d_msgs_msg_dds__ScoredView_>(
-              r->views_, t.views_._length);
-          const plan3d::ViewObservations plausible({{1, 0.5f}}, {1}, plan3d::InfoParams{}.discount);
-          for (uint32_t i = 0; i < t.views_._length; ++i) dds::toMsg(plausible, &r->views_._buffer[i]);
-          results.write(*r);
+          writeResultFor(results, t, plan3d::ViewObservations({{1, 0.5f}}, {1}, plan3d::InfoParams{}.discount));
           ++forged_results;
         });
         progress.take([&](const plan3d_msgs_msg_dds__Progress_& m, const dds_sample_info_t&) {

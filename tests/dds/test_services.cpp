@@ -3,6 +3,7 @@
 // Every wait is on a DDS condition (matching, data available), never a fixed sleep.
 #include <catch2/catch.hpp>
 
+#include "forge.hpp"
 #include "running.hpp"
 #include <algorithm>
 #include <cmath>
@@ -475,18 +476,10 @@ TEST_CASE("forged scoring results and a spoofed worker status are rejected: the 
     while (!stop) {
       tasks.take([&](const plan3d_msgs_msg_dds__ScoringTask_& t, const dds_sample_info_t&) {
         for (int kind = 0; kind < 3; ++kind) {
-          dds::Owned<plan3d_msgs_msg_dds__ScoringResult_> r;
-          r->job_ = t.job_;
-          r->task_ = t.task_;
-          r->first_ = t.first_;
-          r->worker_ = dds::dupString(dds::str(t.worker_));
-          dds::allocSequence<dds_sequence_plan3d_msgs_msg_dds__ScoredView_, plan3d_msgs_msg_dds__ScoredView_>(
-              r->views_, t.views_._length);
           const ViewObservations bad = kind == 0   ? ViewObservations({{1, 0.5f}}, {1}, discount)
                                        : kind == 1 ? ViewObservations({{4000000000u, 0.5f}}, {1}, discount)
                                                    : ViewObservations({{1, 0.5f}}, {1}, discount + 1);
-          for (uint32_t i = 0; i < t.views_._length; ++i) dds::toMsg(bad, &r->views_._buffer[i]);
-          (kind == 0 ? results : broken).write(*r);
+          test::writeResultFor(kind == 0 ? results : broken, t, bad);
           ++forged;
         }
       });

@@ -238,15 +238,7 @@ TEST_CASE("a map without a scene plans as the scene's job when map, site and see
   std::filesystem::create_directories(dir);
   scene.map().save(dir + "/map.ot");
   const Job& job = scene.job();
-  {
-    std::ofstream site(dir + "/site.json");
-    site << Json{{"roi", toJson(job.roi)},
-                 {"flight_space",
-                  {{"box", toJson(job.space.bounds)},
-                   {"ground_z_m", job.space.ground_z_m},
-                   {"min_altitude_m", job.space.min_altitude_m}}}}
-                .dump();
-  }
+  test::writeSiteFile(job, dir + "/site.json");
   PrepareOptions s = o;
   s.site.site_file = dir + "/site.json";
   s.map_file = dir + "/map.ot";

@@ -3,7 +3,7 @@
 // voxel states, a lost update is recovered from the latched map, malformed updates are rejected,
 // the service publishes no empty update, the sync is caught up only once the drone's images are
 // in, a restarted service's map replaces the sync's, and a live plan equals the offline plan on
-// the same images. Each DDS test case has its own domain (181-185, 46), away from the other
+// the same images. Each DDS test case has its own domain (181-185, 49), away from the other
 // tests' (a mapping service of another test on the same domain would be a second source of
 // updates). Maps are compared voxel by voxel over all of space (both trees walked together).
 #include <catch2/catch.hpp>
@@ -579,7 +579,7 @@ TEST_CASE("a live plan equals the plan on the map the same images built offline:
   // house's site plans on its live map. The same images, with their poses as the wire gives them
   // (a pose travels as a quaternion: R -> q -> R'), integrated offline, saved, and planned on as
   // a file map with the same site and seeds must give the same map, graph and plan.
-  constexpr dds_domainid_t kDomain = 46;
+  constexpr dds_domainid_t kDomain = 49;
   PrepareOptions o = test::smallHouseOptions(400);
   o.graph.normals = "map";  // what a map without a mesh gives
   o.scoring_camera.reset();  // a request scores with its flight camera: one ray per pixel

@@ -18,6 +18,7 @@
 #include "services/dds/service.hpp"
 #include "services/dds/types.hpp"
 #include "services/requests.hpp"
+#include "small_request.hpp"
 
 using namespace plan3d;
 using namespace plan3d::test;
@@ -33,16 +34,7 @@ const std::vector<std::string> kJob = {"--scene", "builtin:house", "--budget", "
                                        "--views", "10", "--width", "120", "--height", "90", "--focal", "69",
                                        "--seed", "3", "--wait-service", "60", "--timeout", "300"};
 
-services::PlanRequestOptions smallRequest() {
-  services::PlanRequestOptions a;
-  a.prepare.site.scene = "builtin:house";
-  a.plan.budget.value = 150;
-  a.prepare.graph.candidates.max_count = 300;
-  a.prepare.scan.views = 10;
-  a.prepare.scan.camera = {120, 90, 69};
-  a.prepare.graph.candidates.seed = 3;
-  return a;
-}
+using test::smallRequest;
 
 // "[[lon, lat], ...]" of local (x, y) points through the frame.
 std::string lonLat(const EnuFrame& f, const std::vector<Vec2>& pts) {

@@ -22,6 +22,7 @@
 #include "services/mapping.hpp"
 #include "services/planner.hpp"
 #include "services/requests.hpp"
+#include "small_request.hpp"
 #include "services/scoring.hpp"
 
 using namespace plan3d;
@@ -35,17 +36,7 @@ using Response = plan3d_msgs_srv_dds__Plan_Response_;
 /// Runs a service's run(stop) loop in a thread for the scope's lifetime.
 using test::Running;
 
-/// A small, quick request on builtin:house (low-resolution camera, few candidates).
-services::PlanRequestOptions smallRequest() {
-  services::PlanRequestOptions a;
-  a.prepare.site.scene = "builtin:house";
-  a.plan.budget.value = 150;
-  a.prepare.graph.candidates.max_count = 300;
-  a.prepare.scan.views = 10;
-  a.prepare.scan.camera = {120, 90, 69};
-  a.prepare.graph.candidates.seed = 3;
-  return a;
-}
+using test::smallRequest;
 
 struct Reply {
   bool ok = false;

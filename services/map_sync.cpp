@@ -467,9 +467,11 @@ bool OccupancyMapSync::waitForSequence(uint32_t sequence, std::chrono::milliseco
                                  [&] { return impl_->map != nullptr && impl_->sequence >= sequence; });
 }
 
-bool OccupancyMapSync::waitForQuiet(std::chrono::milliseconds quiet, std::chrono::milliseconds at_most) const {
+bool OccupancyMapSync::waitForQuiet(std::chrono::milliseconds quiet, std::chrono::milliseconds at_most,
+                                    const StopToken& stop) const {
   const auto until = Clock::now() + at_most;
   while (true) {
+    stop.check("the wait for the live map");
     Clock::time_point last;
     {
       std::lock_guard<std::mutex> lock(impl_->mutex);

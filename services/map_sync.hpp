@@ -29,6 +29,7 @@
 #include <thread>
 #include <vector>
 
+#include "core/stop.hpp"
 #include "mapping/occupancy_map.hpp"
 #include "services/dds/types.hpp"
 
@@ -62,8 +63,9 @@ class OccupancyMapSync {
   bool waitForSequence(uint32_t sequence, std::chrono::milliseconds timeout) const;
   /// Blocks until the map holds every image and cloud the drone sent that this sync saw (see
   /// caughtUp) and no sample has come for `quiet` (what the mapping service had to send is in),
-  /// or for at most `at_most`; true if it got there.
-  bool waitForQuiet(std::chrono::milliseconds quiet, std::chrono::milliseconds at_most) const;
+  /// or for at most `at_most`; true if it got there. Throws Stopped when `stop` says so.
+  bool waitForQuiet(std::chrono::milliseconds quiet, std::chrono::milliseconds at_most,
+                    const StopToken& stop = {}) const;
   /// True if the map holds the drone's images and clouds up to the newest whose pose this sync
   /// received (rt/plan3d/depth/pose, points/origin): the mapping service stamps every update and
   /// map with the newest data it integrated (the sensor's clock), so a map at or past a pose's

@@ -265,7 +265,9 @@ std::string PlannerService::graphFromService(const std::string& key, OccupancyMa
   bool got = false, ok = false;
   uint32_t sequence = 0;
   std::string error;
-  while (!got && !job.cancel && std::chrono::steady_clock::now() < until) {
+  const StopToken stop = job.stop();
+  while (!got && std::chrono::steady_clock::now() < until) {
+    stop.check("the wait for the graph service");
     got = graph_client_.waitForReply(seq, 200ms, [&](const plan3d_msgs_srv_dds__Graph_Response_& r) {
       ok = r.ok_;
       error = dds::str(r.error_);
@@ -274,7 +276,7 @@ std::string PlannerService::graphFromService(const std::string& key, OccupancyMa
     });
   }
   if (!got) {
-    *why = job.cancel ? "cancelled" : "the graph service did not answer within " + toText(options_.graph_timeout_s) + " s";
+    *why = "the graph service did not answer within " + toText(options_.graph_timeout_s) + " s";
     return "";
   }
   if (!ok || file.empty()) {
@@ -311,6 +313,7 @@ std::unique_ptr<Preparation> PlannerService::prepare(const Job& job, ReplyInfo* 
       o.site.scene = fileInFolder(options_.data_dir, o.site.scene, "request.scene", "data folder");
     }
     auto prep = std::make_unique<Preparation>(o);
+    prep->setStop(job.stop());
     if (coordinator_) prep->make_scorer = [this](Preparation& p) { return coordinator_->scorerFor(p); };
     return prep;
   }
@@ -356,10 +359,14 @@ std::unique_ptr<Preparation> PlannerService::prepare(const Job& job, ReplyInfo* 
   std::string graph_file, why;
   if (live_job) {
     // A mapping service is there but its map is still on its way (a planner just started): wait for it.
-    if (!live_->hasMap() && live_->waitForService(0ms)) live_->waitForMap(toMs(options_.live_wait_s));
+    const StopToken stop = job.stop();
+    if (!live_->hasMap() && live_->waitForService(0ms)) {
+      const Stopwatch waiting;
+      while (!live_->waitForMap(200ms) && waiting.seconds() < options_.live_wait_s) stop.check("the wait for the live map");
+    }
     // What the drone has just sent goes in first.
     Stopwatch waited;
-    if (!live_->waitForQuiet(toMs(options_.live_quiet_s), toMs(options_.live_wait_s))) {
+    if (!live_->waitForQuiet(toMs(options_.live_quiet_s), toMs(options_.live_wait_s), stop)) {
       double sent_s = 0, in_s = 0;
       const bool caught_up = live_->caughtUp(&sent_s, &in_s);
       log("planner", "request " + toText(job.seq) + ": after " + toText(options_.live_wait_s) + " s (--live-wait) " +
@@ -391,6 +398,7 @@ std::unique_ptr<Preparation> PlannerService::prepare(const Job& job, ReplyInfo* 
   }
   o.graph = settings.graph;
   auto prep = std::make_unique<Preparation>(o);
+  prep->setStop(job.stop());
   if (coordinator_) prep->make_scorer = [this](Preparation& p) { return coordinator_->scorerFor(p); };
   prep->useJob(site_job);
   prep->useScan(InitialScan{name, settings.seeds, {}, {}});
@@ -432,6 +440,16 @@ void PlannerService::planningThread() {
     Stopwatch watch;
     // The service time a client sees: from the request's arrival (waiting in the queue included).
     auto service_s = [&] { return std::chrono::duration<double>(std::chrono::steady_clock::now() - job->received).count(); };
+    // Cancelled while it waited (by its client, or the planner stopping): answered at once.
+    if (job->cancel) {
+      const std::string why = std::string("cancelled before planning started") +
+                              (stopping_ ? ": the planner is stopping" : "");
+      log("planner", "request " + toText(job->seq) + ": " + why);
+      reply(job->guid, job->seq, job->requester, false, why, nullptr, nullptr, service_s(), ReplyInfo{});
+      std::lock_guard<std::mutex> lock(mutex_);
+      running_.reset();
+      continue;
+    }
     status_.setLoad(1.0);
     try {
       ReplyInfo info;
@@ -440,9 +458,7 @@ void PlannerService::planningThread() {
       prepared->graph();
       progress(*job, "plan", 0.5, 0, 0);
       PlannerControl control;
-      control.cancel = &job->cancel;
-      if (job->options.deadline_s > 0)
-        control.deadline = PlannerControl::withTimeLimit(std::max(0.0, job->options.deadline_s - watch.seconds())).deadline;
+      static_cast<StopToken&>(control) = job->stop();
       size_t reports = 0;
       control.progress = [&](const PlannerProgress& pr) {
         if (++reports % 16 == 0) progress(*job, "plan", 0.75, pr.views, pr.objective);
@@ -504,10 +520,12 @@ void PlannerService::planningThread() {
       // Freeing a job's map, Embree scenes and graph takes ~0.1 s: not in the next request's way.
       reap(std::move(prepared));
     } catch (const std::exception& e) {
-      status_.error(e.what());
-      log("planner", "request " + toText(job->seq) + " failed: " + e.what());
+      std::string why = e.what();
+      if (dynamic_cast<const Stopped*>(&e) && stopping_) why += ": the planner is stopping";
+      status_.error(why);
+      log("planner", "request " + toText(job->seq) + " failed: " + why);
       try {
-        reply(job->guid, job->seq, job->requester, false, e.what(), nullptr, nullptr, service_s(), ReplyInfo{});
+        reply(job->guid, job->seq, job->requester, false, why, nullptr, nullptr, service_s(), ReplyInfo{});
       } catch (const std::exception& e2) {
         log("planner", std::string("could not reply: ") + e2.what());
       }

@@ -113,6 +113,14 @@ class PlannerService {
     std::chrono::steady_clock::time_point received;
     PlanRequestOptions options;
     std::atomic<bool> cancel{false};
+    /// Its cancel flag and deadline (deadline_s from its arrival: the client's clock starts then).
+    StopToken stop() const {
+      StopToken t{StopToken::Clock::time_point::max(), &cancel};
+      if (options.deadline_s > 0)
+        t.deadline = received + std::chrono::duration_cast<StopToken::Clock::duration>(
+                                    std::chrono::duration<double>(options.deadline_s));
+      return t;
+    }
   };
   /// What a reply says besides the plan: the settings and the map it was planned with.
   struct ReplyInfo {

@@ -213,7 +213,15 @@ std::vector<ViewObservations> ScoringCoordinator::score(Preparation& job, const 
   std::vector<std::string> workers = monitor_.alive("scoring", kFresh);
   const ScoringContext& context = job.scoring();
   const RaycastScorer& local = *context.scorer;
-  if (workers.empty()) return local.scoreAll(views, stats);
+  const StopToken& stop = job.stopToken();
+  auto score_here = [&](const std::vector<ViewPose>& part, ScoringStats* st) {
+    return local.scoreAll(part, st, {}, stop);
+  };
+  if (workers.empty()) {
+    std::vector<ViewObservations> out = score_here(views, stats);
+    stop.check("scoring");
+    return out;
+  }
   Stopwatch watch;
   const uint64_t job_id = next_job_++;
   {
@@ -258,6 +266,7 @@ std::vector<ViewObservations> ScoringCoordinator::score(Preparation& job, const 
   size_t remaining = tasks.size(), reassigned = 0;
   auto last_check = std::chrono::steady_clock::now();
   while (remaining > 0) {
+    stop.check("scoring");  // the open tasks are left to the workers: their results go to no job
     results_.take(
         [&](const plan3d_msgs_msg_dds__ScoringResult_& r, const dds_sample_info_t& info) {
           if (r.job_ != job_id) return;  // another job's (a late answer of one before)
@@ -306,7 +315,7 @@ std::vector<ViewObservations> ScoringCoordinator::score(Preparation& job, const 
         ++reassigned;
         if (workers.empty()) {  // nobody left: score it here
           const std::vector<ViewPose> part(views.begin() + t.first, views.begin() + t.first + t.count);
-          const auto obs = local.scoreAll(part);
+          const auto obs = score_here(part, nullptr);
           for (uint32_t k = 0; k < t.count; ++k) out[t.first + k] = obs[k];
           t.done = true;
           --remaining;

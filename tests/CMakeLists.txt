@@ -77,7 +77,7 @@ if(PLAN3D_BUILD_DDS)
   add_dependencies(test_fly plan3d)
   catch_discover_tests(test_fly PROPERTIES LABELS test_fly ENVIRONMENT ${PLAN3D_LOOPBACK_DDS})
 endif()
-plan3d_add_test(test_pipeline SOURCES pipeline/test_flight.cpp DEPS plan3d::pipeline)
+plan3d_add_test(test_pipeline SOURCES pipeline/test_flight.cpp pipeline/test_stop.cpp DEPS plan3d::pipeline)
 plan3d_add_test(test_io SOURCES io/test_colmap.cpp io/test_site.cpp DEPS plan3d::pipeline)
 # Geo: GDAL/OGR reads the exports back, GeographicLib's geodesics check the frame.
 plan3d_add_test(test_geo SOURCES geo/test_enu.cpp geo/test_geo_site.cpp geo/test_mission.cpp geo/test_colmap_geo.cpp

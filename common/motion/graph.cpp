@@ -115,7 +115,8 @@ size_t ViewpointGraph::memoryBytes() const {
 }
 
 ViewpointGraph buildGraph(std::vector<ViewPose> views, std::vector<ViewObservations> observations,
-                          const MotionChecker& checker, const GraphParams& params, GraphStats* stats) {
+                          const MotionChecker& checker, const GraphParams& params, GraphStats* stats,
+                          const StopToken& stop) {
   params.check();
   if (views.size() != observations.size())
     throw std::logic_error("buildGraph: one observation set per view expected");
@@ -166,7 +167,13 @@ ViewpointGraph buildGraph(std::vector<ViewPose> views, std::vector<ViewObservati
   enum class Outcome : uint8_t { kStraight, kRrt, kFailed };
   std::vector<Outcome> outcome(pairs.size());
   std::vector<std::vector<Vec3>> paths(pairs.size());
+  std::atomic<bool> stopped{false};
   tbb::parallel_for(size_t(0), pairs.size(), [&](size_t p) {
+    // A motion (an RRT* search) is the unit of work: once stopped, the rest are skipped.
+    if (stopped.load(std::memory_order_relaxed) || (p % 16 == 0 && stop.stop())) {
+      stopped = true;
+      return;
+    }
     const auto [a, b] = pairs[p];
     const Vec3& pa = graph.views[a].position_m;
     const Vec3& pb = graph.views[b].position_m;
@@ -183,6 +190,7 @@ ViewpointGraph buildGraph(std::vector<ViewPose> views, std::vector<ViewObservati
     }
   });
 
+  if (stopped) stop.check("motions");
   GraphStats local;
   local.pairs = pairs.size();
   local.unmatchable = unmatchable;

@@ -12,6 +12,7 @@
 #include <unordered_map>
 #include <vector>
 
+#include "core/stop.hpp"
 #include "core/camera.hpp"
 #include "motion/motion.hpp"
 #include "scoring/observations.hpp"
@@ -101,8 +102,10 @@ class ViewpointGraph {
 
 /// Alg. 3: each candidate's K nearest matchable neighbours (kd-tree, Eq. 8), joined by a straight
 /// line or RRT*. TBB-parallel over pairs; deterministic for params.seed (edges in pair order).
+/// Throws Stopped ("motions") when `stop` says so.
 ViewpointGraph buildGraph(std::vector<ViewPose> views, std::vector<ViewObservations> observations,
-                          const MotionChecker& checker, const GraphParams& params, GraphStats* stats = nullptr);
+                          const MotionChecker& checker, const GraphParams& params, GraphStats* stats = nullptr,
+                          const StopToken& stop = {});
 
 /// Adds views (with what they observe) to a graph and joins each to its K nearest nodes (the
 /// matchable ones if require_matchable; a take-off position has nothing to match) by straight

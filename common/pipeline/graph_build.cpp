@@ -48,7 +48,8 @@ ScoringContext::ScoringContext(const ObservableSurface& s, NormalsMesh n, const 
 ViewpointGraph buildCandidateGraph(const Job& job, const std::vector<ViewPose>& seeds, const OccupancyMap& map,
                                    const FreeSpace& space, const ScoringContext& scoring, const GraphOptions& options,
                                    GraphBuildStats* out,
-                                   const std::function<void(const std::string&, size_t, size_t)>& progress) {
+                                   const std::function<void(const std::string&, size_t, size_t)>& progress,
+                                   const StopToken& stop) {
   options.check();
   GraphBuildStats stats;
   const ObservableSurface& surface = scoring.surface;
@@ -58,8 +59,9 @@ ViewpointGraph buildCandidateGraph(const Job& job, const std::vector<ViewPose>& 
   stats.normals = scoring.normals;
 
   Stopwatch w;
-  const CandidateSet candidates =
-      generateCandidates(*space.validator, job.roi, options.seeds.empty() ? seeds : options.seeds, options.candidates);
+  if (progress) progress("candidates", 0, 0);
+  const CandidateSet candidates = generateCandidates(*space.validator, job.roi, options.seeds.empty() ? seeds : options.seeds,
+                                                     options.candidates, stop);
   stats.candidates_s = w.seconds();
   stats.seeds_used = candidates.seeds_used;
   stats.seeds_dropped = candidates.seeds_dropped;
@@ -68,12 +70,18 @@ ViewpointGraph buildCandidateGraph(const Job& job, const std::vector<ViewPose>& 
 
   std::vector<ViewObservations> observations =
       scoring.remote ? scoring.remote(candidates.views, &stats.scoring)
-                     : scoring.scorer->scoreAll(candidates.views, &stats.scoring, [&](size_t d, size_t t) {
-                         if (progress) progress("scoring", d, t);
-                       });
+                     : scoring.scorer->scoreAll(
+                           candidates.views, &stats.scoring,
+                           [&](size_t d, size_t t) {
+                             if (progress) progress("scoring", d, t);
+                           },
+                           stop);
+  stop.check("scoring");
 
   w.reset();
-  ViewpointGraph graph = buildGraph(candidates.views, std::move(observations), *space.checker, options.graph, &stats.motions);
+  if (progress) progress("motions", 0, 0);
+  ViewpointGraph graph =
+      buildGraph(candidates.views, std::move(observations), *space.checker, options.graph, &stats.motions, stop);
   stats.motions_s = w.seconds();
   if (progress) progress("motions", graph.edges.size(), graph.edges.size());
 

@@ -79,10 +79,12 @@ struct ScoringContext {
   ScoringContext(const ObservableSurface& surface, NormalsMesh normals, const InfoParams& params);
 };
 
-/// progress(stage, done, total): "scoring" and "motions" stages. `seeds`: where growth starts.
+/// progress(stage, done, total): "candidates", "scoring" and "motions" stages. `seeds`: where growth
+/// starts. Throws Stopped (naming the stage) when `stop` says so.
 ViewpointGraph buildCandidateGraph(const Job& job, const std::vector<ViewPose>& seeds, const OccupancyMap& map,
                                    const FreeSpace& space, const ScoringContext& scoring, const GraphOptions& options,
                                    GraphBuildStats* stats,
-                                   const std::function<void(const std::string&, size_t, size_t)>& progress = {});
+                                   const std::function<void(const std::string&, size_t, size_t)>& progress = {},
+                                   const StopToken& stop = {});
 
 }  // namespace plan3d

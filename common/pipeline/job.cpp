@@ -353,8 +353,9 @@ PatternPlan initialPatternPlan(const Job& job, const ScanOptions& options, const
   return out;
 }
 
-InitialScan runInitialScan(const Job& job, const ScanOptions& options) {
+InitialScan runInitialScan(const Job& job, const ScanOptions& options, const StopToken& stop) {
   options.check();
+  stop.check("the initial scan");
   InitialScan scan;
   if (!options.colmap_workspace.empty()) {
     const Eigen::Affine3d site_from_model = siteFromColmapModel(options, job.origin);
@@ -378,7 +379,15 @@ InitialScan runInitialScan(const Job& job, const ScanOptions& options) {
   scan.views = initialPatternViews(job, options, &pattern);
   scan.source = "simulated " + pattern;
   const MeshRaycaster raycaster(job.scene.mesh);
-  scan.images = simulateCapture(raycaster, options.camera.intrinsics(), scan.views);
+  // Rendered a few views at a time, so that a cancel or deadline is seen between them.
+  constexpr size_t kChunk = 8;
+  for (size_t first = 0; first < scan.views.size(); first += kChunk) {
+    stop.check("the initial scan");
+    const std::vector<ViewPose> part(scan.views.begin() + first,
+                                     scan.views.begin() + std::min(scan.views.size(), first + kChunk));
+    for (PosedDepth& im : simulateCapture(raycaster, options.camera.intrinsics(), part))
+      scan.images.push_back(std::move(im));
+  }
   return scan;
 }
 
@@ -411,10 +420,14 @@ MapParams mapParamsFor(const Job& job, const InitialScan& scan, MapParams base, 
   return base;
 }
 
-OccupancyMap buildMap(const InitialScan& scan, const MapParams& params, double* integration_s) {
+OccupancyMap buildMap(const InitialScan& scan, const MapParams& params, double* integration_s,
+                      const StopToken& stop) {
   OccupancyMap map(params);
   Stopwatch watch;
-  for (const PosedDepth& image : scan.images) map.integrate(image);
+  for (const PosedDepth& image : scan.images) {
+    stop.check("the map");
+    map.integrate(image);
+  }
   if (integration_s) *integration_s = watch.seconds();
   return map;
 }

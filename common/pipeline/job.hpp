@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "core/stop.hpp"
 #include "core/camera.hpp"
 #include "core/drone.hpp"
 #include "geo/mission.hpp"
@@ -168,7 +169,7 @@ Eigen::Affine3d siteFromColmapModel(const ScanOptions& options, const std::optio
 
 /// Simulates the initial pattern over the scene, or reads the COLMAP workspace (placed in the
 /// site's frame by siteFromColmapModel: poses moved, depths scaled).
-InitialScan runInitialScan(const Job& job, const ScanOptions& options);
+InitialScan runInitialScan(const Job& job, const ScanOptions& options, const StopToken& stop = {});
 
 /// The view pose (position, yaw, pitch) closest to a camera pose: its optical axis, roll dropped.
 ViewPose viewPoseOf(const Eigen::Isometry3d& world_from_camera);
@@ -189,6 +190,7 @@ double autoResolution(const Job& job);
 MapParams mapParamsFor(const Job& job, const InitialScan& scan, MapParams base, bool auto_max_range);
 
 /// Integrates all images into a new map. Writes the integration time (s) if asked.
-OccupancyMap buildMap(const InitialScan& scan, const MapParams& params, double* integration_s = nullptr);
+OccupancyMap buildMap(const InitialScan& scan, const MapParams& params, double* integration_s = nullptr,
+                      const StopToken& stop = {});
 
 }  // namespace plan3d

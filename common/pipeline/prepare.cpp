@@ -28,12 +28,19 @@ Preparation::Preparation(PrepareOptions options, Progress progress)
 Preparation::~Preparation() = default;
 
 const Job& Preparation::job() {
-  if (!job_) job_ = loadJob(options_.site);
+  if (!job_) {
+    stop_.check("the job (scene and site)");
+    job_ = loadJob(options_.site);
+  }
   return *job_;
 }
 
 const InitialScan& Preparation::scan() {
-  if (!scan_) scan_ = runInitialScan(job(), options_.scan);
+  if (!scan_) {
+    const Job& j = job();
+    if (progress_) progress_("the initial scan", 0, 0);
+    scan_ = runInitialScan(j, options_.scan, stop_);
+  }
   return *scan_;
 }
 
@@ -66,19 +73,25 @@ void Preparation::useMap(std::unique_ptr<OccupancyMap> map) {
 
 const OccupancyMap& Preparation::map() {
   if (map_) return *map_;
+  stop_.check("the map");
   if (!options_.map_file.empty()) {
     // A saved map needs no scan: its resolution is the file's, and nothing more is integrated.
     map_ = std::make_unique<OccupancyMap>(OccupancyMap::load(options_.map_file, MapParams()));
   } else {
-    map_ = std::make_unique<OccupancyMap>(buildMap(scan(), mapParams(), &integration_s_));
+    const InitialScan& s = scan();
+    const MapParams& mp = mapParams();
+    if (progress_) progress_("the map", 0, s.images.size());
+    map_ = std::make_unique<OccupancyMap>(buildMap(s, mp, &integration_s_, stop_));
   }
   return *map_;
 }
 
 const FreeSpace& Preparation::space() {
   if (!space_) {
+    const OccupancyMap& m = map();
+    stop_.check("the free space");
     Stopwatch w;
-    space_ = std::make_unique<FreeSpace>(map(), job(), graph_options_.candidates.drone,
+    space_ = std::make_unique<FreeSpace>(m, job(), graph_options_.candidates.drone,
                                          graph_options_.graph.motion.check_step_m);
     stats_.grid_s = w.seconds();
   }
@@ -88,6 +101,7 @@ const FreeSpace& Preparation::space() {
 const ObservableSurface& Preparation::surface() {
   if (!surface_) {
     const VoxelGrid& grid = space().grid;
+    stop_.check("the surface");
     Stopwatch w;
     surface_ = std::make_unique<ObservableSurface>(grid, job().roi);
     stats_.surface_s = w.seconds();
@@ -98,6 +112,7 @@ const ObservableSurface& Preparation::surface() {
 ScoringContext& Preparation::scoring() {
   if (!scoring_) {
     const ObservableSurface& s = surface();
+    stop_.check("the normals");
     NormalsMesh normals = makeNormalsMesh(graph_options_, job().scene, [this]() -> const InitialScan& { return scan(); });
     scoring_ = std::make_unique<ScoringContext>(s, std::move(normals), graph_options_.scoring);
     if (make_scorer) scoring_->remote = make_scorer(*this);
@@ -142,7 +157,7 @@ const ViewpointGraph& Preparation::graph() {
   const std::vector<ViewPose> seeds = graph_options_.seeds.empty() ? scan().views : std::vector<ViewPose>{};
   const ScoringContext& s = scoring();
   const GraphBuildStats before = stats_;
-  graph_ = buildCandidateGraph(job(), seeds, map(), space(), s, graph_options_, &stats_, progress_);
+  graph_ = buildCandidateGraph(job(), seeds, map(), space(), s, graph_options_, &stats_, progress_, stop_);
   stats_.grid_s = before.grid_s;
   stats_.surface_s = before.surface_s;
   return *graph_;

@@ -10,6 +10,7 @@
 #include <optional>
 #include <string>
 
+#include "core/stop.hpp"
 #include "pipeline/graph_build.hpp"
 #include "pipeline/job.hpp"
 
@@ -78,6 +79,10 @@ class Preparation {
   void useMap(std::unique_ptr<OccupancyMap> map);
   /// Uses this graph instead of loading or building one; checked against the map like a loaded one.
   void useGraph(ViewpointGraph graph, const std::string& source = "graph");
+  /// Cancel flag and deadline for every stage still to be built (scan, map, candidates, scoring,
+  /// motions): a stage stopped throws Stopped naming it, and the stages built so far stay valid.
+  void setStop(const StopToken& stop) { stop_ = stop; }
+  const StopToken& stopToken() const { return stop_; }
   /// A scoring function for this job (e.g. remote workers), made when the scoring context is.
   std::function<ScoringContext::ScoreFunction(Preparation&)> make_scorer;
 
@@ -91,6 +96,7 @@ class Preparation {
   PrepareOptions options_;
   GraphOptions graph_options_;
   Progress progress_;
+  StopToken stop_;
   std::optional<Job> job_;
   std::optional<InitialScan> scan_;
   std::optional<MapParams> map_params_;

@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "core/stop.hpp"
 #include "motion/graph.hpp"
 #include "planning/objective.hpp"
 
@@ -30,14 +31,10 @@ struct PlannerProgress {
   double cost_m = 0;
 };
 
-struct PlannerControl {
-  std::chrono::steady_clock::time_point deadline = std::chrono::steady_clock::time_point::max();
-  const std::atomic<bool>* cancel = nullptr;
+/// When to stop planning (StopToken's cancel flag and deadline) and whom to tell how it goes.
+struct PlannerControl : StopToken {
   std::function<void(const PlannerProgress&)> progress;  ///< called from the planning thread
 
-  bool cancelled() const { return cancel != nullptr && cancel->load(); }
-  bool expired() const { return std::chrono::steady_clock::now() > deadline; }
-  bool stop() const { return cancelled() || expired(); }
   PlanStatus stopStatus() const { return cancelled() ? PlanStatus::kCancelled : PlanStatus::kTimeout; }
   /// A control that stops `seconds` from now.
   static PlannerControl withTimeLimit(double seconds);

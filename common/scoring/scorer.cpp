@@ -268,13 +268,20 @@ ViewObservations RaycastScorer::score(const ViewPose& view, ScoringStats* stats)
 }
 
 std::vector<ViewObservations> RaycastScorer::scoreAll(const std::vector<ViewPose>& views, ScoringStats* stats,
-                                                      const std::function<void(size_t, size_t)>& progress) const {
+                                                      const std::function<void(size_t, size_t)>& progress,
+                                                      const StopToken& stop) const {
   Stopwatch watch;
   std::vector<ViewObservations> out(views.size());
   tbb::enumerable_thread_specific<ScoringStats> local_stats;
   std::atomic<size_t> done{0};
+  std::atomic<bool> stopped{false};
   std::mutex progress_mutex;
   tbb::parallel_for(size_t(0), views.size(), [&](size_t i) {
+    // A view (one ray per pixel) is the unit of work: once stopped, the rest are skipped.
+    if (stopped.load(std::memory_order_relaxed) || stop.stop()) {
+      stopped = true;
+      return;
+    }
     out[i] = score(views[i], &local_stats.local());
     const size_t n = ++done;
     if (progress && (n % 64 == 0 || n == views.size())) {
@@ -282,6 +289,7 @@ std::vector<ViewObservations> RaycastScorer::scoreAll(const std::vector<ViewPose
       progress(n, views.size());
     }
   });
+  if (stopped) stop.check("scoring");
   if (stats) {
     for (const ScoringStats& s : local_stats) {
       stats->views += s.views;

@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "core/camera.hpp"
+#include "core/stop.hpp"
 #include "mapping/occupancy_map.hpp"
 #include "scene/raycaster.hpp"
 #include "scoring/information.hpp"
@@ -42,8 +43,10 @@ class RaycastScorer {
 
   ViewObservations score(const ViewPose& view, ScoringStats* stats = nullptr) const;
   /// All views, in parallel. progress(done, total) is called from worker threads, serialised.
+  /// Throws Stopped ("scoring") when `stop` says so, seen between views.
   std::vector<ViewObservations> scoreAll(const std::vector<ViewPose>& views, ScoringStats* stats = nullptr,
-                                         const std::function<void(size_t, size_t)>& progress = {}) const;
+                                         const std::function<void(size_t, size_t)>& progress = {},
+                                         const StopToken& stop = {}) const;
 
   NormalSource normalSource() const { return mesh_ ? NormalSource::kMesh : NormalSource::kMap; }
   const InfoParams& params() const { return params_; }

@@ -147,7 +147,8 @@ ViewPose sampleOrientation(const Vec3& position, const Box3& roi, double std_sca
 }
 
 CandidateSet generateCandidates(const PositionValidator& validator, const Region& roi_region,
-                                const std::vector<ViewPose>& seeds, const CandidateParams& params) {
+                                const std::vector<ViewPose>& seeds, const CandidateParams& params,
+                                const StopToken& stop) {
   params.check();
   const Box3 roi = roi_region.bounds();
   std::mt19937_64 rng(params.seed);
@@ -197,7 +198,9 @@ CandidateSet generateCandidates(const PositionValidator& validator, const Region
   }
 
   const Vec3 axes[6] = {Vec3(1, 0, 0), Vec3(-1, 0, 0), Vec3(0, 1, 0), Vec3(0, -1, 0), Vec3(0, 0, 1), Vec3(0, 0, -1)};
+  size_t expanded = 0;
   while (!front.empty() && static_cast<int>(out.views.size()) < params.max_count) {
+    if (expanded++ % 256 == 0) stop.check("candidates");
     const Vec3 v = out.views[front.top().second].position_m;
     front.pop();
     const double step = stepAt(v);

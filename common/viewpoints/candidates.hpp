@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "core/stop.hpp"
 #include "core/camera.hpp"
 #include "core/drone.hpp"
 #include "core/geometry.hpp"
@@ -102,7 +103,9 @@ ViewPose sampleOrientation(const Vec3& position, const Box3& roi, double std_sca
 /// Alg. 2: a best-first front from the seeds (closest to the ROI first) steps along the six axis
 /// directions; positions that are invalid or too close to a candidate are dropped. Deterministic
 /// for params.seed. NOT thread safe (uses no shared state, but is serial by design).
+/// Throws Stopped ("candidates") when `stop` says so.
 CandidateSet generateCandidates(const PositionValidator& validator, const Region& roi,
-                                const std::vector<ViewPose>& seeds, const CandidateParams& params);
+                                const std::vector<ViewPose>& seeds, const CandidateParams& params,
+                                const StopToken& stop = {});
 
 }  // namespace plan3d

@@ -77,6 +77,7 @@ class Process {
     return true;
   }
   int exitCode() const { return code_; }
+  pid_t pid() const { return pid_; }
   std::string output() const {
     std::ifstream in(log_);
     std::stringstream s;

@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "forge.hpp"
+#include "io/graph_file.hpp"
 #include "process.hpp"
 #include "services/dds/convert.hpp"
 #include "services/dds/types.hpp"
@@ -124,6 +125,37 @@ TEST_CASE("the mapping process's latched map reaches a late joiner, the graph se
   CHECK(same.at("check").at("ok") == true);
   CHECK(same.at("map").at("graph_source") == "graph service (map update 0, the latest on rt/plan3d/graph)");
   CHECK(same.at("captures").get<size_t>() > 0);
+
+  // Nothing unchecked leaves the service: the graph file changed behind the graph service's back
+  // (every view moved to 0.5 m above the ground, into unknown space; the checksum made anew, so it
+  // loads) gives a plan whose safety recheck fails. The reply is an error naming the check, the
+  // client writes no plan, and the latched plan is still the last good one.
+  run({"echo", "plan", "--timeout", "30", "--json", (d / "latched_before.json").string()}, d / "echo_before.log");
+  std::vector<fs::path> files;
+  for (const auto& e : fs::directory_iterator(graphs)) files.push_back(e.path());
+  REQUIRE(files.size() == 1);
+  {
+    plan3d::ViewpointGraph tampered = plan3d::loadGraph(files[0].string());
+    for (plan3d::ViewPose& v : tampered.views) v.position_m.z() = 0.5;
+    plan3d::saveGraph(tampered, files[0].string());
+  }
+  {
+    Process refused(with(with({"call", "plan", "--map", "live", "--budget", "80", "--wait-service", "60", "--timeout",
+                               "600"},
+                              settings),
+                         {"--out", (d / "tampered.json").string()}),
+                    d / "call_tampered.log");
+    REQUIRE(refused.waitExit(std::chrono::seconds(600)));
+    INFO(refused.output());
+    CHECK(refused.exitCode() != 0);
+    CHECK(refused.output().find("the plan failed its safety recheck") != std::string::npos);
+    CHECK(refused.output().find("is not in known free space") != std::string::npos);
+    CHECK_FALSE(fs::exists(d / "tampered.json"));
+  }
+  run({"echo", "plan", "--timeout", "30", "--json", (d / "latched_after.json").string()}, d / "echo_after.log");
+  CHECK(readJson(d / "latched_after.json") == readJson(d / "latched_before.json"));
+  fs::remove(files[0]);  // the next request's graph is built anew on request
+
   std::vector<std::string> other_settings = settings;
   other_settings[3] = "150";  // --candidates
   run(with(with({"call", "plan", "--map", "live", "--budget", "80", "--wait-service", "60", "--timeout", "600"},
@@ -259,4 +291,41 @@ TEST_CASE("planner on one host, client and scoring worker on another (network na
   CHECK(planner.output().find("distributed") != std::string::npos);
   planner.stop();
   worker.stop();
+}
+
+TEST_CASE("SIGTERM stops the planner within 2 s: the running request is cancelled in its stage, the waiting one "
+          "answered, both told why", "[dds][processes]") {
+  const fs::path d = workDir("sigterm", 66);
+  Process planner({"serve", "planner", "--local-scoring"}, d / "planner.log");
+  // Full-size scoring of 3000 candidates: minutes of work on two cores, stopped within its scoring.
+  const std::vector<std::string> big = {"call", "plan", "--scene", "builtin:house", "--budget", "150", "--candidates",
+                                        "3000", "--seed", "3", "--wait-service", "60", "--timeout", "600", "--progress"};
+  Process running(with(big, {"--out", (d / "running.json").string()}), d / "running.log");
+  const auto until = std::chrono::steady_clock::now() + std::chrono::seconds(120);
+  while (running.output().find("progress: map and graph") == std::string::npos) {
+    REQUIRE(std::chrono::steady_clock::now() < until);
+    REQUIRE(running.running());
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  }
+  // A second client: its request waits in the queue (discovery and delivery take well under 3 s
+  // on loopback), while the first one goes into its scan, map or scoring.
+  Process waiting(with(big, {"--out", (d / "waiting.json").string()}), d / "waiting.log");
+  std::this_thread::sleep_for(std::chrono::seconds(3));
+  REQUIRE(planner.running());
+  const auto sent = std::chrono::steady_clock::now();
+  kill(planner.pid(), SIGTERM);
+  REQUIRE(planner.waitExit(std::chrono::seconds(30)));
+  const double exit_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - sent).count();
+  INFO("planner output:\n" << planner.output());
+  CHECK(exit_s <= 2.0);
+  CHECK(planner.exitCode() == 0);
+  REQUIRE(running.waitExit(std::chrono::seconds(30)));
+  REQUIRE(waiting.waitExit(std::chrono::seconds(30)));
+  INFO("running client:\n" << running.output() << "\nwaiting client:\n" << waiting.output());
+  CHECK(running.exitCode() != 0);
+  CHECK(running.output().find("cancelled during") != std::string::npos);
+  CHECK(running.output().find("the planner is stopping") != std::string::npos);
+  CHECK(waiting.exitCode() != 0);
+  CHECK(waiting.output().find("the planner is stopping") != std::string::npos);
+  CHECK_FALSE(fs::exists(d / "running.json"));
 }

@@ -37,7 +37,10 @@ void run(const Args& a) {
   PlannerControl control;
   g_cancel = false;
   control.cancel = &g_cancel;
-  std::signal(SIGINT, onInterrupt);  // Ctrl-C: the best plan so far, marked cancelled
+  // Ctrl-C: while preparing, stops with an error naming the stage; while planning, the best plan
+  // so far, marked cancelled.
+  p.setStop(control);
+  std::signal(SIGINT, onInterrupt);
   const PlanJobResult r = planJob(p, a.plan, control);
   std::signal(SIGINT, SIG_DFL);
   const Plan& plan = r.plan;

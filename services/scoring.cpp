@@ -73,11 +73,23 @@ void ScoringWorker::run(const std::atomic<bool>& stop) {
       if (dds::str(t.worker_) != status_.instance()) return;
       Pending p{t.job_, t.task_, t.first_, {}};
       try {
+        // A planner sends kTaskViews per task; anything bigger is not one of its tasks.
+        if (t.views_._length > ScoringCoordinator::kTaskViews)
+          throw InputError("scoring_task.views", toText(t.views_._length) + " views",
+                           "a task has at most " + toText(ScoringCoordinator::kTaskViews));
         for (uint32_t i = 0; i < t.views_._length; ++i)
           p.views.push_back(dds::fromMsg(t.views_._buffer[i], "scoring_task.views[" + toText(i) + "]"));
+        // Tasks may overtake their job, but a job that never comes must not pile them up: the
+        // oldest go first (their planner redoes a task that gets no answer).
+        if (pending_.size() >= kMaxPendingTasks) {
+          pending_.erase(pending_.begin());
+          if (++dropped_tasks_ % 100 == 1)
+            log("scoring", "dropped the oldest waiting task: " + toText(kMaxPendingTasks) + " wait for their job");
+        }
         pending_.push_back(std::move(p));
       } catch (const std::exception& e) {
         status_.error(e.what());
+        log("scoring", std::string("bad task: ") + e.what());
       }
     });
     // Score the tasks whose job is here (a task can overtake its job).

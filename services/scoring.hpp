@@ -51,6 +51,9 @@ class ScoringWorker {
     std::vector<ViewPose> views;
   };
   std::vector<Pending> pending_;
+  /// Tasks kept while their job has not come (a planner has ~views / 32 tasks of one job out).
+  static constexpr size_t kMaxPendingTasks = 1024;
+  size_t dropped_tasks_ = 0;
 };
 
 /// Tracks the services' status topic: which instances are alive, and which participant each

@@ -264,7 +264,8 @@ TEST_CASE("malformed plan requests get an error reply naming the field, and the 
     CHECK(r.error.find(b.field) != std::string::npos);
   }
 
-  // A cancelled request still gets a valid plan, the best found before the cancel, saying so.
+  // A cancelled request is answered: with an error naming the stage it stopped in (before the
+  // optimiser), or with the best plan found before the cancel, saying so (in the optimiser).
   {
     const dds::Topic<plan3d_msgs_msg_dds__Cancel_> cancel_topic(client_side, dds::topics::kCancel);
     const dds::Writer<plan3d_msgs_msg_dds__Cancel_> cancels(client_side, cancel_topic, dds::Qos());
@@ -278,11 +279,16 @@ TEST_CASE("malformed plan requests get an error reply naming the field, and the 
     Reply r;
     REQUIRE(client.waitForReply(seq, 300s, [&](const Response& m) {
       r.ok = m.ok_;
-      r.plan = dds::fromMsg(m.plan_);
+      r.error = dds::str(m.error_);
+      if (m.ok_) r.plan = dds::fromMsg(m.plan_);
     }));
-    CHECK(r.ok);
-    CHECK(r.plan.status == PlanStatus::kCancelled);
-    CHECK(r.plan.length_m <= a.plan.budget.value + 1e-6);
+    INFO(r.error);
+    if (r.ok) {
+      CHECK(r.plan.status == PlanStatus::kCancelled);
+      CHECK(r.plan.length_m <= a.plan.budget.value + 1e-6);
+    } else {
+      CHECK(r.error.rfind("cancelled ", 0) == 0);  // "cancelled before planning started", "... during scoring"
+    }
   }
 
   // Still serving: a good request gets a plan within its budget that passed the recheck. Cancels

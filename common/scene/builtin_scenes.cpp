@@ -69,4 +69,35 @@ TriangleMesh builtinStreet() {
   return m;
 }
 
+TriangleMesh builtinCanopy() {
+  TriangleMesh m;
+  // A petrol station: a 24 x 14 m canopy, 0.8 m thick, its underside at 5 m, on six pillars over
+  // open ground, with two pump islands under it; a 12 x 8 m shop, 4 m high, 6 m behind it (+y).
+  addBox(m, {-12, -7, 5.0}, {12, 7, 5.8});
+  for (double x : {-9.0, 0.0, 9.0})
+    for (double y : {-4.0, 4.0}) addBox(m, {x - 0.25, y - 0.25, 0}, {x + 0.25, y + 0.25, 5.0});
+  for (double x : {-4.5, 4.5}) {
+    addBox(m, {x - 2.5, -0.6, 0}, {x + 2.5, 0.6, 0.25});  // island kerb
+    for (double px : {x - 1.5, x + 1.5}) addBox(m, {px - 0.4, -0.3, 0.25}, {px + 0.4, 0.3, 2.0});  // pumps
+  }
+  addBox(m, {-6, 13, 0}, {6, 21, 4});
+  return m;
+}
+
+TriangleMesh builtinPorch() {
+  TriangleMesh m;
+  // A 10 x 8 m house, walls 5 m, gable roof to 8 m; along its whole south side (-y) a porch 4.5 m
+  // deep under a roof at 2.6 m, closed at both ends by side walls, open only to the south
+  // between three pillars. The front wall has a door and two window recesses under the porch.
+  addBox(m, {-5, -4, 0}, {5, 4, 5});
+  addGableRoof(m, {-5.4, -4.4, 5}, {5.4, 4.4, 8}, /*ridge_along_x=*/true);
+  addBox(m, {-5, -8.5, 2.6}, {5, -4, 2.9});                 // porch roof
+  addBox(m, {-5, -8.5, 0}, {-4.8, -4, 2.6});                // west side wall
+  addBox(m, {4.8, -8.5, 0}, {5, -4, 2.6});                  // east side wall
+  for (double x : {-2.5, 0.0, 2.5}) addBox(m, {x - 0.15, -8.4, 0}, {x + 0.15, -8.1, 2.6});  // pillars
+  addBox(m, {-0.6, -4.2, 0}, {0.6, -4.0, 2.2});             // door frame
+  for (double x : {-3.2, 3.2}) addBox(m, {x - 0.7, -4.15, 0.9}, {x + 0.7, -4.0, 2.0});  // window sills
+  return m;
+}
+
 }  // namespace plan3d

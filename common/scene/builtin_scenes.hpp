@@ -15,5 +15,20 @@ TriangleMesh builtinCourtyard();
 /// Two facing rows of five gabled houses across a 12 m street; every house has a porch roof on
 /// the street side.
 TriangleMesh builtinStreet();
+/// A petrol station: a large canopy on six pillars over open ground with pump islands under it,
+/// and a shop behind it. What an overhead pattern sees least: the ground and pumps under the canopy.
+TriangleMesh builtinCanopy();
+/// A house whose whole front is a deep porch (4.5 m, roof at 2.6 m) closed at both ends, with a
+/// door and windows under it: seen only from in front of it, low.
+TriangleMesh builtinPorch();
+
+/// The built-in scenes: "builtin:" + name.
+struct BuiltinScene {
+  const char* name;
+  TriangleMesh (*make)();
+};
+inline constexpr BuiltinScene kBuiltinScenes[] = {{"house", builtinHouse},   {"courtyard", builtinCourtyard},
+                                                  {"street", builtinStreet}, {"canopy", builtinCanopy},
+                                                  {"porch", builtinPorch}};
 
 }  // namespace plan3d

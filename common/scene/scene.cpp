@@ -125,7 +125,11 @@ TriangleMesh loadMesh(const std::string& path, const MeshLoadOptions& options) {
   return mesh;
 }
 
-std::vector<std::string> builtinSceneNames() { return {"house", "courtyard", "street"}; }
+std::vector<std::string> builtinSceneNames() {
+  std::vector<std::string> names;
+  for (const BuiltinScene& b : kBuiltinScenes) names.push_back(b.name);
+  return names;
+}
 
 Scene makeScene(std::string name, TriangleMesh mesh, MeshLoadOptions::Ground ground) {
   if (mesh.empty()) throw InputError("scene", name, "the scene holds no triangles");
@@ -190,17 +194,14 @@ Scene loadScene(const std::string& spec, const MeshLoadOptions& options) {
   const std::string prefix = "builtin:";
   if (spec.rfind(prefix, 0) == 0) {
     const std::string name = spec.substr(prefix.size());
-    TriangleMesh mesh;
-    if (name == "house") {
-      mesh = builtinHouse();
-    } else if (name == "courtyard") {
-      mesh = builtinCourtyard();
-    } else if (name == "street") {
-      mesh = builtinStreet();
-    } else {
-      throw InputError("scene", spec, "unknown built-in scene (known: builtin:house, "
-                                      "builtin:courtyard, builtin:street)");
+    const BuiltinScene* found = nullptr;
+    std::string known;
+    for (const BuiltinScene& b : kBuiltinScenes) {
+      if (name == b.name) found = &b;
+      known += std::string(known.empty() ? "" : ", ") + "builtin:" + b.name;
     }
+    if (!found) throw InputError("scene", spec, "unknown built-in scene (known: " + known + ")");
+    TriangleMesh mesh = found->make();
     return makeScene(spec, std::move(mesh), options.ground == MeshLoadOptions::Ground::kNever
                                                 ? MeshLoadOptions::Ground::kNever
                                                 : MeshLoadOptions::Ground::kAlways);

@@ -54,7 +54,7 @@ struct Scene {
   Region roi;               ///< default region of interest: the buildings, above the ground
 };
 
-/// Names of the built-in procedural scenes ("house", "courtyard", "street").
+/// Names of the built-in procedural scenes (kBuiltinScenes: "house", "courtyard", "street", "canopy", "porch").
 std::vector<std::string> builtinSceneNames();
 
 /// "builtin:NAME" builds a procedural scene; anything else is a mesh file path.

@@ -116,3 +116,22 @@ TEST_CASE("missing and malformed mesh files are clear errors", "[scene]") {
   bad.scale = -1;
   CHECK_THROWS_WITH(loadMesh(tempFile("cube2.obj", kCubeObj), bad), Catch::Contains("scale"));
 }
+
+TEST_CASE("builtin:canopy hides the ground and pumps under its canopy; builtin:porch its front wall", "[scene]") {
+  const Scene c = loadScene("builtin:canopy");
+  const MeshRaycaster cr(c.mesh);
+  // From above: the canopy's top at 5.8 m over the open ground under it.
+  CHECK(cr.castRay(Vec3(-2, -2, 30), Vec3(0, 0, -1)) == Approx(30 - 5.8));
+  // Horizontally under it, 1 m up, along a pump island: the first pump's side at x = -6.4.
+  CHECK(cr.castRay(Vec3(-30, 0, 1), Vec3(1, 0, 0)) == Approx(30 - 6.4));
+  // From the side, low, between the pillars: open up to a pump (its face at y = -0.3).
+  CHECK(cr.castRay(Vec3(-3, -30, 0.5), Vec3(0, 1, 0)) == Approx(30 - 0.3));
+
+  const Scene p = loadScene("builtin:porch");
+  const MeshRaycaster pr(p.mesh);
+  CHECK(pr.castRay(Vec3(0, -6, 30), Vec3(0, 0, -1)) == Approx(30 - 2.9));  // the porch roof
+  // Low, from the south between two pillars: the door frame at y = -4.2.
+  CHECK(pr.castRay(Vec3(-0.3, -30, 1.0), Vec3(0, 1, 0)) == Approx(30 - 4.2));
+  // From the side the porch is closed: its west wall at x = -5.
+  CHECK(pr.castRay(Vec3(-30, -6, 1.0), Vec3(1, 0, 0)) == Approx(30 - 5));
+}

@@ -36,7 +36,7 @@ struct SiteOptions {
   std::optional<Vec3> scene_offset_m;  ///< added to the mesh's coordinates before the CRS transform
   template <class V>
   void fields(V&& v) {
-    v(Field{"scene", "scene", "builtin:house|courtyard|street or a mesh file (OBJ, PLY, glTF ...)"}, scene);
+    v(Field{"scene", "scene", "builtin:house|courtyard|street|canopy|porch or a mesh file (OBJ, PLY, glTF ...)"}, scene);
     v(Field{"mesh", "", "mesh file loading"}, mesh);
     v(Field{"site_file", "site",
             "site: JSON (local or WGS84 zones, origin), or GeoJSON/KML/any OGR source (docs/FORMATS.md)"},

@@ -259,7 +259,7 @@ TEST_CASE("malformed plan requests get an error reply naming the field, and the 
     dds::Owned<Request> req;
     services::toRequest(a, req);
     if (b.raw) b.raw(*req);
-    const Reply r = call(client, req, 60s);
+    const Reply r = call(client, req, 600s);  // a liveness bound: some are refused only after the map (slow under TSan)
     CHECK_FALSE(r.ok);
     CHECK(r.error.find(b.field) != std::string::npos);
   }
@@ -349,7 +349,7 @@ TEST_CASE("a planner with a site of its own refuses a request's site of another 
     services::toRequest(a, req);
     dds_string_free(req->site_);
     req->site_ = dds::dupString(site);
-    return call(client, req, 60s);
+    return call(client, req, 600s);
   };
   const std::string roi = R"("roi": {"polygon_lonlat": [[4.3699, 51.99993], [4.3702, 51.99993], [4.3702, 52.00005]], "floor_m": 0, "ceiling_m": 9})";
   const Reply other = request(R"({"origin": {"latitude_deg": 52.001, "longitude_deg": 4.37, "height_m": 45}, )" + roi + "}");

@@ -424,6 +424,14 @@ bool OccupancyMapSync::Impl::adopt(const LatchedMap& l, const MapSequence& s) {
     std::lock_guard<std::mutex> lock(mutex);
     // Another writer (a restart) counts its own data: its stamps only.
     if (s.writer != previous_writer || before(newest_in_map, s.stamp)) newest_in_map = s.stamp;
+    if (previous_writer != 0 && s.writer != previous_writer && before(newest_in_map, newest_pose)) {
+      // The drone's images after the restarted service's map (after its snapshot, or all of
+      // them without one) were lost with the service that had them: none will come, so a
+      // caught-up map is one at the restarted service's stamp (caughtUp).
+      log("map_sync", "the mapping service restarted with data up to stamp " + toText(seconds(newest_in_map)) +
+                          " s: the drone's images up to " + toText(seconds(newest_pose)) + " s were lost with it");
+      newest_pose = newest_in_map;
+    }
     map = std::move(fresh);
     sequence = s.sequence;
     scans = s.scans;

@@ -70,7 +70,8 @@ class OccupancyMapSync {
   /// stamp holds that image, even one that changed no voxel. True before a map (there is nothing
   /// to wait for: whether a map will come is waitForMap's question). Optionally
   /// gives both stamps (s). An image the mapping service dropped (malformed) keeps it false
-  /// until a later one is in.
+  /// until a later one is in. When the service restarts (another writer's map), the images
+  /// whose poses came before it and are not in its map are lost for good: not waited for.
   bool caughtUp(double* newest_sent_s = nullptr, double* newest_in_map_s = nullptr) const;
   /// A copy of the current map, its update sequence and scan count.
   Snapshot snapshot() const;

@@ -2,9 +2,13 @@
 
 #include <chrono>
 #include <cstring>
+#include <filesystem>
 
 #include "core/error.hpp"
+#include "core/files.hpp"
+#include "core/timer.hpp"
 #include "services/dds/convert.hpp"
+#include "services/map_snapshot.hpp"
 #include "io/colmap.hpp"
 
 namespace plan3d::services {
@@ -12,17 +16,35 @@ namespace plan3d::services {
 using namespace std::chrono_literals;
 
 namespace {
-constexpr size_t kMaxPending = 64;  // parts waiting for their partners, per kind
-template <typename M>
-void bound(M& m) {
-  while (m.size() > kMaxPending) m.erase(m.begin());  // oldest stamps first
+// Log text of a stamp (s since the epoch, the sensor's clock).
+std::string stampText(const builtin_interfaces_msg_dds__Time_& t) { return toText(t.sec_ + 1e-9 * t.nanosec_); }
+}  // namespace
+
+void MappingOptions::check() const {
+  map.check();
+  requireNonNegative(publish_period_s, "publish_period");
+  requireNonNegative(map_period_s, "map_period");
+  requireNonNegative(snapshot_period_s, "snapshot_period");
+  // The camera model's largest side (16384 px) squared is the most an image can have anyway.
+  if (max_image_pixels < 1 || max_image_pixels > uint64_t(16384) * 16384)
+    throw InputError("max_image_pixels", toText(max_image_pixels), "must be within [1, 16384^2]");
+  if (max_cloud_points < 1 || max_cloud_points > uint64_t(1) << 32)
+    throw InputError("max_cloud_points", toText(max_cloud_points), "must be within [1, 2^32]");
+  if (max_pending_parts < 1 || max_pending_parts > 100000)
+    throw InputError("max_pending_parts", toText(max_pending_parts), "must be within [1, 100000]");
+}
+
+namespace {
+const MappingOptions& checked(const MappingOptions& o) {
+  o.check();
+  return o;
 }
 }  // namespace
 
 MappingService::MappingService(const dds::Participant& p, StatusPublisher& status, const MappingOptions& o)
     : status_(status),
-      options_(o),
-      map_(o.map_file.empty() ? OccupancyMap(o.map) : OccupancyMap::load(o.map_file, o.map)),
+      options_(checked(o)),
+      map_(o.map),
       image_topic_(p, dds::topics::kDepthImage),
       info_topic_(p, dds::topics::kDepthCameraInfo),
       pose_topic_(p, dds::topics::kDepthPose),
@@ -39,12 +61,37 @@ MappingService::MappingService(const dds::Participant& p, StatusPublisher& statu
       octomaps_(p, octomap_topic_, dds::Qos(dds::Profile::kLatched)),
       updates_(p, update_topic_, dds::Qos(dds::Profile::kDefault)),
       map_sequences_(p, map_sequence_topic_, dds::Qos(dds::Profile::kLatched)) {
-  requireNonNegative(o.publish_period_s, "publish_period");
-  requireNonNegative(o.map_period_s, "map_period");
+  const std::string& snapshot = o.snapshot_file;
+  std::error_code ec;
+  if (!snapshot.empty() && std::filesystem::exists(snapshot, ec)) {
+    // A damaged snapshot is refused (InputError: the service does not start), as databases
+    // refuse a damaged log: starting empty would publish an empty map over the one every
+    // client holds, and the next snapshot would overwrite the only copy of what was mapped.
+    Stopwatch w;
+    MapSnapshot s = readMapSnapshot(snapshot, o.map);
+    map_ = std::move(s.map);
+    newest_data_stamp_ = s.newest_data_stamp;
+    last_map_stamp_ = s.last_map_stamp;
+    log("mapping", "resumed from snapshot " + snapshot + " in " + toText(w.seconds()) + " s: " + toText(map_.scans()) +
+                       " scans, data up to stamp " + stampText(newest_data_stamp_) +
+                       " s (what arrived after it is lost)" +
+                       (o.map_file.empty() && o.colmap_workspace.empty() ? ""
+                                                                          : "; --map / --colmap-workspace not read: "
+                                                                            "the snapshot holds them"));
+    return;
+  }
+  if (!o.map_file.empty()) map_ = OccupancyMap::load(o.map_file, o.map);
   if (!o.colmap_workspace.empty()) {
     const ColmapWorkspace ws = readColmapWorkspace(o.colmap_workspace);
     for (const PosedDepth& im : ws.images) map_.integrate(im);
     log("mapping", "integrated " + toText(ws.images.size()) + " COLMAP depth maps");
+  }
+  if (!snapshot.empty()) {
+    // The first snapshot now: a folder it cannot be written to is an error at start, not at
+    // the first save, and a crash from here on resumes with the map started from.
+    encodeMapSnapshot(map_, newest_data_stamp_, last_map_stamp_, &snapshot_bytes_);
+    writeFileDurably(snapshot, snapshot_bytes_, "snapshot");
+    log("mapping", "no snapshot at " + snapshot + " yet: started a new one (" + toText(map_.scans()) + " scans)");
   }
 }
 
@@ -53,6 +100,7 @@ void MappingService::integrate(const ScanPoints& scan, const Stamp& stamp) {
   map_.integrate(scan, nullptr, &changes);
   for (const auto& c : changes) changed_.add(c.key, c.after);
   map_dirty_ = true;  // even with no change: the map's sequence sample carries the scan count
+  snapshot_dirty_ = true;
   if (stamp > Stamp{newest_data_stamp_.sec_, newest_data_stamp_.nanosec_})
     newest_data_stamp_ = {stamp.first, stamp.second};
   last_data_ = std::chrono::steady_clock::now();
@@ -61,20 +109,30 @@ void MappingService::integrate(const ScanPoints& scan, const Stamp& stamp) {
 }
 
 void MappingService::tryDepth(const Stamp& s) {
-  auto d = depth_.find(s);
-  auto k = info_.find(s);
-  auto t = pose_.find(s);
-  if (d == depth_.end() || k == info_.end() || t == pose_.end()) return;
+  const DepthImage* d = depth_.find(s);
+  const CameraIntrinsics* k = info_.find(s);
+  const Eigen::Isometry3d* t = pose_.find(s);
+  if (d == nullptr || k == nullptr || t == nullptr) return;
   PosedDepth pd;
-  pd.depth = std::move(d->second);
-  pd.intrinsics = k->second;
-  pd.world_from_camera = t->second;
-  depth_.erase(d);
-  info_.erase(k);
-  pose_.erase(t);
+  pd.depth = depth_.take(s);
+  pd.intrinsics = info_.take(s);
+  pd.world_from_camera = pose_.take(s);
   if (pd.intrinsics.width_px != pd.depth.width_px || pd.intrinsics.height_px != pd.depth.height_px)
     throw InputError("camera_info.width", toText(pd.intrinsics.width_px), "differs from the image's width");
   integrate(pointsFromDepth(pd), s);
+}
+
+template <typename T>
+void MappingService::keep(PendingParts<T>& parts, const Stamp& s, T part, const char* what) {
+  const size_t dropped = parts.put(s, std::move(part), options_.max_pending_parts);
+  if (dropped == 0) return;
+  dropped_parts_ += dropped;
+  // A log line at the first drop and at each doubling: a flood cannot flood the log.
+  if (dropped_parts_ < next_drop_log_) return;
+  next_drop_log_ = 2 * dropped_parts_;
+  log("mapping", std::string("dropped the earliest waiting ") + what + ": more than max_pending_parts = " +
+                     toText(options_.max_pending_parts) + " waiting for their partners (dropped so far: " +
+                     toText(dropped_parts_) + ")");
 }
 
 void MappingService::publishMap() {
@@ -140,10 +198,59 @@ void MappingService::publishDue() {
   }
 }
 
+void MappingService::snapshotDue(bool at_exit) {
+  if (options_.snapshot_file.empty()) return;
+  if (saving_.valid()) {  // the save under way: its outcome once it is done (at exit: wait)
+    if (!at_exit && saving_.wait_for(0s) != std::future_status::ready) return;
+    try {
+      saving_.get();
+    } catch (const std::exception& e) {
+      snapshot_dirty_ = true;  // again at the next period
+      status_.error(std::string("snapshot: ") + e.what());
+      log("mapping", std::string("snapshot not saved: ") + e.what());
+    }
+  }
+  const auto now = std::chrono::steady_clock::now();
+  if (!snapshot_dirty_) return;
+  if (!at_exit && (options_.snapshot_period_s <= 0 ||
+                   now - last_snapshot_ < std::chrono::duration<double>(options_.snapshot_period_s)))
+    return;
+  // Serialised here (a consistent copy; the map changes as soon as the loop goes on), written
+  // and synced beside the loop: the disk's time is not the integration's.
+  Stopwatch encoding;
+  encodeMapSnapshot(map_, newest_data_stamp_, last_map_stamp_, &snapshot_bytes_);
+  const double encode_s = encoding.seconds();
+  snapshot_dirty_ = false;
+  last_snapshot_ = now;
+  const std::string path = options_.snapshot_file, scans = toText(map_.scans()), stamp = stampText(newest_data_stamp_);
+  // The buffer is the loop's again once the save is reaped (it keeps its capacity).
+  const std::string* bytes = &snapshot_bytes_;
+  auto save = [bytes, path, scans, stamp, encode_s] {
+    Stopwatch writing;
+    writeFileDurably(path, *bytes, "snapshot");
+    log("mapping", "snapshot of " + scans + " scans (data up to stamp " + stamp + " s) saved to " + path + ": " +
+                       toText(bytes->size()) + " bytes, encoded in " + toText(encode_s) + " s, written and synced in " +
+                       toText(writing.seconds()) + " s");
+  };
+  if (!at_exit) {
+    saving_ = std::async(std::launch::async, save);
+    return;
+  }
+  try {
+    save();
+  } catch (const std::exception& e) {
+    log("mapping", std::string("snapshot not saved at exit: ") + e.what());
+  }
+}
+
 void MappingService::run(const std::atomic<bool>& stop) {
   log("mapping", "integrating depth (" + std::string(dds::topics::kDepthImage) + ") and points (" +
-                     dds::topics::kPoints + ")");
+                     dds::topics::kPoints + ")" +
+                     (options_.snapshot_file.empty() ? std::string(", no snapshots")
+                                                      : ", snapshots to " + options_.snapshot_file + " every " +
+                                                            toText(options_.snapshot_period_s) + " s"));
   last_update_ = last_map_ = std::chrono::steady_clock::now() - 1h;
+  last_snapshot_ = std::chrono::steady_clock::now();
   auto guard = [&](const char* what, const std::function<void()>& f) {
     try {
       f();
@@ -152,63 +259,54 @@ void MappingService::run(const std::atomic<bool>& stop) {
       log("mapping", std::string("dropped ") + what + ": " + e.what());
     }
   };
+  auto stampOf = [](const std_msgs_msg_dds__Header_& h) { return Stamp{h.stamp_.sec_, h.stamp_.nanosec_}; };
   while (!stop) {
     images_.take([&](const sensor_msgs_msg_dds__Image_& m, const dds_sample_info_t&) {
       guard("image", [&] {
-        const Stamp s{m.header_.stamp_.sec_, m.header_.stamp_.nanosec_};
-        depth_[s] = dds::depthFromMsg(m);
-        bound(depth_);
+        const Stamp s = stampOf(m.header_);
+        keep(depth_, s, dds::depthFromMsg(m, options_.max_image_pixels), "depth image");
         tryDepth(s);
       });
     });
     infos_.take([&](const sensor_msgs_msg_dds__CameraInfo_& m, const dds_sample_info_t&) {
       guard("camera info", [&] {
-        const Stamp s{m.header_.stamp_.sec_, m.header_.stamp_.nanosec_};
-        info_[s] = dds::intrinsicsFromMsg(m);
-        bound(info_);
+        const Stamp s = stampOf(m.header_);
+        keep(info_, s, dds::intrinsicsFromMsg(m), "camera info");
         tryDepth(s);
       });
     });
     poses_.take([&](const geometry_msgs_msg_dds__PoseStamped_& m, const dds_sample_info_t&) {
       guard("pose", [&] {
-        const Stamp s{m.header_.stamp_.sec_, m.header_.stamp_.nanosec_};
-        pose_[s] = dds::poseFromMsg(m.pose_, "pose");
-        bound(pose_);
+        const Stamp s = stampOf(m.header_);
+        keep(pose_, s, dds::poseFromMsg(m.pose_, "pose"), "depth pose");
         tryDepth(s);
       });
     });
     origins_.take([&](const geometry_msgs_msg_dds__PoseStamped_& m, const dds_sample_info_t&) {
       guard("points origin", [&] {
-        const Stamp s{m.header_.stamp_.sec_, m.header_.stamp_.nanosec_};
-        origin_[s] = dds::poseFromMsg(m.pose_, "points_origin").translation();
-        bound(origin_);
-        auto c = clouds_.find(s);
-        if (c != clouds_.end()) {
-          ScanPoints scan = std::move(c->second);
-          scan.origins_m = {origin_[s].cast<float>()};
-          clouds_.erase(c);
-          origin_.erase(s);
-          integrate(scan, s);
-        }
+        const Stamp s = stampOf(m.header_);
+        const Vec3 origin = dds::poseFromMsg(m.pose_, "points_origin").translation();
+        if (clouds_.find(s) == nullptr) return keep(origin_, s, origin, "points origin");
+        ScanPoints scan = clouds_.take(s);
+        scan.origins_m = {origin.cast<float>()};
+        integrate(scan, s);
       });
     });
     points_.take([&](const sensor_msgs_msg_dds__PointCloud2_& m, const dds_sample_info_t&) {
       guard("points", [&] {
-        const Stamp s{m.header_.stamp_.sec_, m.header_.stamp_.nanosec_};
-        auto o = origin_.find(s);
-        ScanPoints scan = dds::fromMsg(m, o != origin_.end() ? o->second : Vec3::Zero());
-        if (o != origin_.end()) {
-          origin_.erase(o);
-          integrate(scan, s);
-        } else {
-          clouds_[s] = std::move(scan);
-          bound(clouds_);
-        }
+        const Stamp s = stampOf(m.header_);
+        const Vec3* o = origin_.find(s);
+        ScanPoints scan = dds::fromMsg(m, o != nullptr ? *o : Vec3::Zero(), options_.max_cloud_points);
+        if (o == nullptr) return keep(clouds_, s, std::move(scan), "point cloud");
+        origin_.take(s);
+        integrate(scan, s);
       });
     });
     guard("publish", [&] { publishDue(); });
+    guard("snapshot", [&] { snapshotDue(false); });
     images_.waitForData(50ms);
   }
+  snapshotDue(true);
 }
 
 }  // namespace plan3d::services

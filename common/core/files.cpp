@@ -1,5 +1,8 @@
 #include "core/files.hpp"
 
+#include <fcntl.h>
+#include <unistd.h>
+
 #include <cerrno>
 #include <cstdlib>
 #include <cstring>
@@ -36,6 +39,49 @@ void writeFileAtomic(const std::string& path, const std::function<void(std::ostr
     fs::remove(tmp, ec);
     throw InputError(what, path, "cannot move the written file into place: " + ec.message());
   }
+}
+
+void writeFileDurably(const std::string& path, const std::string& bytes, const std::string& what) {
+  namespace fs = std::filesystem;
+  const fs::path target(path);
+  std::error_code ec;
+  if (target.has_parent_path()) {
+    fs::create_directories(target.parent_path(), ec);
+    if (ec) throw InputError(what, path, "cannot create the folder: " + ec.message());
+  }
+  const std::string tmp = target.string() + ".tmp";
+  auto fail = [&](const std::string& doing) {
+    const std::string why = std::strerror(errno);
+    fs::remove(tmp, ec);
+    throw InputError(what, path, doing + ": " + why);
+  };
+  const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
+  if (fd < 0) fail("cannot open " + tmp + " for writing");
+  for (size_t done = 0; done < bytes.size();) {
+    const ssize_t n = ::write(fd, bytes.data() + done, bytes.size() - done);
+    if (n < 0 && errno == EINTR) continue;
+    if (n <= 0) {
+      const int e = errno;
+      ::close(fd);
+      errno = e;
+      fail("write failed (disk full?)");
+    }
+    done += static_cast<size_t>(n);
+  }
+  if (::fsync(fd) != 0) {
+    const int e = errno;
+    ::close(fd);
+    errno = e;
+    fail("cannot sync the written file to disk");
+  }
+  if (::close(fd) != 0) fail("cannot close the written file");
+  if (::rename(tmp.c_str(), target.c_str()) != 0) fail("cannot move the written file into place");
+  // The rename is on disk once the folder is.
+  const std::string folder = target.has_parent_path() ? target.parent_path().string() : ".";
+  const int dir = ::open(folder.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
+  const bool synced = dir >= 0 && ::fsync(dir) == 0;
+  if (dir >= 0) ::close(dir);
+  if (!synced) throw InputError(what, path, "cannot sync its folder (the rename) to disk: " + std::string(std::strerror(errno)));
 }
 
 std::string readFile(const std::string& path, const std::string& what) {

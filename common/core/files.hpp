@@ -13,6 +13,11 @@ namespace plan3d {
 void writeFileAtomic(const std::string& path, const std::function<void(std::ostream&)>& write,
                      const std::string& what = "output file");
 
+/// As writeFileAtomic, and on disk when it returns: the temporary file is fsynced before the
+/// rename and its folder after it, so that a crash or power loss leaves the old file or the new
+/// one, whole (a rename alone can reach the disk before the data it names).
+void writeFileDurably(const std::string& path, const std::string& bytes, const std::string& what = "output file");
+
 /// Reads a whole file; throws InputError (field `what`) if it is missing or unreadable.
 std::string readFile(const std::string& path, const std::string& what = "input file");
 

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cassert>
+#include <cstring>
 
 namespace plan3d {
 namespace {
@@ -268,6 +269,35 @@ void ObservedOcTree::copyFrom(const ObservedOcTree& other) {
   }
   tree_size = nodes;
   size_changed = true;
+}
+
+std::ostream& ObservedOcTree::writeData(std::ostream& s) const {
+  if (root == nullptr) return s;
+  constexpr size_t kNodeBytes = sizeof(float) + sizeof(uint16_t) + 1;
+  // Written in chunks of a buffer reused: no copy of the whole data in fresh memory.
+  char buffer[4096 * kNodeBytes];
+  size_t used = 0;
+  // Depth first, children in index order, as OctoMap's writeNodesRecurs (a stack: no recursion).
+  std::vector<const ObservedNode*> stack{root};
+  while (!stack.empty()) {
+    const ObservedNode* node = stack.back();
+    stack.pop_back();
+    char* bytes = buffer + used;
+    std::memcpy(bytes, &node->value, sizeof(float));
+    std::memcpy(bytes + sizeof(float), &node->observations_, sizeof(uint16_t));
+    uint8_t children = 0;
+    for (unsigned k = 0; k < 8; ++k)
+      if (nodeChildExists(node, k)) children |= static_cast<uint8_t>(1u << k);
+    bytes[kNodeBytes - 1] = static_cast<char>(children);
+    used += kNodeBytes;
+    if (used == sizeof buffer) {
+      s.write(buffer, static_cast<std::streamsize>(used));
+      used = 0;
+    }
+    for (unsigned k = 8; k-- > 0;)
+      if (children & (1u << k)) stack.push_back(getNodeChild(node, k));
+  }
+  return s.write(buffer, static_cast<std::streamsize>(used));
 }
 
 void ObservedOcTree::setRecurs(ObservedNode* node, bool just_created, unsigned depth, const octomap::OcTreeKey& key,

@@ -90,6 +90,12 @@ class ObservedOcTree : public octomap::OccupancyOcTreeBase<ObservedNode> {
   /// the children as plain OcTreeDataNode, losing the counts.
   void copyFrom(const ObservedOcTree& other);
 
+  /// The node data of a .ot file: the bytes OctoMap's OcTreeBaseImpl::writeData writes (each
+  /// node's log-odds, count and child bits, depth first), written to the stream in chunks.
+  /// OctoMap's own makes three stream calls per node (10 M on the house map), which the mapping
+  /// service's snapshot pays on its integration loop.
+  std::ostream& writeData(std::ostream& s) const override;
+
   /// Sets one voxel (a leaf at full depth) to a log-odds value and an observation count. A pruned
   /// node on its path is expanded first, as updateNode does; on the way back inner nodes are
   /// pruned or take the maximum of their children (lazy_eval = false semantics, the same rule

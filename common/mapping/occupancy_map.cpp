@@ -429,6 +429,39 @@ void OccupancyMap::save(const std::string& path) const {
   }, "map file");
 }
 
+namespace {
+// An output stream buffer that appends to a string (its capacity is the caller's to reserve).
+class AppendBuf : public std::streambuf {
+ public:
+  explicit AppendBuf(std::string* out) : out_(out) {}
+
+ protected:
+  std::streamsize xsputn(const char* s, std::streamsize n) override {
+    out_->append(s, static_cast<size_t>(n));
+    return n;
+  }
+  int_type overflow(int_type c) override {
+    if (!traits_type::eq_int_type(c, traits_type::eof())) out_->push_back(traits_type::to_char_type(c));
+    return traits_type::not_eof(c);
+  }
+
+ private:
+  std::string* out_;
+};
+}  // namespace
+
+void OccupancyMap::appendFileBytes(std::string* out) const {
+  AppendBuf buf(out);
+  std::ostream stream(&buf);
+  if (!tree_->write(stream) || !stream) throw InputError("map", "", "OctoMap could not write the tree");
+}
+
+std::string OccupancyMap::fileBytes() const {
+  std::string out;
+  appendFileBytes(&out);
+  return out;
+}
+
 OccupancyMap OccupancyMap::load(const std::string& path, const MapParams& params) {
   std::error_code ec;
   if (!std::filesystem::is_regular_file(path, ec)) throw InputError("map file", path, "no such file");

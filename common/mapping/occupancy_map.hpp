@@ -144,6 +144,10 @@ class OccupancyMap {
   /// Writes an OctoMap .ot file (tree type "ObservedOcTree"), through a temporary file and a
   /// rename so that a failed write never leaves a partial file. Throws InputError on failure.
   void save(const std::string& path) const;
+  /// The bytes save() writes (fromFileBytes reads them back), appended to `out`: for a file
+  /// written elsewhere, or a consistent copy of a map that goes on changing.
+  void appendFileBytes(std::string* out) const;
+  std::string fileBytes() const;
   /// Reads a .ot file written by save(), or a plain OctoMap OcTree (.ot or .bt; counts start at
   /// 1 for observed voxels). The file's resolution wins over params.resolution_m.
   /// The header and the node data are checked before OctoMap reads them (mapping/octree_data.hpp):

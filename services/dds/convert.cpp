@@ -420,12 +420,17 @@ OccupancyMap fromMsg(const octomap_msgs_msg_dds__Octomap_& msg, const MapParams&
   return map;
 }
 
-DepthImage depthFromMsg(const sensor_msgs_msg_dds__Image_& image) {
+DepthImage depthFromMsg(const sensor_msgs_msg_dds__Image_& image, uint64_t max_pixels) {
   const std::string enc = str(image.encoding_);
   const size_t bytes = enc == "32FC1" ? 4 : (enc == "16UC1" ? 2 : 0);
   if (!bytes) throw InputError("image.encoding", enc, "must be 32FC1 (m) or 16UC1 (mm)");
+  // Each side as the camera model allows it (CameraIntrinsics::check), the whole as the reader does.
   if (image.width_ == 0 || image.height_ == 0 || image.width_ > 16384 || image.height_ > 16384)
     throw InputError("image.width", toText(image.width_) + "x" + toText(image.height_), "must be within [1, 16384]");
+  const uint64_t pixels = static_cast<uint64_t>(image.width_) * image.height_;
+  if (pixels > max_pixels)
+    throw InputError("image.width", toText(image.width_) + "x" + toText(image.height_) + " = " + toText(pixels) + " pixels",
+                     "more than max_image_pixels = " + toText(max_pixels));
   if (image.step_ < image.width_ * bytes || static_cast<uint64_t>(image.step_) * image.height_ > image.data_._length)
     throw InputError("image.data", toText(image.data_._length) + " bytes",
                      "too short for " + toText(image.height_) + " rows of step " + toText(image.step_));
@@ -472,9 +477,9 @@ Eigen::Isometry3d poseFromMsg(const geometry_msgs_msg_dds__Pose_& p, const std::
 }
 
 PosedDepth fromMsgs(const sensor_msgs_msg_dds__Image_& image, const sensor_msgs_msg_dds__CameraInfo_& info,
-                    const geometry_msgs_msg_dds__PoseStamped_& pose) {
+                    const geometry_msgs_msg_dds__PoseStamped_& pose, uint64_t max_pixels) {
   PosedDepth d;
-  d.depth = depthFromMsg(image);
+  d.depth = depthFromMsg(image, max_pixels);
   d.intrinsics = intrinsicsFromMsg(info);
   if (d.intrinsics.width_px != d.depth.width_px || d.intrinsics.height_px != d.depth.height_px)
     throw InputError("camera_info.width", toText(info.width_) + "x" + toText(info.height_), "differs from the image's size");
@@ -520,7 +525,7 @@ void toMsgs(const PosedDepth& d, sensor_msgs_msg_dds__Image_* image, sensor_msgs
   pose->pose_.orientation_ = {q.x(), q.y(), q.z(), q.w()};
 }
 
-ScanPoints fromMsg(const sensor_msgs_msg_dds__PointCloud2_& c, const Vec3& origin) {
+ScanPoints fromMsg(const sensor_msgs_msg_dds__PointCloud2_& c, const Vec3& origin, uint64_t max_points) {
   int off[3] = {-1, -1, -1};
   for (uint32_t i = 0; i < c.fields_._length; ++i) {
     const auto& f = c.fields_._buffer[i];
@@ -535,6 +540,9 @@ ScanPoints fromMsg(const sensor_msgs_msg_dds__PointCloud2_& c, const Vec3& origi
     if (off[a] < 0) throw InputError("points.fields", "missing x, y or z", "needs float32 x, y and z");
   if (c.is_bigendian_) throw InputError("points.is_bigendian", "true", "big-endian clouds are not supported");
   const uint64_t n = static_cast<uint64_t>(c.width_) * c.height_;
+  if (n > max_points)
+    throw InputError("points.width", toText(c.width_) + "x" + toText(c.height_) + " = " + toText(n) + " points",
+                     "more than max_cloud_points = " + toText(max_points));
   if (c.point_step_ < 12) throw InputError("points.point_step", toText(c.point_step_), "must be at least 12 (x, y, z)");
   // n * point_step can wrap (found by fuzzing: a reserve of 2^60 bytes); compare by division.
   if (n > c.data_._length / c.point_step_)

@@ -73,18 +73,20 @@ void toBinaryMsg(const OccupancyMap& map, octomap_msgs_msg_dds__Octomap_* out);
 /// Throws InputError naming the field for malformed messages.
 OccupancyMap fromMsg(const octomap_msgs_msg_dds__Octomap_& msg, const MapParams& params);
 
-/// The parts of a posed depth image, each checked: depth (32FC1 metres or 16UC1 millimetres),
+/// The parts of a posed depth image, each checked: depth (32FC1 metres or 16UC1 millimetres) of
+/// at most `max_pixels` pixels (the reader's limit: services::MappingOptions::max_image_pixels),
 /// camera (K; pixel centres at integers as in ROS), pose (world from camera, unit quaternion).
-DepthImage depthFromMsg(const sensor_msgs_msg_dds__Image_& image);
+DepthImage depthFromMsg(const sensor_msgs_msg_dds__Image_& image, uint64_t max_pixels);
 CameraIntrinsics intrinsicsFromMsg(const sensor_msgs_msg_dds__CameraInfo_& info);
 Eigen::Isometry3d poseFromMsg(const geometry_msgs_msg_dds__Pose_& pose, const std::string& field);
-/// A depth image with its camera and pose.
+/// A depth image (at most `max_pixels`) with its camera and pose.
 PosedDepth fromMsgs(const sensor_msgs_msg_dds__Image_& image, const sensor_msgs_msg_dds__CameraInfo_& info,
-                    const geometry_msgs_msg_dds__PoseStamped_& world_from_camera);
+                    const geometry_msgs_msg_dds__PoseStamped_& world_from_camera, uint64_t max_pixels);
 void toMsgs(const PosedDepth& d, sensor_msgs_msg_dds__Image_* image, sensor_msgs_msg_dds__CameraInfo_* info,
             geometry_msgs_msg_dds__PoseStamped_* pose);
-/// A point cloud (float32 x, y, z fields, world frame) with its sensor origin.
-ScanPoints fromMsg(const sensor_msgs_msg_dds__PointCloud2_& cloud, const Vec3& origin);
+/// A point cloud (float32 x, y, z fields, world frame) of at most `max_points` points (the
+/// reader's limit: services::MappingOptions::max_cloud_points) with its sensor origin.
+ScanPoints fromMsg(const sensor_msgs_msg_dds__PointCloud2_& cloud, const Vec3& origin, uint64_t max_points);
 void toMsg(const std::vector<Eigen::Vector3f>& points, sensor_msgs_msg_dds__PointCloud2_* out);
 
 void toMsg(const ViewObservations& o, plan3d_msgs_msg_dds__ScoredView_* out);

@@ -12,6 +12,7 @@
 #include "process.hpp"
 #include "scene/scene.hpp"
 #include "services/dds/convert.hpp"
+#include "services/mapping.hpp"
 
 using namespace plan3d;
 using namespace plan3d::test;
@@ -95,7 +96,7 @@ PosedDepth throughTheWire(const PosedDepth& image) {
   dds::Owned<sensor_msgs_msg_dds__CameraInfo_> info;
   dds::Owned<geometry_msgs_msg_dds__PoseStamped_> pose;
   dds::toMsgs(image, &*im, &*info, &*pose);
-  return dds::fromMsgs(*im, *info, *pose);
+  return dds::fromMsgs(*im, *info, *pose, services::MappingOptions{}.max_image_pixels);
 }
 
 }  // namespace

@@ -3,7 +3,8 @@
 // voxel states, a lost update is recovered from the latched map, malformed updates are rejected,
 // the service publishes no empty update, the sync is caught up only once the drone's images are
 // in, a restarted service's map replaces the sync's, and a live plan equals the offline plan on
-// the same images. Each DDS test case has its own domain (181-185, 49), away from the other
+// the same images; the service's input limits and its snapshots (a restart resumes from one).
+// Each DDS test case has its own domain (181-185, 49, 56, 57), away from the other
 // tests' (a mapping service of another test on the same domain would be a second source of
 // updates). Maps are compared voxel by voxel over all of space (both trees walked together).
 #include <catch2/catch.hpp>
@@ -17,10 +18,12 @@
 #include <thread>
 
 #include "core/error.hpp"
+#include "core/files.hpp"
 #include "mapping/voxel_changes.hpp"
 #include "pipeline/job.hpp"
 #include "services/dds/convert.hpp"
 #include "services/dds/types.hpp"
+#include "services/map_snapshot.hpp"
 #include "services/map_sync.hpp"
 #include "services/mapping.hpp"
 #include "services/planner.hpp"
@@ -119,8 +122,10 @@ void requireSameStates(const OccupancyMap& service, const OccupancyMap& synced, 
 /// Writes posed depth images to the mapping service (the three parts share a stamp).
 class Camera {
  public:
-  explicit Camera(const dds::Participant& p)
-      : image_topic_(p, dds::topics::kDepthImage),
+  /// @param stamp_s the stamp before the first image's (s)
+  explicit Camera(const dds::Participant& p, int32_t stamp_s = 0)
+      : stamp_(stamp_s),
+        image_topic_(p, dds::topics::kDepthImage),
         info_topic_(p, dds::topics::kDepthCameraInfo),
         pose_topic_(p, dds::topics::kDepthPose),
         images_(p, image_topic_, dds::Qos()),
@@ -141,21 +146,21 @@ class Camera {
   }
   void sendRest(const PosedDepth& image) { write(image, true); }
   int32_t stampS() const { return stamp_; }
-
- private:
-  void write(const PosedDepth& image, bool image_parts) {
+  /// Some of an image's parts, at a stamp of the caller's (s).
+  enum Part { kImage = 1, kInfo = 2, kPose = 4 };
+  void sendParts(const PosedDepth& image, int32_t stamp_s, int parts) {
     dds::Owned<sensor_msgs_msg_dds__Image_> im;
     dds::Owned<sensor_msgs_msg_dds__CameraInfo_> info;
     dds::Owned<geometry_msgs_msg_dds__PoseStamped_> pose;
     dds::toMsgs(image, &*im, &*info, &*pose);
-    for (auto* h : {&im->header_, &info->header_, &pose->header_}) h->stamp_ = {stamp_, 0};
-    if (image_parts) {
-      images_.write(*im);
-      infos_.write(*info);
-    } else {
-      poses_.write(*pose);
-    }
+    for (auto* h : {&im->header_, &info->header_, &pose->header_}) h->stamp_ = {stamp_s, 0};
+    if (parts & kImage) images_.write(*im);
+    if (parts & kInfo) infos_.write(*info);
+    if (parts & kPose) poses_.write(*pose);
   }
+
+ private:
+  void write(const PosedDepth& image, bool image_parts) { sendParts(image, stamp_, image_parts ? kImage | kInfo : kPose); }
 
   int32_t stamp_ = 0;
   dds::Topic<sensor_msgs_msg_dds__Image_> image_topic_;
@@ -599,7 +604,7 @@ TEST_CASE("a live plan equals the plan on the map the same images built offline:
     dds::Owned<sensor_msgs_msg_dds__CameraInfo_> info;
     dds::Owned<geometry_msgs_msg_dds__PoseStamped_> pose;
     dds::toMsgs(im, &*m, &*info, &*pose);
-    const PosedDepth wire = dds::fromMsgs(*m, *info, *pose);
+    const PosedDepth wire = dds::fromMsgs(*m, *info, *pose, services::MappingOptions{}.max_image_pixels);
     offline.integrate(wire);
     seeds.push_back(viewPoseOf(wire.world_from_camera));
   }
@@ -667,5 +672,212 @@ TEST_CASE("a live plan equals the plan on the map the same images built offline:
     CHECK(std::fabs(live.viewpoints[i].pose.pitch_rad - offline_plan.plan.viewpoints[i].pose.pitch_rad) < 1e-12);
   }
   CHECK(live.objective == offline_plan.plan.objective);
+  std::filesystem::remove_all(dir);
+}
+
+namespace {
+
+using StatusMsg = plan3d_msgs_msg_dds__ServiceStatus_;
+
+/// The last error of the service's status (rt/plan3d/status, 1 Hz) once it names `what`.
+std::string statusError(const dds::Reader<StatusMsg>& statuses, const std::string& what) {
+  std::string last;
+  const auto until = std::chrono::steady_clock::now() + 30s;
+  while (last.find(what) == std::string::npos && std::chrono::steady_clock::now() < until) {
+    statuses.waitForData(1s);
+    statuses.take([&](const StatusMsg& m, const dds_sample_info_t&) { last = dds::str(m.last_error_); });
+  }
+  return last;
+}
+
+/// Writes a point cloud and its sensor origin, both at `stamp_s`.
+void sendCloud(const dds::Writer<sensor_msgs_msg_dds__PointCloud2_>& clouds,
+               const dds::Writer<geometry_msgs_msg_dds__PoseStamped_>& origins, const ScanPoints& scan,
+               size_t points, int32_t stamp_s) {
+  std::vector<Eigen::Vector3f> pts;
+  for (size_t i = 0; i < points; ++i) pts.push_back(scan.points_m[i * (scan.points_m.size() / points)]);
+  dds::Owned<sensor_msgs_msg_dds__PointCloud2_> c;
+  dds::toMsg(pts, &*c);
+  c->header_.stamp_ = {stamp_s, 0};
+  dds::Owned<geometry_msgs_msg_dds__PoseStamped_> o;
+  dds::setHeader(&o->header_, "world");
+  o->header_.stamp_ = {stamp_s, 0};
+  dds::toMsg(Vec3(scan.origins_m[0].cast<double>()), &o->pose_.position_);
+  o->pose_.orientation_ = {0, 0, 0, 1};
+  origins.write(*o);
+  clouds.write(*c);
+}
+
+}  // namespace
+
+TEST_CASE("mapping service input limits: an image or a cloud over its limit is refused by name and the service "
+          "maps on; parts with future stamps do not push out a new part's partner",
+          "[dds][sync][limits]") {
+  constexpr dds_domainid_t kDomain = 56;
+  const InitialScan& scan = houseScan();
+  const dds::Participant service_side(kDomain);
+  services::StatusPublisher status(service_side, "mapping");
+  services::MappingOptions mo = mappingOptions(0);
+  mo.max_image_pixels = 80 * 60;  // the scan's images, not a pixel more
+  mo.max_cloud_points = 1000;
+  mo.max_pending_parts = 4;
+  services::MappingService mapping(service_side, status, mo);
+  const Running running(mapping);
+
+  const dds::Participant client(kDomain);
+  const services::OccupancyMapSync sync(client);
+  const dds::Topic<StatusMsg> status_topic(client, dds::topics::kStatus);
+  const dds::Reader<StatusMsg> statuses(client, status_topic, dds::Qos());
+  const dds::Topic<sensor_msgs_msg_dds__PointCloud2_> cloud_topic(client, dds::topics::kPoints);
+  const dds::Topic<geometry_msgs_msg_dds__PoseStamped_> origin_topic(client, dds::topics::kPointsOrigin);
+  const dds::Writer<sensor_msgs_msg_dds__PointCloud2_> clouds(client, cloud_topic, dds::Qos());
+  const dds::Writer<geometry_msgs_msg_dds__PoseStamped_> origins(client, origin_topic, dds::Qos());
+  REQUIRE(sync.waitForService(10s));
+  REQUIRE(clouds.waitForMatch(1, 10s));
+  REQUIRE(origins.waitForMatch(1, 10s));
+  REQUIRE(statuses.waitForMatch(1, 10s));
+  Camera camera(client);
+  using Part = Camera::Part;
+  constexpr int kAll = Part::kImage | Part::kInfo | Part::kPose;
+
+  PosedDepth big = scan.images[0];
+  big.depth = DepthImage(81, 60);
+  big.intrinsics = CameraIntrinsics::make(81, 60, 46);
+  camera.sendParts(big, 1, kAll);
+  {
+    const std::string e = statusError(statuses, "max_image_pixels");
+    INFO(e);
+    CHECK(e.find("image.width = 81x60 = 4860 pixels: more than max_image_pixels = 4800") != std::string::npos);
+  }
+  camera.sendParts(scan.images[0], 2, kAll);
+  CHECK(synced(sync, 1).sequence == 1);
+
+  const ScanPoints cloud = pointsFromDepth(scan.images[1]);
+  REQUIRE(cloud.points_m.size() > 2000);
+  sendCloud(clouds, origins, cloud, 1001, 3);
+  {
+    const std::string e = statusError(statuses, "max_cloud_points");
+    INFO(e);
+    CHECK(e.find("points.width = 1001x1 = 1001 points: more than max_cloud_points = 1000") != std::string::npos);
+  }
+  sendCloud(clouds, origins, cloud, 1000, 4);
+  synced(sync, 2);
+
+  // Images with stamps far ahead, none of them ever completed, then an image of now with its
+  // partners: the earliest arrivals make room, not the smallest stamps (which would drop the
+  // new image at once).
+  constexpr int32_t kFuture = 2000000000;
+  PosedDepth tiny = scan.images[0];
+  tiny.depth = DepthImage(2, 2);
+  tiny.intrinsics = CameraIntrinsics::make(2, 2, 2);
+  for (int32_t i = 0; i < 8; ++i) camera.sendParts(tiny, kFuture + i, Part::kImage);
+  camera.sendParts(scan.images[2], 5, Part::kImage);
+  camera.sendParts(scan.images[2], 5, Part::kInfo | Part::kPose);
+  synced(sync, 3);
+  // The same with poses: the flood first, then a pose of now, then its image.
+  for (int32_t i = 0; i < 8; ++i) camera.sendParts(tiny, kFuture + 100 + i, Part::kPose);
+  camera.sendParts(scan.images[3], 6, Part::kPose);
+  camera.sendParts(scan.images[3], 6, Part::kImage | Part::kInfo);
+  synced(sync, 4);
+  CHECK(sync.rejected() == 0);
+}
+
+TEST_CASE("mapping service snapshots: saved atomically while it maps, resumed by a new service with the same tree "
+          "and published again, followed by a client's sync; a damaged snapshot is refused by name",
+          "[dds][sync][snapshot]") {
+  constexpr dds_domainid_t kDomain = 57;
+  const InitialScan& scan = houseScan();
+  const std::filesystem::path dir = std::filesystem::path(PLAN3D_BINARY_DIR) / "test_out" / "mapping_snapshot";
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir);
+  const std::string file = (dir / "map.snapshot").string();
+  services::MappingOptions mo = mappingOptions(0);
+  mo.snapshot_file = file;
+  mo.snapshot_period_s = 0.2;
+
+  const dds::Participant client(kDomain);
+  const services::OccupancyMapSync sync(client);
+  std::unique_ptr<OccupancyMap> before;
+  std::string kept;  // the snapshot of three images
+  {
+    const dds::Participant service_side(kDomain);
+    services::StatusPublisher status(service_side, "mapping");
+    services::MappingService first(service_side, status, mo);
+    CHECK(services::readMapSnapshot(file, mo.map).map.scans() == 0);  // the first, at start
+    const Running running(first);
+    REQUIRE(sync.waitForService(10s));
+    Camera camera(client);
+    for (size_t i = 0; i < 3; ++i) camera.send(scan.images[i]);
+    synced(sync, 3);
+    // Saved within its period of the last image (read as the service renames it: whole).
+    size_t saved = 0;
+    const auto until = std::chrono::steady_clock::now() + 30s;
+    while (saved < 3 && std::chrono::steady_clock::now() < until) {
+      kept = readFile(file);
+      saved = services::decodeMapSnapshot(kept, file, mo.map).map.scans();
+      std::this_thread::sleep_for(20ms);
+    }
+    REQUIRE(saved == 3);
+    before = std::make_unique<OccupancyMap>(first.map().clone());  // (idle: all three are in)
+    // A fourth image the client sees in the map: the one a kill before the next snapshot loses.
+    camera.send(scan.images[3]);
+    synced(sync, 4);
+    CHECK(sync.caughtUp());
+  }
+  // Killed after the snapshot of three (this one stopped cleanly and saved all four: put the
+  // three back). A crash in a save leaves its temporary file: it is not what is resumed.
+  { std::ofstream(file, std::ios::binary | std::ios::trunc) << kept; }
+  { std::ofstream(file + ".tmp") << "half a snapshot"; }
+
+  {
+    const dds::Participant service_side(kDomain);
+    services::StatusPublisher status(service_side, "mapping");
+    services::MappingService second(service_side, status, mo);
+    // The very tree: log-odds and observation counts, not only the states.
+    CHECK(second.map().scans() == 3);
+    CHECK(second.map().fileBytes() == before->fileBytes());
+    const Running running(second);
+    // The sync that followed the first service takes the restarted one's map ...
+    const auto until = std::chrono::steady_clock::now() + 20s;
+    while (sync.resyncs() == 0 && std::chrono::steady_clock::now() < until) std::this_thread::sleep_for(10ms);
+    CHECK(sync.resyncs() == 1);
+    CHECK(sync.snapshot().scans == 3);
+    requireSameStates(*before, *sync.snapshot().map, "the sync after the restart");
+    // ... and knows the fourth image is lost: a live plan does not wait for it.
+    CHECK(sync.caughtUp());
+    // A late joiner gets the map from the latched topic ...
+    const dds::Participant later(kDomain);
+    const services::OccupancyMapSync late(later);
+    REQUIRE(late.waitForService(10s));
+    requireSameStates(*before, *synced(late, 3).map, "a late joiner after the restart");
+    // ... and both go on with the restarted service's updates.
+    Camera camera(client, 4);
+    camera.send(scan.images[4]);
+    requireSameStates(second.map(), *synced(sync, 4).map, "the sync, one image after the restart");
+    requireSameStates(second.map(), *synced(late, 4).map, "the late joiner, one image after the restart");
+    CHECK(sync.caughtUp());
+  }
+  // Stopped: the snapshot at exit holds the image after the restart.
+  const std::string good = readFile(file);
+  CHECK(services::decodeMapSnapshot(good, "good", mo.map).map.scans() == 4);
+
+  const dds::Participant service_side(kDomain);
+  services::StatusPublisher status(service_side, "mapping");
+  auto refused = [&](const std::string& bytes, const services::MappingOptions& o, const std::string& why) {
+    INFO(why);
+    { std::ofstream(file, std::ios::binary | std::ios::trunc) << bytes; }
+    CHECK_THROWS_WITH(services::MappingService(service_side, status, o),
+                      Catch::Contains("snapshot " + file) && Catch::Contains(why));
+    CHECK(readFile(file) == bytes);  // left as it was, for the operator to look at
+  };
+  std::string flipped = good;
+  flipped[good.size() / 2] ^= 0x10;
+  refused(flipped, mo, "damaged: the map's bytes sum to");
+  refused(good.substr(0, good.size() - 100), mo, "truncated: the description says");
+  refused("not a snapshot at all\n", mo, "not a plan3d mapping snapshot");
+  refused(good.substr(0, good.find('\n') + 10), mo, "truncated or damaged: no description line");
+  services::MappingOptions finer = mo;
+  finer.map.resolution_m = 0.2;
+  refused(good, finer, "resolution 0.4 m: differs from the service's 0.2 m");
   std::filesystem::remove_all(dir);
 }

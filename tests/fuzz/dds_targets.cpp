@@ -4,6 +4,7 @@
 #include "core/error.hpp"
 #include "mapping/voxel_changes.hpp"
 #include "services/dds/convert.hpp"
+#include "services/mapping.hpp"
 #include "services/requests.hpp"
 #include "targets.hpp"
 
@@ -35,7 +36,8 @@ void octomapMsg(const uint8_t* d, size_t n) {
 
 // The mapping service's depth input.
 void imageMsg(const uint8_t* d, size_t n) {
-  withSample<sensor_msgs_msg_dds__Image_>(d, n, [](const auto& m) { (void)dds::depthFromMsg(m); });
+  withSample<sensor_msgs_msg_dds__Image_>(
+      d, n, [](const auto& m) { (void)dds::depthFromMsg(m, services::MappingOptions{}.max_image_pixels); });
 }
 void cameraInfoMsg(const uint8_t* d, size_t n) {
   withSample<sensor_msgs_msg_dds__CameraInfo_>(d, n, [](const auto& m) { (void)dds::intrinsicsFromMsg(m); });
@@ -45,7 +47,7 @@ void poseMsg(const uint8_t* d, size_t n) {
 }
 void pointCloudMsg(const uint8_t* d, size_t n) {
   withSample<sensor_msgs_msg_dds__PointCloud2_>(d, n, [](const auto& m) {
-    const ScanPoints s = dds::fromMsg(m, Vec3::Zero());
+    const ScanPoints s = dds::fromMsg(m, Vec3::Zero(), services::MappingOptions{}.max_cloud_points);
     s.check("points");
   });
 }

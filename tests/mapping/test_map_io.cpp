@@ -6,8 +6,10 @@
 #include "mapping/occupancy_map.hpp"
 #include "mapping/voxel_changes.hpp"
 
+#include <iterator>
 #include <map>
 #include <random>
+#include <sstream>
 
 using namespace plan3d;
 namespace fs = std::filesystem;
@@ -50,6 +52,25 @@ TEST_CASE("maps save to .ot and load back with the same log-odds and counts", "[
   // The loaded map keeps integrating with the same sensor model.
   CHECK(back.tree().getClampingThresMax() == Approx(0.97));
   CHECK(back.tree().getOccupancyThres() == Approx(0.25));
+}
+
+TEST_CASE("plan3d's .ot node data is OctoMap's, byte for byte, and fileBytes what save writes", "[mapping]") {
+  const OccupancyMap map = sampleMap();
+  REQUIRE(map.tree().size() > 100);
+  std::ostringstream ours, octomaps;
+  map.tree().writeData(ours);
+  map.tree().octomap::OcTreeBaseImpl<ObservedNode, octomap::AbstractOccupancyOcTree>::writeData(octomaps);
+  CHECK(ours.str().size() == 7 * map.tree().size());
+  CHECK(ours.str() == octomaps.str());
+  const std::string path = tempPath("bytes.ot");
+  map.save(path);
+  std::ifstream in(path, std::ios::binary);
+  const std::string saved((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  CHECK(map.fileBytes() == saved);
+  const OccupancyMap empty;
+  std::ostringstream none;
+  empty.tree().writeData(none);
+  CHECK(none.str().empty());
 }
 
 TEST_CASE("plain OctoMap trees (.ot and .bt) load too", "[mapping]") {

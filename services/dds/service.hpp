@@ -101,6 +101,10 @@ class ServiceClient {
     return reply_reader_.waitForMatch(1, std::chrono::duration_cast<std::chrono::milliseconds>(
                                               deadline - std::chrono::steady_clock::now()));
   }
+  /// True while a server's request reader and reply writer are both matched: false once
+  /// discovery has lost them (a server that exited, or was killed: its participant's lease,
+  /// Cyclone's Discovery/LeaseDuration, 10 s by default, ran out).
+  bool serviceMatched() const { return request_writer_.matched() > 0 && reply_reader_.matched() > 0; }
   /// Sends a request (guid_ and seq_ are filled in); returns its seq_.
   int64_t send(Request& r) {
     r.guid_ = guid_;

@@ -1,7 +1,7 @@
 #pragma once
-// What the process tests share (test_processes.cpp, test_fly.cpp, test_security.cpp): plan3d run as
-// a child process with its output in a log file, a fresh work folder per test case with its own
-// ROS_DOMAIN_ID, two hosts made of network namespaces.
+// What the process tests share (test_processes.cpp, test_fly.cpp, test_security.cpp,
+// test_faults.cpp): plan3d run as a child process with its output in a log file, a fresh work
+// folder per test case with its own ROS_DOMAIN_ID, two hosts made of network namespaces.
 #include <fcntl.h>
 #include <signal.h>
 #include <sys/wait.h>
@@ -83,6 +83,8 @@ class Process {
     s << in.rdbuf();
     return s.str();
   }
+  /// Sends a signal (SIGKILL: the process dies as in a crash, with no clean-up of its own).
+  void sendSignal(int sig) { kill(pid_, sig); }
   void stop() {
     kill(pid_, SIGTERM);
     REQUIRE(waitExit(std::chrono::seconds(20)));

@@ -188,7 +188,10 @@ void addCallCommand(CLI::App& app) {
   CLI::App* cmd = call->add_subcommand("plan", "Request a plan from the planning service (plan3d/plan)");
   bindRequest(*cmd, a->request, a->flown_end);
   cmd->add_option("--out", a->out, "plan file to write")->capture_default_str();
-  cmd->add_option("--timeout", a->timeout_s, "seconds to wait for the reply")->capture_default_str();
+  cmd->add_option("--timeout", a->timeout_s,
+                  "seconds to wait for the reply (a planner that leaves the DDS domain before it replies ends the "
+                  "wait at once, with an error)")
+      ->capture_default_str();
   cmd->add_option("--wait-service", a->wait_s, "seconds to wait for the service to appear")->capture_default_str();
   cmd->add_flag("--progress", a->progress, "print the service's progress reports");
   cmd->callback([a] {
@@ -217,28 +220,40 @@ void addCallCommand(CLI::App& app) {
     std::vector<std::string> check_errors;
     double compute_s = 0, round_trip_s = 0;
     const auto deadline = std::chrono::steady_clock::now() + std::chrono::milliseconds(static_cast<int64_t>(a->timeout_s * 1000));
-    bool got = false;
+    bool got = false, gone = false;
+    auto take = [&](const plan3d_msgs_srv_dds__Plan_Response_& r) {
+      round_trip_s = w.seconds();
+      ok = r.ok_;
+      error = dds::str(r.error_);
+      compute_s = r.compute_s_;
+      if (ok) {
+        plan = dds::fromMsg(r.plan_, &check_errors);
+        options = dds::str(r.plan_.options_);
+        map_info = {{"source", dds::str(r.map_source_)}, {"sequence", r.map_sequence_}, {"scans", r.map_scans_},
+                    {"roi_voxels", {{"free", r.map_free_}, {"occupied", r.map_occupied_}, {"unknown", r.map_unknown_}}},
+                    {"graph_source", dds::str(r.graph_source_)}};
+        geo_path = {{"published", r.geo_path_published_}, {"note", dds::str(r.geo_path_note_)}};
+      }
+    };
     while (!got && std::chrono::steady_clock::now() < deadline) {
-      got = client.waitForReply(seq, 20ms, [&](const plan3d_msgs_srv_dds__Plan_Response_& r) {
-        round_trip_s = w.seconds();
-        ok = r.ok_;
-        error = dds::str(r.error_);
-        compute_s = r.compute_s_;
-        if (ok) {
-          plan = dds::fromMsg(r.plan_, &check_errors);
-          options = dds::str(r.plan_.options_);
-          map_info = {{"source", dds::str(r.map_source_)}, {"sequence", r.map_sequence_}, {"scans", r.map_scans_},
-                      {"roi_voxels", {{"free", r.map_free_}, {"occupied", r.map_occupied_}, {"unknown", r.map_unknown_}}},
-                      {"graph_source", dds::str(r.graph_source_)}};
-          geo_path = {{"published", r.geo_path_published_}, {"note", dds::str(r.geo_path_note_)}};
-        }
-      });
+      got = client.waitForReply(seq, 20ms, take);
+      // A planner that went away (killed, crashed) never replies: say so at once rather than
+      // at the timeout. Once more for a reply that came as it left.
+      if (!got && !client.serviceMatched()) {
+        got = client.waitForReply(seq, 0ms, take);
+        gone = !got;
+        break;
+      }
       if (a->progress)
         progress.take([&](const plan3d_msgs_msg_dds__Progress_& m, const dds_sample_info_t&) {
           if (m.client_ == client.guid() && m.seq_ == seq)
             say("progress: " + dds::str(m.stage_) + " " + toText(std::round(m.fraction_ * 100)) + "%");
         });
     }
+    if (gone)
+      throw std::runtime_error("the planner went away before replying (its request reader and reply writer left "
+                               "the DDS domain after " + toText(w.seconds()) + " s): it stopped or was killed; "
+                               "call again once a planner runs");
     if (!got) throw std::runtime_error("no reply within " + toText(a->timeout_s) + " s");
     if (!ok) throw InputError("request", "refused", error);
     Json pj = planToJson(plan, check_errors);

@@ -10,7 +10,10 @@
 #include <cstdlib>
 #include <cstring>
 #include <filesystem>
+#include <fstream>
+#include <sstream>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "core/files.hpp"
@@ -36,6 +39,10 @@ int main(int argc, char** argv) {
     if (!std::strcmp(argv[i], "--runs")) runs = std::max(1, std::atoi(argv[i + 1]));
     if (!std::strcmp(argv[i], "--dir")) dir = argv[i + 1];
   }
+  std::string load;
+  std::getline(std::ifstream("/proc/loadavg"), load);
+  std::printf("bench_snapshot: %u hardware threads, load average %s\n", std::thread::hardware_concurrency(),
+              load.substr(0, load.find(' ')).c_str());
   const MapParams params;
   OccupancyMap map(params);
   double image_s = 0;
@@ -53,12 +60,18 @@ int main(int argc, char** argv) {
   std::printf("map: %zu nodes, %zu scans, resolution %.2f m\n", map.tree().size(), map.scans(), map.resolution());
   std::filesystem::create_directories(dir);
   const std::string path = dir + "/house.snapshot";
-  std::vector<double> clone, encode, write, read;
+  std::vector<double> clone, octomaps, encode, write, read;
   std::string buffer;  // kept from run to run, as the service keeps it
   for (int r = 0; r <= runs; ++r) {
     Stopwatch w;
     const OccupancyMap copy = map.clone();
     clone.push_back(w.seconds());
+    w.reset();
+    {
+      std::ostringstream s;  // OctoMap's own node writer: three stream calls per node
+      map.tree().octomap::OcTreeBaseImpl<ObservedNode, octomap::AbstractOccupancyOcTree>::writeData(s);
+    }
+    octomaps.push_back(w.seconds());
     w.reset();
     services::encodeMapSnapshot(map, {1, 0}, {1, 0}, &buffer);
     encode.push_back(w.seconds());
@@ -77,6 +90,7 @@ int main(int argc, char** argv) {
   encode.erase(encode.begin());  // the others reuse the buffer
   std::printf("snapshot: %zu bytes (%.1f MB); medians of %d runs:\n", buffer.size(), buffer.size() / 1e6, runs + 1);
   std::printf("  deep copy of the map (OccupancyMap::clone), for comparison: %.3f s\n", median(clone));
+  std::printf("  OctoMap's own node writer into a string stream, for comparison: %.3f s\n", median(octomaps));
   std::printf("  encode in memory (on the integration loop): %.3f s (the first, into a fresh buffer: %.3f s)\n",
               median(encode), first_encode);
   std::printf("  write + fsync + rename + fsync folder (beside the loop): %.3f s\n", median(write));

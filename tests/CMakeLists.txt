@@ -48,12 +48,9 @@ add_dependencies(test_dds_processes plan3d)
 catch_discover_tests(test_dds_processes PROPERTIES LABELS test_dds_processes
   ENVIRONMENT ${PLAN3D_LOOPBACK_DDS} SKIP_RETURN_CODE 77)
 # Faults survived: the planner and the mapping service killed with SIGKILL mid-work, as processes.
-add_executable(test_faults dds/test_faults.cpp)
-target_link_libraries(test_faults PRIVATE plan3d_test_main plan3d::services plan3d::warnings)
-target_compile_definitions(test_faults PRIVATE PLAN3D_BINARY_DIR="${CMAKE_BINARY_DIR}"
-  PLAN3D_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+plan3d_add_test(test_faults SOURCES dds/test_faults.cpp DEPS plan3d::services ENV ${PLAN3D_LOOPBACK_DDS})
+target_compile_definitions(test_faults PRIVATE PLAN3D_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_dependencies(test_faults plan3d)
-catch_discover_tests(test_faults PROPERTIES LABELS "test_faults;test_dds_processes" ENVIRONMENT ${PLAN3D_LOOPBACK_DDS})
 # The plan in WGS84 over DDS (rt/plan3d/geo_path) with the planner and the CLI as processes on
 # loopback, the test itself as the ground station reading the topics.
 add_executable(test_geo_dds dds/test_geo_dds.cpp)

@@ -14,16 +14,25 @@
 
 namespace plan3d {
 
+namespace {
+// Makes the target's folder; returns the temporary file beside it, whose rename makes a write whole.
+std::string tempFileFor(const std::string& path, const std::string& what) {
+  const std::filesystem::path target(path);
+  std::error_code ec;
+  if (target.has_parent_path()) {
+    std::filesystem::create_directories(target.parent_path(), ec);
+    if (ec) throw InputError(what, path, "cannot create the folder: " + ec.message());
+  }
+  return target.string() + ".tmp";
+}
+}  // namespace
+
 void writeFileAtomic(const std::string& path, const std::function<void(std::ostream&)>& write,
                      const std::string& what) {
   namespace fs = std::filesystem;
   const fs::path target(path);
   std::error_code ec;
-  if (target.has_parent_path()) {
-    fs::create_directories(target.parent_path(), ec);
-    if (ec) throw InputError(what, path, "cannot create the folder: " + ec.message());
-  }
-  const fs::path tmp = target.string() + ".tmp";
+  const fs::path tmp = tempFileFor(path, what);
   try {
     std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
     if (!out) throw InputError(what, path, "cannot open for writing");
@@ -45,11 +54,7 @@ void writeFileDurably(const std::string& path, const std::string& bytes, const s
   namespace fs = std::filesystem;
   const fs::path target(path);
   std::error_code ec;
-  if (target.has_parent_path()) {
-    fs::create_directories(target.parent_path(), ec);
-    if (ec) throw InputError(what, path, "cannot create the folder: " + ec.message());
-  }
-  const std::string tmp = target.string() + ".tmp";
+  const std::string tmp = tempFileFor(path, what);
   auto fail = [&](const std::string& doing) {
     const std::string why = std::strerror(errno);
     fs::remove(tmp, ec);

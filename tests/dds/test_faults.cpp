@@ -44,7 +44,7 @@ void killHard(Process& p) {
 }  // namespace
 
 TEST_CASE("a planner killed with SIGKILL mid-request: the client says the planner went away, well within its "
-          "timeout; a restarted planner answers the next request",
+          "timeout, and a restarted planner answers the next request",
           "[dds][processes][faults]") {
   const fs::path d = workDir("fault_planner", 58);
   const std::vector<std::string> job = with({"--scene", "builtin:house", "--budget", "150", "--candidates", "300",

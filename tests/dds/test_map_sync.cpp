@@ -711,7 +711,7 @@ void sendCloud(const dds::Writer<sensor_msgs_msg_dds__PointCloud2_>& clouds,
 }  // namespace
 
 TEST_CASE("mapping service input limits: an image or a cloud over its limit is refused by name and the service "
-          "maps on; parts with future stamps do not push out a new part's partner",
+          "maps on, and parts with future stamps do not push out a new part's partner",
           "[dds][sync][limits]") {
   constexpr dds_domainid_t kDomain = 56;
   const InitialScan& scan = houseScan();
@@ -783,7 +783,7 @@ TEST_CASE("mapping service input limits: an image or a cloud over its limit is r
 }
 
 TEST_CASE("mapping service snapshots: saved atomically while it maps, resumed by a new service with the same tree "
-          "and published again, followed by a client's sync; a damaged snapshot is refused by name",
+          "and published again, followed by a client's sync, and a damaged snapshot is refused by name",
           "[dds][sync][snapshot]") {
   constexpr dds_domainid_t kDomain = 57;
   const InitialScan& scan = houseScan();

@@ -4,8 +4,10 @@
 #include "core/error.hpp"
 #include "mapping/voxel_changes.hpp"
 #include "services/dds/convert.hpp"
+#include "services/map_snapshot.hpp"
 #include "services/mapping.hpp"
 #include "services/requests.hpp"
+#include "seeds.hpp"
 #include "targets.hpp"
 
 namespace plan3d::fuzz {
@@ -114,6 +116,19 @@ void occupancyUpdateMsg(const uint8_t* d, size_t n) {
   });
 }
 
+// The mapping service's snapshot file (--snapshot), as it reads it at start.
+void mappingSnapshot(const uint8_t* d, size_t n) {
+  MapParams params;
+  params.resolution_m = kSeedMapResolution_m;
+  try {
+    const services::MapSnapshot s =
+        services::decodeMapSnapshot(std::string(reinterpret_cast<const char*>(d), n), "fuzz", params);
+    (void)s.map.tree().size();
+  } catch (const InputError&) {
+    if (strict()) throw;
+  }
+}
+
 }  // namespace
 
 void addDdsTargets(std::vector<Target>& out) {
@@ -130,6 +145,7 @@ void addDdsTargets(std::vector<Target>& out) {
       {"dds_plan_response", "plan3d_msgs/srv/Plan reply -> Plan + recheck errors", planResponseMsg},
       {"dds_plan_request", "plan3d_msgs/srv/Plan request -> services::fromRequest", planRequestMsg},
       {"dds_occupancy_update", "plan3d_msgs/OccupancyUpdate -> VoxelChangeSet::decode", occupancyUpdateMsg},
+      {"mapping_snapshot", "mapping service snapshot file -> services::decodeMapSnapshot", mappingSnapshot},
   };
   out.insert(out.end(), dds.begin(), dds.end());
 }

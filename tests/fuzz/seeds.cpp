@@ -16,6 +16,7 @@
 #ifdef PLAN3D_FUZZ_DDS
 #include "cdr.hpp"
 #include "services/dds/convert.hpp"
+#include "services/map_snapshot.hpp"
 #include "services/requests.hpp"
 #endif
 
@@ -66,7 +67,7 @@ void writeSeeds(const std::string& dir) {
   const std::vector<ViewPose> tiny_views(scan.views.begin(), scan.views.begin() + 3);
   const std::vector<PosedDepth> tiny = simulateCapture(raycaster, CameraIntrinsics::make(16, 12, 9), tiny_views);
   MapParams small_params = prep.mapParams();
-  small_params.resolution_m = 3.2;
+  small_params.resolution_m = kSeedMapResolution_m;
   OccupancyMap small(small_params);
   for (const PosedDepth& image : tiny) small.integrate(image);
 
@@ -111,6 +112,7 @@ void writeSeeds(const std::string& dir) {
     std::ostringstream header;
     header << "# Octomap OcTree file\nid OcTree\nsize " << small.tree().size() << "\nres " << small.resolution() << "\ndata\n";
     put(dir, "octomap_ot", "house_octree.ot", header.str() + dds::toString(full->data_));
+    put(dir, "mapping_snapshot", "house.snapshot", services::encodeMapSnapshot(small, {1, 0}, {1, 1}));
   }
   {
     // A tiny camera's image of the house, as the mapping service receives it.

@@ -189,8 +189,8 @@ void addCallCommand(CLI::App& app) {
   bindRequest(*cmd, a->request, a->flown_end);
   cmd->add_option("--out", a->out, "plan file to write")->capture_default_str();
   cmd->add_option("--timeout", a->timeout_s,
-                  "seconds to wait for the reply (a planner that leaves the DDS domain before it replies ends the "
-                  "wait at once, with an error)")
+                  "seconds to wait for the reply (a planner that leaves the DDS domain before it replies, e.g. "
+                  "killed, ends the wait with an error once discovery loses it: within the DDS lease, 10 s by default)")
       ->capture_default_str();
   cmd->add_option("--wait-service", a->wait_s, "seconds to wait for the service to appear")->capture_default_str();
   cmd->add_flag("--progress", a->progress, "print the service's progress reports");

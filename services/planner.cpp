@@ -2,11 +2,13 @@
 
 #include "core/error.hpp"
 #include "core/timer.hpp"
+#include <algorithm>
 #include <filesystem>
 
 #include "geo/geo_site.hpp"
 #include "io/graph_file.hpp"
 #include "io/options_json.hpp"
+#include "scene/scene.hpp"
 #include "services/map_sync.hpp"
 #include "services/dds/convert.hpp"
 
@@ -106,6 +108,63 @@ struct Busy : std::runtime_error {
 };
 }  // namespace
 
+namespace {
+
+// The request's site over the planner's: its ROI, flight box and altitude win, its zones add.
+SiteOptions requestSite(const SiteOptions& planner, const SiteOptions& request) {
+  SiteOptions s = planner;
+  if (request.roi) s.roi = request.roi;
+  s.inline_site = request.inline_site;  // over the planner's site file (SiteOptions::inline_site)
+  for (const Region& z : request.no_fly) s.no_fly.push_back(z);
+  if (request.flight_bounds) s.flight_bounds = request.flight_bounds;
+  if (request.min_altitude_m) s.min_altitude_m = request.min_altitude_m;
+  return s;
+}
+
+// A file named over the network: directly inside `dir`, and there.
+std::string fileInFolder(const std::string& dir_name, const std::string& name, const std::string& field,
+                         const std::string& folder) {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  const fs::path dir = fs::weakly_canonical(dir_name, ec);
+  const fs::path file = fs::weakly_canonical(dir / name, ec);
+  if (ec || name.empty() || file.parent_path() != dir) throw InputError(field, name, "is not in the " + folder);
+  if (!fs::is_regular_file(file, ec)) throw InputError(field, name, "no such file in the " + folder);
+  return file.string();
+}
+
+// A map file named by a request: inside the data folder, and there.
+std::string mapInDataDir(const std::string& data_dir, const std::string& name) {
+  if (data_dir.empty())
+    throw InputError("request.map_file", name, "this planner has no data folder (plan3d serve planner --data-dir)");
+  return fileInFolder(data_dir, name, "request.map_file", "data folder");
+}
+
+// The scene a request names: a built-in one, or a mesh file in the data folder, never any path
+// on this machine (the mesh loader would parse whatever it is given). Checked before the request
+// is queued too, so that a bad name neither waits for its error nor holds a place in the queue.
+std::string sceneInRequest(const std::string& data_dir, const std::string& scene) {
+  const std::string prefix = "builtin:";
+  if (scene.rfind(prefix, 0) == 0) {
+    const std::vector<std::string> known = builtinSceneNames();
+    if (std::find(known.begin(), known.end(), scene.substr(prefix.size())) == known.end()) {
+      std::string list;
+      for (const std::string& k : known) list += (list.empty() ? "" : ", ") + prefix + k;
+      throw InputError("request.scene", scene.substr(0, 200), "unknown built-in scene (known: " + list + ")");
+    }
+    return scene;
+  }
+  if (data_dir.empty())
+    throw InputError("request.scene", scene.substr(0, 200),
+                     "is not a built-in scene (builtin:NAME), and this planner has no data folder (--data-dir) "
+                     "for mesh files");
+  return fileInFolder(data_dir, scene, "request.scene", "data folder");
+}
+
+std::chrono::milliseconds toMs(double s) { return std::chrono::milliseconds(static_cast<int64_t>(s * 1000)); }
+
+}  // namespace
+
 void PlannerService::run(const std::atomic<bool>& stop) {
   log("planner", "serving plan3d/plan (" + std::string(coordinator_ ? "distributed" : "local") + " scoring)");
   while (!stop) {
@@ -121,6 +180,8 @@ void PlannerService::run(const std::atomic<bool>& stop) {
         if (!server_.requesterParticipant(requester, &job->owner))
           throw InputError("request", "its writer", "is unknown to discovery (the client left)");
         job->options = fromRequest(req);
+        if (job->options.map_source == MapSource::kScene)
+          (void)sceneInRequest(options_.data_dir, job->options.prepare.site.scene);
         const double cost = requestCost(job->options);
         if (cost > options_.max_cost)
           throw InputError("request.cost", toText(cost),
@@ -179,41 +240,6 @@ void PlannerService::run(const std::atomic<bool>& stop) {
   }
 }
 
-namespace {
-
-// The request's site over the planner's: its ROI, flight box and altitude win, its zones add.
-SiteOptions requestSite(const SiteOptions& planner, const SiteOptions& request) {
-  SiteOptions s = planner;
-  if (request.roi) s.roi = request.roi;
-  s.inline_site = request.inline_site;  // over the planner's site file (SiteOptions::inline_site)
-  for (const Region& z : request.no_fly) s.no_fly.push_back(z);
-  if (request.flight_bounds) s.flight_bounds = request.flight_bounds;
-  if (request.min_altitude_m) s.min_altitude_m = request.min_altitude_m;
-  return s;
-}
-
-// A file named over the network: directly inside `dir`, and there.
-std::string fileInFolder(const std::string& dir_name, const std::string& name, const std::string& field,
-                         const std::string& folder) {
-  namespace fs = std::filesystem;
-  std::error_code ec;
-  const fs::path dir = fs::weakly_canonical(dir_name, ec);
-  const fs::path file = fs::weakly_canonical(dir / name, ec);
-  if (ec || name.empty() || file.parent_path() != dir) throw InputError(field, name, "is not in the " + folder);
-  if (!fs::is_regular_file(file, ec)) throw InputError(field, name, "no such file in the " + folder);
-  return file.string();
-}
-
-// A map file named by a request: inside the data folder, and there.
-std::string mapInDataDir(const std::string& data_dir, const std::string& name) {
-  if (data_dir.empty())
-    throw InputError("request.map_file", name, "this planner has no data folder (plan3d serve planner --data-dir)");
-  return fileInFolder(data_dir, name, "request.map_file", "data folder");
-}
-
-std::chrono::milliseconds toMs(double s) { return std::chrono::milliseconds(static_cast<int64_t>(s * 1000)); }
-
-}  // namespace
 
 double requestCost(const PlanRequestOptions& r) {
   const CameraSettings& camera = r.prepare.scoring_camera ? *r.prepare.scoring_camera : r.prepare.scan.camera;
@@ -300,16 +326,8 @@ std::unique_ptr<Preparation> PlannerService::prepare(const Job& job, ReplyInfo* 
   info->map_source = enumName(request.map_source);
   info->graph_source = "built";
   if (request.map_source == MapSource::kScene) {
-    // A built-in scene, or a mesh file in the data folder: never any path on this machine (the
-    // mesh loader would parse whatever it is given).
     PrepareOptions o = request.prepare;
-    if (o.site.scene.rfind("builtin:", 0) != 0) {
-      if (options_.data_dir.empty())
-        throw InputError("request.scene", o.site.scene.substr(0, 200),
-                         "is not a built-in scene (builtin:NAME), and this planner has no data folder (--data-dir) "
-                         "for mesh files");
-      o.site.scene = fileInFolder(options_.data_dir, o.site.scene, "request.scene", "data folder");
-    }
+    o.site.scene = sceneInRequest(options_.data_dir, o.site.scene);
     auto prep = std::make_unique<Preparation>(o);
     if (coordinator_) prep->make_scorer = [this](Preparation& p) { return coordinator_->scorerFor(p); };
     return prep;
@@ -427,6 +445,14 @@ void PlannerService::planningThread() {
       if (stopping_ && queue_.empty()) return;
       job = queue_.front();
       queue_.pop_front();
+      // A client that left (its request writer is gone from discovery: deleted, or its lease
+      // expired) would get no reply: its request is not planned, for the others' sake.
+      dds::ParticipantKey still;
+      if (!server_.requesterParticipant(job->requester, &still)) {
+        ++abandoned_requests_;
+        log("planner", "request " + toText(job->seq) + " dropped: its client left before it was planned");
+        continue;
+      }
       running_ = job;
     }
     Stopwatch watch;

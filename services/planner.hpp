@@ -100,6 +100,11 @@ class PlannerService {
     std::lock_guard<std::mutex> lock(mutex_);
     return rejected_cancels_;
   }
+  /// Requests not planned because their client had left when their turn came.
+  size_t abandonedRequests() const {
+    std::lock_guard<std::mutex> lock(mutex_);
+    return abandoned_requests_;
+  }
   void run(const std::atomic<bool>& stop);
 
  private:
@@ -176,6 +181,7 @@ class PlannerService {
   // sent right after its request can be read first. Kept briefly and applied when it arrives
   // (only cancels of one request: a "cancel all" applies to what is already there).
   size_t rejected_cancels_ = 0;  // from another participant than the request's (under mutex_)
+  size_t abandoned_requests_ = 0;  // under mutex_
   struct EarlyCancel {
     uint64_t guid;
     int64_t seq;

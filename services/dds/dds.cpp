@@ -44,6 +44,13 @@ Qos& Qos::history(int depth) {
   return *this;
 }
 
+Qos& Qos::keepAll(int max_samples) {
+  dds_qset_history(q_, DDS_HISTORY_KEEP_ALL, 0);
+  dds_qset_resource_limits(q_, max_samples > 0 ? max_samples : DDS_LENGTH_UNLIMITED, DDS_LENGTH_UNLIMITED,
+                           DDS_LENGTH_UNLIMITED);
+  return *this;
+}
+
 Qos& Qos::userData(const std::string& data) {
   dds_qset_userdata(q_, data.data(), data.size());
   return *this;

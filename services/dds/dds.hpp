@@ -5,6 +5,8 @@
 ///
 /// Thread safety: Cyclone's entities are thread safe; these wrappers add no shared state.
 
+#include <algorithm>
+#include <array>
 #include <dds/dds.h>
 
 #include <chrono>
@@ -95,6 +97,9 @@ class Qos {
   Qos(const Qos&) = delete;
   Qos& operator=(const Qos&) = delete;
   Qos& history(int depth);
+  /// Keep every sample until taken, at most `max_samples` (0: no limit). A reliable reader
+  /// that is full holds back the writers' samples (they resend them) rather than dropping any.
+  Qos& keepAll(int max_samples);
   Qos& userData(const std::string& data);
   const dds_qos_t* get() const { return q_; }
 
@@ -175,15 +180,21 @@ class Writer : public Entity {
 template <typename T>
 class Reader : public Entity {
  public:
+  static constexpr size_t kMaxTake = 64;
   Reader(const Participant& p, const Topic<T>& t, const Qos& qos)
       : Entity(check(dds_create_reader(p.get(), t.get(), qos.get(), nullptr),
                      ("create reader on " + t.name()).c_str())) {
     check(dds_set_status_mask(get(), DDS_SUBSCRIPTION_MATCHED_STATUS | DDS_DATA_AVAILABLE_STATUS), "reader status mask");
     detail::endpointCreated(get(), true);
   }
-  /// Takes up to `max` samples, calling f(sample, info) for each valid one; returns their count.
+  /// Takes up to `max` samples (at most kMaxTake), calling f(sample, info) for each valid one;
+  /// returns their count.
   size_t take(const std::function<void(const T&, const dds_sample_info_t&)>& f, size_t max = 16) const {
-    std::vector<void*> buf(max, nullptr);
+    // Cyclone lends samples from a buffer cached on the reader, as large as the largest take so
+    // far, and puts a pointer to each of its samples into `buf`, however few this take asks
+    // for: `buf` must hold that many (takes of 64 and then 16 overflowed a buffer of 16).
+    max = std::min(max, kMaxTake);
+    std::array<void*, kMaxTake> buf{};
     std::vector<dds_sample_info_t> info(max);
     const dds_return_t n = check(dds_take(get(), buf.data(), info.data(), max, static_cast<uint32_t>(max)), "take");
     size_t valid = 0;

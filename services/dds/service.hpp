@@ -10,6 +10,11 @@
 ///   - a server echoes guid_/seq_, and before replying waits (up to 100 ms) until a reply reader
 ///     with the requester's clientid has matched its reply writer, or the first reply to a new
 ///     client can be lost.
+/// Neither side loses a request or reply to a burst (bench/load.sh: 50 clients at once): the
+/// topics have no key, so a keep-last history of 10 (ROS 2's services default) would hold the
+/// last 10 requests of all clients together, and every client's reader the last 10 replies to
+/// anyone. The server's request reader keeps all (up to kRequestsHeld, then the clients' writers
+/// hold back and resend), and a client's reply reader only takes in replies with its guid_.
 
 #include <atomic>
 #include <chrono>
@@ -33,6 +38,9 @@ bool readerWithClientIdMatched(dds_entity_t writer, const std::string& clientid)
 /// A fresh client/service id string for this participant, formatted as rmw_cyclonedds does.
 std::string newEndpointId(const Participant& p);
 
+/// Requests a server holds unread at most: a burst beyond it waits in the clients' writers.
+constexpr int kRequestsHeld = 64;
+
 template <typename Request, typename Response>
 class ServiceServer {
  public:
@@ -40,7 +48,8 @@ class ServiceServer {
       : id_(newEndpointId(p)),
         request_topic_(p, "rq/" + name + "Request"),
         reply_topic_(p, "rr/" + name + "Reply"),
-        request_reader_(p, request_topic_, Qos(Profile::kServicesDefault).userData("serviceid=" + id_ + ";")),
+        request_reader_(p, request_topic_,
+                        Qos(Profile::kServicesDefault).keepAll(kRequestsHeld).userData("serviceid=" + id_ + ";")),
         reply_writer_(p, reply_topic_, Qos(Profile::kServicesDefault).userData("serviceid=" + id_ + ";")) {}
 
   /// Takes pending requests: f(request, publication handle). Returns how many.
@@ -91,7 +100,9 @@ class ServiceClient {
         request_topic_(p, "rq/" + name + "Request"),
         reply_topic_(p, "rr/" + name + "Reply"),
         request_writer_(p, request_topic_, Qos(Profile::kServicesDefault).userData("clientid=" + id_ + ";")),
-        reply_reader_(p, reply_topic_, Qos(Profile::kServicesDefault).userData("clientid=" + id_ + ";")),
+        // Only this client's replies, every one until taken: it has asked for each of them.
+        reply_reader_(p, onlyRepliesTo(reply_topic_, request_writer_.instanceHandle()),
+                      Qos(Profile::kServicesDefault).keepAll(0).userData("clientid=" + id_ + ";")),
         guid_(request_writer_.instanceHandle()) {}
 
   /// Waits until a server's request reader and reply writer have matched.
@@ -108,8 +119,8 @@ class ServiceClient {
     request_writer_.write(r);
     return r.seq_;
   }
-  /// Waits for the reply to seq_ (other replies of this client are passed to `others` if given);
-  /// f(reply) is called with it. False on timeout.
+  /// Waits for the reply to seq_; f(reply) is called with it. Replies of this client to its other
+  /// requests are dropped (with several requests out at once, use takeReplies). False on timeout.
   bool waitForReply(int64_t seq, std::chrono::milliseconds timeout, const std::function<void(const Response&)>& f) {
     const auto deadline = std::chrono::steady_clock::now() + timeout;
     bool got = false;
@@ -127,9 +138,34 @@ class ServiceClient {
     }
     return true;
   }
+  /// Waits up to `timeout` for replies, then calls f(reply) for each one to this client (any
+  /// seq_): for a client with several requests out at once. Returns how many.
+  size_t takeReplies(std::chrono::milliseconds timeout, const std::function<void(const Response&)>& f) {
+    if (!reply_reader_.waitForData(timeout)) return 0;
+    size_t n = 0;
+    reply_reader_.take(
+        [&](const Response& r, const dds_sample_info_t&) {
+          if (r.guid_ != guid_) return;
+          f(r);
+          ++n;
+        });
+    return n;
+  }
   uint64_t guid() const { return guid_; }
 
  private:
+  // A filter on this client's own topic entity, set before its reader is made (as Cyclone
+  // requires): others' replies never enter the reader's history. The guid is the argument.
+  static bool isReplyTo(const void* sample, void* guid) {
+    return static_cast<const Response*>(sample)->guid_ == static_cast<uint64_t>(reinterpret_cast<uintptr_t>(guid));
+  }
+  static const Topic<Response>& onlyRepliesTo(const Topic<Response>& t, uint64_t guid) {
+    static_assert(sizeof(uintptr_t) >= sizeof(uint64_t), "the guid travels as the filter's pointer argument");
+    check(dds_set_topic_filter_and_arg(t.get(), &ServiceClient::isReplyTo,
+                                       reinterpret_cast<void*>(static_cast<uintptr_t>(guid))),
+          "reply filter");
+    return t;
+  }
   std::string id_;
   Topic<Request> request_topic_;
   Topic<Response> reply_topic_;

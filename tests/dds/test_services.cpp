@@ -9,8 +9,11 @@
 #include <cmath>
 #include <limits>
 #include <map>
+#include <memory>
+#include <set>
 #include <thread>
 
+#include "core/files.hpp"
 #include "services/dds/convert.hpp"
 #include "services/dds/service.hpp"
 #include "services/dds/types.hpp"
@@ -545,6 +548,121 @@ TEST_CASE("bounded work: a full queue and a client with too many requests get bu
   CHECK(error(a, a1).empty());
   CHECK(error(a, a2).empty());
   CHECK(error(b, b.send(*req)).empty());  // served again once the queue has room
+}
+
+TEST_CASE("a burst of requests from several clients is answered in full (none is lost to a keep-last history), each refused before the queue",
+          "[dds][services]") {
+  // The request and reply topics have no key: with ROS 2's keep-last 10, the planner's reader
+  // held the last 10 requests of all clients together and each client's reader the last 10
+  // replies to anyone, so a burst lost requests and replies (bench/load.sh found it).
+  constexpr dds_domainid_t kDomain = 72;
+  const dds::Participant server_side(kDomain);
+  services::StatusPublisher status(server_side, "planner");
+  services::PlannerOptions po = services::PlannerOptions::localScoring();
+  po.max_queued = 0;  // a request that reaches the queue is "busy": each refusal below comes before it
+  const TempFolder data("plan3d-data");
+  po.data_dir = data.path();
+  services::PlannerService planner(server_side, status, po);
+  // Two clients on one participant (each filters its own replies), one on another.
+  const dds::Participant one(kDomain), other(kDomain);
+  std::vector<std::unique_ptr<dds::ServiceClient<Request, Response>>> clients;
+  for (const dds::Participant* p : {&one, &one, &other})
+    clients.push_back(std::make_unique<dds::ServiceClient<Request, Response>>(*p, dds::topics::kPlanService));
+  for (auto& c : clients) REQUIRE(c->waitForService(10s));
+  constexpr size_t kEach = 12;  // 36 in all: over 10, under dds::kRequestsHeld
+  static_assert(3 * kEach <= size_t(dds::kRequestsHeld), "a burst the server holds whole");
+  services::PlanRequestOptions bad = smallRequest();
+  bad.plan.budget.value = -1;  // refused at once: the burst is only DDS and validation
+  dds::Owned<Request> req;
+  services::toRequest(bad, req);
+  std::vector<std::set<int64_t>> waiting(clients.size());
+  for (size_t i = 0; i < clients.size(); ++i)
+    for (size_t k = 0; k < kEach; ++k) waiting[i].insert(clients[i]->send(*req));
+  // The whole burst is in the planner's reader before it takes any (the margin only makes a
+  // lossy history lose for sure; a sound one holds the burst whenever it arrives) ...
+  std::this_thread::sleep_for(1s);
+  const Running running(planner);
+  // ... and all its replies are in each client's reader before that client takes any.
+  std::this_thread::sleep_for(2s);
+  for (size_t i = 0; i < clients.size(); ++i) {
+    INFO("client " << i);
+    const auto deadline = std::chrono::steady_clock::now() + 60s;
+    while (!waiting[i].empty() && std::chrono::steady_clock::now() < deadline)
+      clients[i]->takeReplies(200ms, [&](const Response& r) {
+        CHECK(r.guid_ == clients[i]->guid());
+        CHECK_FALSE(r.ok_);
+        CHECK(dds::str(r.error_).find("request.budget") != std::string::npos);
+        waiting[i].erase(r.seq_);
+      });
+    CHECK(waiting[i].empty());
+  }
+  // A scene the planner cannot load is refused before the queue too: at once, and taking no
+  // place a real request could have.
+  for (const std::string scene : {"builtin:castle", "../outside.obj"}) {
+    INFO(scene);
+    services::PlanRequestOptions a = smallRequest();
+    a.prepare.site.scene = scene;
+    dds::Owned<Request> named;
+    services::toRequest(a, named);
+    const Reply r = call(*clients[0], named, 60s);
+    CHECK_FALSE(r.ok);
+    CHECK(r.error.find("request.scene = " + scene + ": ") == 0);
+  }
+}
+
+TEST_CASE("a reader taken in batches of different sizes gives every sample once and in order", "[dds][services]") {
+  // Cyclone lends each take a pointer per sample of the largest take so far: a small take after
+  // a large one wrote past the end of the pointer buffer (found as a crash by the burst case).
+  constexpr dds_domainid_t kDomain = 73;  // a topic of its own, beside that domain's planner case
+  const dds::Participant p(kDomain);
+  const dds::Topic<plan3d_msgs_msg_dds__Cancel_> topic(p, "rt/plan3d_test/batches");
+  const dds::Writer<plan3d_msgs_msg_dds__Cancel_> w(p, topic, dds::Qos());
+  const dds::Reader<plan3d_msgs_msg_dds__Cancel_> r(p, topic, dds::Qos().keepAll(0));
+  REQUIRE(w.waitForMatch(1, 10s));
+  constexpr int64_t kSamples = 300;
+  for (int64_t i = 0; i < kSamples; ++i) w.write(plan3d_msgs_msg_dds__Cancel_{7, i});
+  int64_t next = 0;
+  const size_t sizes[] = {64, 1, 16, 2, 64, 3};
+  const auto deadline = std::chrono::steady_clock::now() + 30s;
+  for (size_t k = 0; next < kSamples && std::chrono::steady_clock::now() < deadline; ++k) {
+    r.waitForData(100ms);
+    r.take([&](const plan3d_msgs_msg_dds__Cancel_& c, const dds_sample_info_t&) { CHECK(c.seq_ == next++); },
+           sizes[k % std::size(sizes)]);
+  }
+  CHECK(next == kSamples);
+}
+
+TEST_CASE("a queued request whose client has left is not planned", "[dds][services]") {
+  constexpr dds_domainid_t kDomain = 73;
+  const dds::Participant server_side(kDomain);
+  services::StatusPublisher status(server_side, "planner");
+  services::PlannerService planner(server_side, status, services::PlannerOptions::localScoring());
+  const Running running(planner);
+  const dds::Participant stays(kDomain);
+  dds::ServiceClient<Request, Response> a(stays, dds::topics::kPlanService);
+  REQUIRE(a.waitForService(10s));
+  dds::Owned<Request> req;
+  services::toRequest(smallRequest(), req);
+  const int64_t first = a.send(*req);  // planned while the other client comes and goes (seconds)
+  {
+    const dds::Participant leaves(kDomain);
+    dds::ServiceClient<Request, Response> b(leaves, dds::topics::kPlanService);
+    REQUIRE(b.waitForService(10s));
+    b.send(*req);
+    std::this_thread::sleep_for(1s);  // taken into the queue (validation takes milliseconds)
+  }  // its participant deleted: discovery tells the planner at once
+  bool ok = false;
+  REQUIRE(a.waitForReply(first, 300s, [&](const Response& r) { ok = r.ok_; }));
+  CHECK(ok);
+  const auto deadline = std::chrono::steady_clock::now() + 60s;
+  while (planner.abandonedRequests() == 0 && std::chrono::steady_clock::now() < deadline)
+    std::this_thread::sleep_for(50ms);
+  CHECK(planner.abandonedRequests() == 1);
+  // The planner serves on.
+  const int64_t second = a.send(*req);
+  REQUIRE(a.waitForReply(second, 300s, [&](const Response& r) { ok = r.ok_; }));
+  CHECK(ok);
+  CHECK(planner.abandonedRequests() == 1);
 }
 
 TEST_CASE("the mapping service's incremental updates rebuild its map exactly", "[dds][services]") {

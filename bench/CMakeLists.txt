@@ -13,3 +13,4 @@ plan3d_add_bench(bench_dds plan3d::services)
 target_compile_definitions(bench_dds PRIVATE PLAN3D_SHARED_DIR_DEFAULT="${PLAN3D_SHARED_DIR}"
   PLAN3D_SOURCE_DIR="${PROJECT_SOURCE_DIR}" PLAN3D_BINARY_DIR="${CMAKE_BINARY_DIR}")
 plan3d_add_bench(bench_gap plan3d::pipeline)
+plan3d_add_bench(bench_load_client plan3d::services)  # one client of bench/load.sh

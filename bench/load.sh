@@ -8,7 +8,7 @@
 # then the planner must still run and plan one more real request. The planner's RSS is read from
 # /proc: idle, after one real plan, sampled during the load, its peak (VmHWM), and after.
 # Writes docs/results/load.txt; exits non-zero, saying which, on a missing or unexpected reply,
-# a dead planner, or a peak RSS above PEAK_LIMIT_MB.
+# a dead planner, or a peak RSS above PEAK_LIMIT_MB (default: twice the peak of one plan alone).
 #   bench/load.sh     (CLIENTS=50 REQUESTS=4 ROS_DOMAIN_ID=71 TIMEOUT_S=900 PEAK_LIMIT_MB=... OUT=out/load
 #                      RESULTS=docs/results/load.txt)
 # TIMEOUT_S: how long a client waits for its replies (the queue's 17 small plans take minutes).
@@ -127,8 +127,10 @@ for c in failed_clients.split():
         problems.append(f"client {c} exited non-zero with every reply as expected (see {out}/clients/{c}.log)")
 if alive != "1": problems.append("the planner was not running after the load")
 if final != "1" or not after or after[0]["outcome"] != "ok": problems.append("the planner did not plan a real request after the load")
-if float(peak_limit) > 0 and mb(peak_hwm) > float(peak_limit):
-    problems.append(f"peak RSS {mb(peak_hwm):.0f} MB above PEAK_LIMIT_MB {peak_limit}")
+# Bounded: the queue holds 16 requests, the request reader 64 unread; the plans run one at a time.
+limit = float(peak_limit) if float(peak_limit) > 0 else 2 * mb(one_hwm)
+if mb(peak_hwm) > limit:
+    problems.append(f"peak RSS {mb(peak_hwm):.0f} MB above the bound {limit:.0f} MB")
 planner_log = open(f"{out}/planner.log").read()
 lost_replies = planner_log.count("lost: client reader gone")
 left_queued = planner_log.count("dropped: its client left")
@@ -177,6 +179,8 @@ lines += [
     f"peak of the whole run (VmHWM)      {mb(peak_hwm):8.1f}",
     f"after the load (VmRSS)             {mb(after_rss):8.1f}",
     f"after the last plan (VmRSS)        {mb(final_rss):8.1f}",
+    f"bound on the peak                  {limit:8.1f}   ("
+    + ("PEAK_LIMIT_MB" if float(peak_limit) > 0 else "twice the peak of one plan alone") + ")",
     "",
     "result: " + ("ok" if not problems else "FAILED"),
 ] + [f"  {p}" for p in problems]

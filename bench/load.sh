@@ -129,8 +129,10 @@ if alive != "1": problems.append("the planner was not running after the load")
 if final != "1" or not after or after[0]["outcome"] != "ok": problems.append("the planner did not plan a real request after the load")
 # Bounded: the queue holds 16 requests, the request reader 64 unread; the plans run one at a time.
 limit = float(peak_limit) if float(peak_limit) > 0 else 2 * mb(one_hwm)
-if mb(peak_hwm) > limit:
-    problems.append(f"peak RSS {mb(peak_hwm):.0f} MB above the bound {limit:.0f} MB")
+# The kernel records VmHWM lazily (when RSS is about to fall), so a sample can be above it.
+peak = max([int(peak_hwm or 0)] + during)
+if mb(peak) > limit:
+    problems.append(f"peak RSS {mb(peak):.0f} MB above the bound {limit:.0f} MB")
 planner_log = open(f"{out}/planner.log").read()
 lost_replies = planner_log.count("lost: client reader gone")
 left_queued = planner_log.count("dropped: its client left")
@@ -177,6 +179,7 @@ lines += [
     f"peak up to then (VmHWM)            {mb(one_hwm):8.1f}",
     f"during the load, sampled max       {mb(max(during) if during else 0):8.1f}",
     f"peak of the whole run (VmHWM)      {mb(peak_hwm):8.1f}",
+    f"peak (the larger of the two above) {mb(peak):8.1f}",
     f"after the load (VmRSS)             {mb(after_rss):8.1f}",
     f"after the last plan (VmRSS)        {mb(final_rss):8.1f}",
     f"bound on the peak                  {limit:8.1f}   ("

@@ -64,6 +64,15 @@ Reply call(dds::ServiceClient<Request, Response>& client, dds::Owned<Request>& r
   return out;
 }
 
+/// A planner on a participant of its own; its run loop is the caller's (test::Running).
+struct PlannerOn {
+  explicit PlannerOn(dds_domainid_t domain, const services::PlannerOptions& o = services::PlannerOptions::localScoring())
+      : participant(domain), status(participant, "planner"), planner(participant, status, o) {}
+  const dds::Participant participant;
+  services::StatusPublisher status;
+  services::PlannerService planner;
+};
+
 }  // namespace
 
 TEST_CASE("a plan request carries every setting: defaults and changed ones round-trip exactly", "[dds][services]") {
@@ -556,13 +565,11 @@ TEST_CASE("a burst of requests from several clients is answered in full (none is
   // held the last 10 requests of all clients together and each client's reader the last 10
   // replies to anyone, so a burst lost requests and replies (bench/load.sh found it).
   constexpr dds_domainid_t kDomain = 72;
-  const dds::Participant server_side(kDomain);
-  services::StatusPublisher status(server_side, "planner");
   services::PlannerOptions po = services::PlannerOptions::localScoring();
   po.max_queued = 0;  // a request that reaches the queue is "busy": each refusal below comes before it
   const TempFolder data("plan3d-data");
   po.data_dir = data.path();
-  services::PlannerService planner(server_side, status, po);
+  PlannerOn server(kDomain, po);
   // Two clients on one participant (each filters its own replies), one on another.
   const dds::Participant one(kDomain), other(kDomain);
   std::vector<std::unique_ptr<dds::ServiceClient<Request, Response>>> clients;
@@ -581,7 +588,7 @@ TEST_CASE("a burst of requests from several clients is answered in full (none is
   // The whole burst is in the planner's reader before it takes any (the margin only makes a
   // lossy history lose for sure; a sound one holds the burst whenever it arrives) ...
   std::this_thread::sleep_for(1s);
-  const Running running(planner);
+  const Running running(server.planner);
   // ... and all its replies are in each client's reader before that client takes any.
   std::this_thread::sleep_for(2s);
   for (size_t i = 0; i < clients.size(); ++i) {
@@ -634,9 +641,8 @@ TEST_CASE("a reader taken in batches of different sizes gives every sample once 
 
 TEST_CASE("a queued request whose client has left is not planned", "[dds][services]") {
   constexpr dds_domainid_t kDomain = 73;
-  const dds::Participant server_side(kDomain);
-  services::StatusPublisher status(server_side, "planner");
-  services::PlannerService planner(server_side, status, services::PlannerOptions::localScoring());
+  PlannerOn server(kDomain);
+  services::PlannerService& planner = server.planner;
   const Running running(planner);
   const dds::Participant stays(kDomain);
   dds::ServiceClient<Request, Response> a(stays, dds::topics::kPlanService);

@@ -14,3 +14,4 @@ target_compile_definitions(bench_dds PRIVATE PLAN3D_SHARED_DIR_DEFAULT="${PLAN3D
   PLAN3D_SOURCE_DIR="${PROJECT_SOURCE_DIR}" PLAN3D_BINARY_DIR="${CMAKE_BINARY_DIR}")
 plan3d_add_bench(bench_gap plan3d::pipeline)
 plan3d_add_bench(bench_snapshot plan3d::services)
+plan3d_add_bench(bench_load_client plan3d::services)  # one client of bench/load.sh

@@ -97,7 +97,10 @@ MappingService::MappingService(const dds::Participant& p, StatusPublisher& statu
 
 void MappingService::integrate(const ScanPoints& scan, const Stamp& stamp) {
   std::vector<OccupancyMap::VoxelChange> changes;
-  map_.integrate(scan, nullptr, &changes);
+  {
+    std::lock_guard<std::mutex> lock(map_mutex_);
+    map_.integrate(scan, nullptr, &changes);
+  }
   for (const auto& c : changes) changed_.add(c.key, c.after);
   map_dirty_ = true;  // even with no change: the map's sequence sample carries the scan count
   snapshot_dirty_ = true;

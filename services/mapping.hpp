@@ -18,6 +18,7 @@
 #include <chrono>
 #include <future>
 #include <map>
+#include <mutex>
 #include <string>
 #include <utility>
 
@@ -120,7 +121,11 @@ class MappingService {
  public:
   MappingService(const dds::Participant& p, StatusPublisher& status, const MappingOptions& options);
   void run(const std::atomic<bool>& stop);
-  const OccupancyMap& map() const { return map_; }
+  /// The map as it is now, copied: safe while run() integrates on another thread.
+  OccupancyMap copyOfMap() const {
+    std::lock_guard<std::mutex> lock(map_mutex_);
+    return map_.clone();
+  }
 
  private:
   using Stamp = std::pair<int32_t, uint32_t>;
@@ -141,6 +146,7 @@ class MappingService {
   StatusPublisher& status_;
   MappingOptions options_;
   OccupancyMap map_;
+  mutable std::mutex map_mutex_;  // held where run() changes map_ (copyOfMap reads it from other threads)
   dds::Topic<sensor_msgs_msg_dds__Image_> image_topic_;
   dds::Topic<sensor_msgs_msg_dds__CameraInfo_> info_topic_;
   dds::Topic<geometry_msgs_msg_dds__PoseStamped_> pose_topic_;

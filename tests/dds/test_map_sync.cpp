@@ -295,7 +295,7 @@ TEST_CASE("map sync: early and late joiners end with the service's voxel states"
   for (size_t i = 0; i < 3; ++i) camera.send(scan.images[i]);
   {
     const auto s = synced(early, 3);
-    requireSameStates(mapping.map(), *s.map, "early, 3 images");
+    requireSameStates(mapping.copyOfMap(), *s.map, "early, 3 images");
     CHECK(s.sequence == 3);
   }
 
@@ -304,19 +304,19 @@ TEST_CASE("map sync: early and late joiners end with the service's voxel states"
   REQUIRE(late.waitForService(10s));
   {
     const auto s = synced(late, 3);  // from the latched map alone
-    requireSameStates(mapping.map(), *s.map, "late, 3 images");
+    requireSameStates(mapping.copyOfMap(), *s.map, "late, 3 images");
     CHECK(s.sequence == 3);
   }
   for (size_t i = 3; i < 6; ++i) camera.send(scan.images[i]);
   for (const services::OccupancyMapSync* sync : {&early, &late}) {
     const auto s = synced(*sync, 6);
-    requireSameStates(mapping.map(), *s.map, sync == &early ? "early, 6 images" : "late, 6 images");
+    requireSameStates(mapping.copyOfMap(), *s.map, sync == &early ? "early, 6 images" : "late, 6 images");
     CHECK(s.sequence == 6);
     CHECK(sync->rejected() == 0);
     // The comparison sees one voxel: a map with one voxel changed is not the same.
     OccupancyMap changed = s.map->clone();
     changed.setState(changed.tree().coordToKey(octomap::point3d(300.f, 300.f, 50.f)), VoxelState::kOccupied);
-    CHECK(compare(mapping.map(), changed).differing == 1);
+    CHECK(compare(mapping.copyOfMap(), changed).differing == 1);
   }
   CHECK(early.resyncs() == 0);  // it saw every update
   // withMap: no copy, under the lock.
@@ -324,7 +324,7 @@ TEST_CASE("map sync: early and late joiners end with the service's voxel states"
   CHECK(early.withMap([&](const OccupancyMap& m, uint32_t sequence, uint32_t scans) {
     seen = scans;
     CHECK(sequence == 6);
-    CHECK(compare(mapping.map(), m).differing == 0);
+    CHECK(compare(mapping.copyOfMap(), m).differing == 0);
   }));
   CHECK(seen == 6);
 }
@@ -373,14 +373,14 @@ TEST_CASE("map sync: a lost update is a resync from the latched map", "[dds][syn
     const auto s = synced(sync, 3);
     CHECK(sync.resyncs() >= 1);
     CHECK(s.sequence == 2);
-    requireSameStates(mapping.map(), *s.map, "after the resync");
+    requireSameStates(mapping.copyOfMap(), *s.map, "after the resync");
   }
   // And it goes on from there with the updates.
   camera.send(scan.images[3]);
   {
     const auto s = synced(sync, 4);
     CHECK(s.sequence == 3);
-    requireSameStates(mapping.map(), *s.map, "after the resync, one more image");
+    requireSameStates(mapping.copyOfMap(), *s.map, "after the resync, one more image");
   }
 
   CHECK(sync.rejected() == 0);
@@ -407,8 +407,8 @@ TEST_CASE("map sync: malformed updates are rejected, a stray one far ahead is dr
   const dds::Topic<UpdateMsg> update_topic(client, dds::topics::kOccupancyUpdates);
   const dds::Writer<UpdateMsg> rogue(client, update_topic, dds::Qos());
   REQUIRE(rogue.waitForMatch(1, 10s));
-  const double res = mapping.map().resolution();
-  const std::vector<uint8_t> one = oneVoxel(mapping.map(), VoxelState::kOccupied);
+  const double res = mapping.copyOfMap().resolution();
+  const std::vector<uint8_t> one = oneVoxel(mapping.copyOfMap(), VoxelState::kOccupied);
   REQUIRE(one.size() >= 3);  // one run: gap, length - 1, state
   std::vector<uint8_t> bad_state(one.begin(), one.end() - 1);
   bad_state.push_back(7);
@@ -429,20 +429,20 @@ TEST_CASE("map sync: malformed updates are rejected, a stray one far ahead is dr
   {
     const auto s = sync.snapshot();
     CHECK(s.sequence == at);
-    requireSameStates(mapping.map(), *s.map, "after the rogue updates");
+    requireSameStates(mapping.copyOfMap(), *s.map, "after the rogue updates");
   }
   camera.send(scan.images[2]);
   camera.send(scan.images[3]);
   const auto s = synced(sync, 4);
   CHECK(s.sequence == 4);
-  requireSameStates(mapping.map(), *s.map, "two images later");
+  requireSameStates(mapping.copyOfMap(), *s.map, "two images later");
   CHECK(sync.rejected() == kRogue);
   CHECK(sync.resyncs() == 0);
 
   // A stray update far ahead in the sequence (a valid sample from another writer): a hole, never
   // applied; the next latched map ends the resync and the sync goes on.
   const size_t resyncs = sync.resyncs();
-  writeUpdate(rogue, 1000, mapping.map().resolution(), oneVoxel(mapping.map(), VoxelState::kOccupied), 1);
+  writeUpdate(rogue, 1000, mapping.copyOfMap().resolution(), oneVoxel(mapping.copyOfMap(), VoxelState::kOccupied), 1);
   const auto until_hole = std::chrono::steady_clock::now() + 10s;
   while (sync.resyncs() == resyncs && std::chrono::steady_clock::now() < until_hole)
     std::this_thread::sleep_for(10ms);
@@ -451,13 +451,13 @@ TEST_CASE("map sync: malformed updates are rejected, a stray one far ahead is dr
   {
     const auto s5 = synced(sync, 5);
     CHECK(s5.sequence == 5);
-    requireSameStates(mapping.map(), *s5.map, "after a stray update");
+    requireSameStates(mapping.copyOfMap(), *s5.map, "after a stray update");
   }
   camera.send(scan.images[5]);
   {
     const auto s6 = synced(sync, 6);
     CHECK(s6.sequence == 6);
-    requireSameStates(mapping.map(), *s6.map, "after a stray update, one more image");
+    requireSameStates(mapping.copyOfMap(), *s6.map, "after a stray update, one more image");
   }
   CHECK(sync.rejected() == kRogue);
   CHECK(sync.resyncs() == resyncs + 1);  // one hole, one resync
@@ -522,7 +522,7 @@ TEST_CASE("mapping service: no occupancy update without a change, sequences cont
   drain();
   camera.send(scan.images[1]);
   const auto s = synced(sync, 3);
-  requireSameStates(mapping.map(), *s.map, "synced");
+  requireSameStates(mapping.copyOfMap(), *s.map, "synced");
   const auto until = std::chrono::steady_clock::now() + 5s;
   while (got.size() < 2 && std::chrono::steady_clock::now() < until) {
     updates.waitForData(100ms);
@@ -573,7 +573,7 @@ TEST_CASE("map sync: a restarted mapping service's map replaces the sync's", "[d
   camera.send(scan.images[4]);
   const auto s = synced(sync, 2);
   CHECK(s.sequence == 2);
-  requireSameStates(second.map(), *s.map, "the second service's");
+  requireSameStates(second.copyOfMap(), *s.map, "the second service's");
   CHECK(sync.resyncs() == 1);
   CHECK(sync.rejected() == 0);
 }
@@ -625,7 +625,7 @@ TEST_CASE("a live plan equals the plan on the map the same images built offline:
   REQUIRE(sync.waitForService(10s));
   for (size_t i = 0; i < images.size(); ++i) {  // one at a time: the service's readers keep 10
     camera.send(images[i]);
-    REQUIRE(sync.waitForScans(static_cast<uint32_t>(i + 1), 60s));
+    REQUIRE(sync.waitForScans(static_cast<uint32_t>(i + 1), 600s));  // liveness (slow under TSan)
   }
   CHECK(compare(offline, *sync.snapshot().map).differing == 0);
 
@@ -818,7 +818,7 @@ TEST_CASE("mapping service snapshots: saved atomically while it maps, resumed by
       std::this_thread::sleep_for(20ms);
     }
     REQUIRE(saved == 3);
-    before = std::make_unique<OccupancyMap>(first.map().clone());  // (idle: all three are in)
+    before = std::make_unique<OccupancyMap>(first.copyOfMap());  // (idle: all three are in)
     // A fourth image the client sees in the map: the one a kill before the next snapshot loses.
     camera.send(scan.images[3]);
     synced(sync, 4);
@@ -834,8 +834,8 @@ TEST_CASE("mapping service snapshots: saved atomically while it maps, resumed by
     services::StatusPublisher status(service_side, "mapping");
     services::MappingService second(service_side, status, mo);
     // The very tree: log-odds and observation counts, not only the states.
-    CHECK(second.map().scans() == 3);
-    CHECK(second.map().fileBytes() == before->fileBytes());
+    CHECK(second.copyOfMap().scans() == 3);
+    CHECK(second.copyOfMap().fileBytes() == before->fileBytes());
     const Running running(second);
     // The sync that followed the first service takes the restarted one's map ...
     const auto until = std::chrono::steady_clock::now() + 20s;
@@ -853,8 +853,8 @@ TEST_CASE("mapping service snapshots: saved atomically while it maps, resumed by
     // ... and both go on with the restarted service's updates.
     Camera camera(client, 4);
     camera.send(scan.images[4]);
-    requireSameStates(second.map(), *synced(sync, 4).map, "the sync, one image after the restart");
-    requireSameStates(second.map(), *synced(late, 4).map, "the late joiner, one image after the restart");
+    requireSameStates(second.copyOfMap(), *synced(sync, 4).map, "the sync, one image after the restart");
+    requireSameStates(second.copyOfMap(), *synced(late, 4).map, "the late joiner, one image after the restart");
     CHECK(sync.caughtUp());
   }
   // Stopped: the snapshot at exit holds the image after the restart.

@@ -11,7 +11,9 @@ int main(int argc, char** argv) {
   CLI::App app{"plan3d: plans camera-drone flights for 3D reconstruction of buildings"};
   app.require_subcommand(1);
   int threads = 0;
-  app.add_option("--threads", threads, "worker threads (0 = all cores)")->capture_default_str();
+  app.add_option("--threads", threads, "worker threads (0 = all cores)")
+      ->envname("PLAN3D_THREADS")
+      ->capture_default_str();
   std::unique_ptr<plan3d::ThreadLimit> limit;
   app.parse_complete_callback([&] { limit = std::make_unique<plan3d::ThreadLimit>(threads); });
   plan3d::cli::addMapCommand(app, &threads);

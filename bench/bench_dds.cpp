@@ -31,6 +31,7 @@
 
 #include "bench/shared_scene.hpp"
 #include "core/timer.hpp"
+#include "tests/dds/small_request.hpp"
 #include "services/dds/convert.hpp"
 #include "services/dds/service.hpp"
 #include "pipeline/job.hpp"
@@ -77,16 +78,6 @@ double percentile(std::vector<double> v, double q) {
   return v[std::min(v.size() - 1, static_cast<size_t>(q * (v.size() - 1) + 0.5))];
 }
 
-services::PlanRequestOptions smallPlan() {
-  services::PlanRequestOptions a;
-  a.plan.budget.value = 150;
-  a.prepare.graph.candidates.max_count = 300;
-  a.prepare.scan.views = 10;
-  a.prepare.scan.camera = {120, 90, 69};
-  a.prepare.graph.candidates.seed = 3;
-  return a;
-}
-
 struct RoundTrips {
   std::vector<double> refused_ms, plan_overhead_ms, plan_compute_s;
 };
@@ -110,12 +101,12 @@ RoundTrips measureRoundTrips(const dds::Participant& p, int requests, int plans)
     if (ok != expect_ok) throw std::runtime_error("unexpected reply status");
     return std::make_pair(w.seconds(), compute_s);
   };
-  services::PlanRequestOptions bad = smallPlan();
+  services::PlanRequestOptions bad = test::smallRequest();
   bad.plan.budget.value = -1;
   once(bad, false);  // warm-up: the first reply to a new client waits for its reader to match
   for (int i = 0; i < requests; ++i) out.refused_ms.push_back(1000 * once(bad, false).first);
   for (int i = 0; i < plans; ++i) {
-    const auto [rt, compute] = once(smallPlan(), true);
+    const auto [rt, compute] = once(test::smallRequest(), true);
     out.plan_overhead_ms.push_back(1000 * (rt - compute));
     out.plan_compute_s.push_back(compute);
   }

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <functional>
 #include <limits>
 #include <memory>
 
@@ -157,6 +158,13 @@ class RecursiveGreedy {
   size_t committed_ = 0;
 };
 
+// Per view, its cheapest insertion into a tour: the travel it adds (m) and on which edge (k: between
+// the tour's views k and k + 1; ties to the first edge). Views on the tour or not allowed: unused.
+struct InsertionTable {
+  std::vector<double> add_m;
+  std::vector<size_t> edge;
+};
+
 // Grows a tour by insertion (greedy or cost-benefit), within the budget.
 class TourGrower {
  public:
@@ -173,6 +181,42 @@ class TourGrower {
     bound_.assign(p_.objective.viewCount(), std::numeric_limits<uint64_t>::max());
   }
 
+  /// The cheapest insertion of every view over the whole tour (a full rescan).
+  const InsertionTable& table() {
+    if (table_.add_m.empty()) {
+      table_.add_m.assign(p_.objective.viewCount(), std::numeric_limits<double>::infinity());
+      table_.edge.assign(p_.objective.viewCount(), 0);
+      for (uint32_t v = 0; v < p_.objective.viewCount(); ++v)
+        if (!selected_[v] && p_.isAllowed(v)) rescan(v);
+    }
+    return table_;
+  }
+  /// Starts from a table computed for this same tour (another grower's), instead of a rescan.
+  void setTable(const InsertionTable& table) { table_ = table; }
+  /// Starts from the table of `before`, the tour this one is with its views [i, i + len) removed
+  /// (i >= 1, the ends stay). Equal to a full rescan: a view whose cheapest edge survived keeps it
+  /// unless the one new edge (views i - 1 and i + len of `before`) is cheaper; a view whose
+  /// cheapest edge was removed, and each removed view, is rescanned.
+  void setTableAfterRemoval(const std::vector<uint32_t>& before, const InsertionTable& table, size_t i, size_t len) {
+    table_.add_m.assign(p_.objective.viewCount(), std::numeric_limits<double>::infinity());
+    table_.edge.assign(p_.objective.viewCount(), 0);
+    std::vector<uint8_t> removed(p_.objective.viewCount(), 0);
+    for (size_t k = i; k < i + len; ++k) removed[before[k]] = 1;
+    const size_t joined = i - 1;  // the new edge's index in this tour
+    for (uint32_t v = 0; v < p_.objective.viewCount(); ++v) {
+      if (selected_[v] || !p_.isAllowed(v)) continue;
+      const size_t k = table.edge[v];
+      if (removed[v] || (k >= joined && k < i + len)) {
+        rescan(v);
+        continue;
+      }
+      const double add = edgeAdd(joined, v);
+      const bool joined_wins = k < joined ? add < table.add_m[v] : add <= table.add_m[v];
+      table_.add_m[v] = joined_wins ? add : table.add_m[v];
+      table_.edge[v] = joined_wins ? joined : (k < joined ? k : k - len);
+    }
+  }
+
   // Returns true if stopped by the control.
   bool grow(const GreedyParams& params, const PlannerControl& control) {
     constexpr double kMinCost_m = 0.1;  // a zero-cost insertion must not divide by zero
@@ -185,25 +229,9 @@ class TourGrower {
     // Cheapest insertion per view, kept up to date as the tour grows: an insertion replaces one
     // edge by two, so only views whose best edge was the replaced one need a full rescan. Same
     // result as rescanning every edge (ties to the first position), ~tour-length times faster.
-    auto rescan = [&](uint32_t v) {
-      double best_add = std::numeric_limits<double>::infinity();
-      size_t best_pos = 0;
-      for (size_t k = 0; k + 1 < tour_.size(); ++k) {
-        const double add = edgeAdd(k, v);
-        if (add < best_add) {
-          best_add = add;
-          best_pos = k;
-        }
-      }
-      insert_add_[v] = best_add;
-      insert_pos_[v] = best_pos;
-    };
-    if (insert_add_.empty()) {
-      insert_add_.assign(p_.objective.viewCount(), std::numeric_limits<double>::infinity());
-      insert_pos_.assign(p_.objective.viewCount(), 0);
-      for (uint32_t v = 0; v < p_.objective.viewCount(); ++v)
-        if (!selected_[v] && p_.isAllowed(v)) rescan(v);
-    }
+    table();
+    std::vector<double>& insert_add = table_.add_m;
+    std::vector<size_t>& insert_pos = table_.edge;
     while (true) {
       if (control.stop()) return true;
       const double remaining = p_.budget_m - cost_;
@@ -212,9 +240,9 @@ class TourGrower {
       std::vector<Candidate> cands;
       for (uint32_t v = 0; v < p_.objective.viewCount(); ++v) {
         if (selected_[v] || !p_.isAllowed(v)) continue;
-        const double best_add = insert_add_[v] + p_.view_cost_m;
+        const double best_add = insert_add[v] + p_.view_cost_m;
         if (!(best_add <= remaining)) continue;
-        cands.push_back({0.0, v, insert_pos_[v], best_add});
+        cands.push_back({0.0, v, insert_pos[v], best_add});
       }
       auto scoreOf = [&](uint64_t g, double add) {
         return params.cost_benefit ? static_cast<double>(g) / std::max(add, kMinCost_m) : static_cast<double>(g);
@@ -254,7 +282,7 @@ class TourGrower {
       // Edge c.pos was replaced by edges c.pos and c.pos + 1; later edges moved up by one.
       for (uint32_t v = 0; v < p_.objective.viewCount(); ++v) {
         if (selected_[v] || !p_.isAllowed(v)) continue;
-        size_t& pos = insert_pos_[v];
+        size_t& pos = insert_pos[v];
         if (pos == c.pos) {
           rescan(v);
           continue;
@@ -262,8 +290,8 @@ class TourGrower {
         if (pos > c.pos) ++pos;
         for (size_t k : {c.pos, c.pos + 1}) {
           const double add = edgeAdd(k, v);
-          if (add < insert_add_[v] || (add == insert_add_[v] && k < pos)) {
-            insert_add_[v] = add;
+          if (add < insert_add[v] || (add == insert_add[v] && k < pos)) {
+            insert_add[v] = add;
             pos = k;
           }
         }
@@ -278,21 +306,63 @@ class TourGrower {
   uint64_t work() const { return work_; }
 
  private:
+  // Travel added by inserting v on the tour's edge k (between tour_[k] and tour_[k + 1]).
+  double edgeAdd(size_t k, uint32_t v) const {
+    return (*dist_[k])[v] + (*dist_[k + 1])[v] - (*dist_[k])[tour_[k + 1]];
+  }
+  void rescan(uint32_t v) {
+    double best_add = std::numeric_limits<double>::infinity();
+    size_t best_pos = 0;
+    for (size_t k = 0; k + 1 < tour_.size(); ++k) {
+      const double add = edgeAdd(k, v);
+      if (add < best_add) {
+        best_add = add;
+        best_pos = k;
+      }
+    }
+    table_.add_m[v] = best_add;
+    table_.edge[v] = best_pos;
+  }
+
   uint64_t work_ = 0;
   const PlanningProblem& p_;
   std::vector<uint32_t> tour_;
   std::vector<Distances> dist_;
   Coverage coverage_;
   std::vector<uint8_t> selected_;
-  // Travel added by inserting v on the tour's edge k (between tour_[k] and tour_[k + 1]).
-  double edgeAdd(size_t k, uint32_t v) const {
-    return (*dist_[k])[v] + (*dist_[k + 1])[v] - (*dist_[k])[tour_[k + 1]];
-  }
   std::vector<uint64_t> bound_;  // gain bounds: gains only shrink as the tour grows
-  std::vector<double> insert_add_;  // per view: its cheapest insertion (m) and on which edge
-  std::vector<size_t> insert_pos_;
+  InsertionTable table_;
   double cost_ = 0;
 };
+
+// Fills the path's spare budget from a tour whose insertion table the caller may already know
+// (`table`, of exactly path->views; computed here otherwise).
+void fillFrom(const PlanningProblem& problem, ViewpointPath* path, const PlannerControl& control, uint64_t* work,
+              const std::function<void(TourGrower&)>& set_table) {
+  if (path->views.size() < 2) return;
+  // By gain and by gain per metre: the better of the two (which one wins depends on how tight
+  // the budget is). Both start from the same table.
+  ViewpointPath best;
+  bool first = true;
+  InsertionTable table;
+  for (bool cost_benefit : {false, true}) {
+    TourGrower grower(problem, path->views);
+    if (first) {
+      if (set_table) set_table(grower);
+      table = grower.table();
+    } else {
+      grower.setTable(table);
+    }
+    ViewpointPath trial = *path;
+    if (grower.grow({cost_benefit, true}, control)) trial.status = control.stopStatus();
+    if (work) *work += grower.work();
+    trial.views = grower.tour();
+    finishPath(problem, &trial);
+    if (first || trial.objective > best.objective) best = trial;
+    first = false;
+  }
+  *path = best;
+}
 
 }  // namespace
 
@@ -414,15 +484,20 @@ ViewpointPath bestOfGreedyAndCostBenefit(const PlanningProblem& problem, const P
 void twoOpt(const PlanningProblem& problem, ViewpointPath* path) {
   std::vector<uint32_t>& v = path->views;
   if (v.size() < 4) return;
-  auto d = [&](uint32_t a, uint32_t b) { return problem.travel.between(a, b); };
+  // Each position's distance row, held here and reversed with the views: no cache lookups (and
+  // no lock) in the O(n^2) loop. d(i, j) is the travel from the view at i to the view at j.
+  std::vector<Distances> rows(v.size());
+  for (size_t i = 0; i < v.size(); ++i) rows[i] = problem.travel.from(v[i]);
+  auto d = [&](size_t i, size_t j) -> double { return (*rows[i])[v[j]]; };
   bool improved = true;
   for (int pass = 0; improved && pass < 100; ++pass) {
     improved = false;
     for (size_t i = 1; i + 2 < v.size(); ++i) {
       for (size_t j = i + 1; j + 1 < v.size(); ++j) {
-        const double delta = d(v[i - 1], v[j]) + d(v[i], v[j + 1]) - d(v[i - 1], v[i]) - d(v[j], v[j + 1]);
+        const double delta = d(i - 1, j) + d(i, j + 1) - d(i - 1, i) - d(j, j + 1);
         if (delta < -1e-6) {
           std::reverse(v.begin() + static_cast<long>(i), v.begin() + static_cast<long>(j) + 1);
+          std::reverse(rows.begin() + static_cast<long>(i), rows.begin() + static_cast<long>(j) + 1);
           improved = true;
         }
       }
@@ -432,26 +507,11 @@ void twoOpt(const PlanningProblem& problem, ViewpointPath* path) {
 }
 
 void fillBudget(const PlanningProblem& problem, ViewpointPath* path, const PlannerControl& control) {
-  fillBudget(problem, path, control, nullptr);
+  fillFrom(problem, path, control, nullptr, nullptr);
 }
 
 void fillBudget(const PlanningProblem& problem, ViewpointPath* path, const PlannerControl& control, uint64_t* work) {
-  if (path->views.size() < 2) return;
-  // By gain and by gain per metre: the better of the two (which one wins depends on how tight
-  // the budget is).
-  ViewpointPath best;
-  bool first = true;
-  for (bool cost_benefit : {false, true}) {
-    TourGrower grower(problem, path->views);
-    ViewpointPath trial = *path;
-    if (grower.grow({cost_benefit, true}, control)) trial.status = control.stopStatus();
-    if (work) *work += grower.work();
-    trial.views = grower.tour();
-    finishPath(problem, &trial);
-    if (first || trial.objective > best.objective) best = trial;
-    first = false;
-  }
-  *path = best;
+  fillFrom(problem, path, control, work, nullptr);
 }
 
 void removeReinsert(const PlanningProblem& problem, ViewpointPath* path, size_t max_moves, uint64_t max_work,
@@ -469,6 +529,9 @@ void removeReinsert(const PlanningProblem& problem, ViewpointPath* path, size_t 
     // Moves: remove the segment views[i .. i+len) (interior only). Rank them by what the
     // objective loses per metre of travel they free: cheap removals first.
     const std::vector<uint32_t>& v = path->views;
+    std::vector<Distances> rows(v.size());
+    for (size_t i = 0; i < v.size(); ++i) rows[i] = problem.travel.from(v[i]);
+    auto d = [&](size_t i, size_t j) -> double { return (*rows[i])[v[j]]; };
     Coverage all = obj.emptyCoverage();
     for (size_t i = 0; i + 1 < v.size(); ++i) obj.add(v[i], all);
     struct Move {
@@ -479,9 +542,8 @@ void removeReinsert(const PlanningProblem& problem, ViewpointPath* path, size_t 
     for (size_t len : kSegmentLengths) {
       for (size_t i = 1; i + len < v.size(); ++i) {
         const uint64_t loss = obj.removalLossUnits(v.data() + i, len, all);
-        double saved = problem.travel.between(v[i - 1], v[i]) + problem.travel.between(v[i + len - 1], v[i + len]) -
-                       problem.travel.between(v[i - 1], v[i + len]);
-        for (size_t k = i; k + 1 < i + len; ++k) saved += problem.travel.between(v[k], v[k + 1]);
+        double saved = d(i - 1, i) + d(i + len - 1, i + len) - d(i - 1, i + len);
+        for (size_t k = i; k + 1 < i + len; ++k) saved += d(k, k + 1);
         saved += problem.view_cost_m * static_cast<double>(len);
         moves.push_back({static_cast<double>(loss) / std::max(saved, 0.1), i, len});
       }
@@ -489,14 +551,21 @@ void removeReinsert(const PlanningProblem& problem, ViewpointPath* path, size_t 
     std::sort(moves.begin(), moves.end(), [](const Move& a, const Move& b) {
       return a.score < b.score || (a.score == b.score && (a.i < b.i || (a.i == b.i && a.len < b.len)));
     });
+    // The round's tour's insertion table, once: a move's refill starts from it (updated for the
+    // removal) where 2-opt left the shortened tour as it was, instead of rescanning every edge.
+    const InsertionTable table = TourGrower(problem, v).table();
     bool improved = false;
     for (size_t m = 0; m < std::min(moves.size(), kTriesPerRound) && !out_of_time(); ++m) {
       ++tried;
+      const size_t i = moves[m].i, len = moves[m].len;
       ViewpointPath trial = *path;
-      trial.views.erase(trial.views.begin() + static_cast<long>(moves[m].i),
-                        trial.views.begin() + static_cast<long>(moves[m].i + moves[m].len));
+      trial.views.erase(trial.views.begin() + static_cast<long>(i), trial.views.begin() + static_cast<long>(i + len));
+      const std::vector<uint32_t> shortened = trial.views;
       twoOpt(problem, &trial);
-      fillBudget(problem, &trial, control, &work);
+      std::function<void(TourGrower&)> from_round;
+      if (trial.views == shortened)
+        from_round = [&](TourGrower& g) { g.setTableAfterRemoval(v, table, i, len); };
+      fillFrom(problem, &trial, control, &work, from_round);
       twoOpt(problem, &trial);
       finishPath(problem, &trial);
       if (trial.objective > path->objective + 1e-9 && trial.cost_m <= problem.budget_m + 1e-9) {

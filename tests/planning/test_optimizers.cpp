@@ -82,6 +82,56 @@ std::vector<uint32_t> referenceTour(const PlanningProblem& p, bool cost_benefit)
   }
 }
 
+// Local search with every move's refill a full rescan of every edge (fillBudget), the form before
+// removeReinsert carried the round's insertion table over: the reference for it. The moves are
+// ranked as removeReinsert documents (objective lost per metre freed, ties by position, length).
+ViewpointPath referenceLocalSearch(const PlanningProblem& p, ViewpointPath path, size_t max_moves) {
+  const Objective& obj = p.objective;
+  size_t tried = 0;
+  finishPath(p, &path);
+  while (tried < max_moves && path.views.size() > 2) {
+    const std::vector<uint32_t>& v = path.views;
+    Coverage all = obj.emptyCoverage();
+    for (size_t i = 0; i + 1 < v.size(); ++i) obj.add(v[i], all);
+    struct Move {
+      double score;
+      size_t i, len;
+    };
+    std::vector<Move> moves;
+    for (size_t len : {1, 2, 4, 8}) {
+      for (size_t i = 1; i + len < v.size(); ++i) {
+        double saved = p.travel.between(v[i - 1], v[i]) + p.travel.between(v[i + len - 1], v[i + len]) -
+                       p.travel.between(v[i - 1], v[i + len]);
+        for (size_t k = i; k + 1 < i + len; ++k) saved += p.travel.between(v[k], v[k + 1]);
+        saved += p.view_cost_m * static_cast<double>(len);
+        const double loss = static_cast<double>(obj.removalLossUnits(v.data() + i, len, all));
+        moves.push_back({loss / std::max(saved, 0.1), i, len});
+      }
+    }
+    std::sort(moves.begin(), moves.end(), [](const Move& a, const Move& b) {
+      return a.score < b.score || (a.score == b.score && (a.i < b.i || (a.i == b.i && a.len < b.len)));
+    });
+    bool improved = false;
+    for (size_t m = 0; m < std::min<size_t>(moves.size(), 200) && tried < max_moves; ++m) {
+      ++tried;
+      ViewpointPath trial = path;
+      trial.views.erase(trial.views.begin() + static_cast<long>(moves[m].i),
+                        trial.views.begin() + static_cast<long>(moves[m].i + moves[m].len));
+      twoOpt(p, &trial);
+      fillBudget(p, &trial);
+      twoOpt(p, &trial);
+      finishPath(p, &trial);
+      if (trial.objective > path.objective + 1e-9 && trial.cost_m <= p.budget_m + 1e-9) {
+        path = trial;
+        improved = true;
+        break;
+      }
+    }
+    if (!improved) break;
+  }
+  return path;
+}
+
 }  // namespace
 
 TEST_CASE("greedy tour equals a full-rescan cheapest insertion tour", "[planning]") {
@@ -127,6 +177,24 @@ TEST_CASE("every optimiser stays within the budget, with and without per-view co
       checkWithinBudget(pr.problem, p);
       CHECK(p.status == PlanStatus::kComplete);
       CHECK(p.views.size() > 3);
+    }
+  }
+}
+
+TEST_CASE("local search equals its full-rescan reference", "[planning]") {
+  for (double budget : {100.0, 250.0}) {
+    for (double view_cost : {0.0, 5.0}) {
+      Problem pr(budget, view_cost);
+      INFO("budget " << budget << " view cost " << view_cost);
+      ViewpointPath start = recursiveGreedy(pr.problem);
+      twoOpt(pr.problem, &start);
+      fillBudget(pr.problem, &start);
+      ViewpointPath searched = start;
+      removeReinsert(pr.problem, &searched, 80);
+      const ViewpointPath reference = referenceLocalSearch(pr.problem, start, 80);
+      CHECK(searched.objective > start.objective);  // the case exercises accepted moves
+      CHECK(searched.views == reference.views);
+      CHECK(searched.objective == reference.objective);
     }
   }
 }

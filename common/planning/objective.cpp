@@ -141,6 +141,43 @@ uint64_t Objective::removalLossUnits(const uint32_t* views, size_t n, const Cove
   return loss;
 }
 
+CoverageIndex Objective::indexViews(const std::vector<uint32_t>& views) const {
+  std::vector<uint32_t> unique = views;
+  std::sort(unique.begin(), unique.end());
+  unique.erase(std::unique(unique.begin(), unique.end()), unique.end());
+  CoverageIndex index;
+  index.offsets_.assign(caps_.size() + 1, 0);
+  for (uint32_t v : unique) graph_.observations[v].forEachVoxelQ([&](uint32_t id, uint32_t) { ++index.offsets_[id + 1]; });
+  for (size_t i = 1; i < index.offsets_.size(); ++i) index.offsets_[i] += index.offsets_[i - 1];
+  index.views_.resize(index.offsets_.back());
+  index.q_.resize(index.offsets_.back());
+  std::vector<uint32_t> next(index.offsets_.begin(), index.offsets_.end() - 1);
+  for (uint32_t v : unique) {
+    graph_.observations[v].forEachVoxelQ([&](uint32_t id, uint32_t q) {
+      index.views_[next[id]] = v;
+      index.q_[next[id]++] = static_cast<uint8_t>(q);
+    });
+  }
+  return index;
+}
+
+void Objective::removeViews(const CoverageIndex& index, const uint32_t* removed, size_t n, Coverage& c) const {
+  auto is_removed = [&](uint32_t v) { return std::find(removed, removed + n, v) != removed + n; };
+  for (size_t r = 0; r < n; ++r) {
+    graph_.observations[removed[r]].forEachVoxelQ([&](uint32_t id, uint32_t) {
+      // The voxel again from what it starts from and the views that stay (a voxel several
+      // removed views observe is recomputed each time, to the same value).
+      uint32_t total = base_.empty() ? 0 : base_[id];
+      for (uint32_t e = index.offsets_[id]; e < index.offsets_[id + 1]; ++e) {
+        if (is_removed(index.views_[e])) continue;
+        const uint32_t q = index.q_[e];
+        total = best_views_ > 0 ? insertBest(total, q, best_views_) : std::min<uint32_t>(total + q, 1u << 30);
+      }
+      c[id] = total;
+    });
+  }
+}
+
 double Objective::evaluate(const std::vector<uint32_t>& views) const {
   std::vector<uint32_t> unique = views;
   std::sort(unique.begin(), unique.end());

@@ -47,6 +47,15 @@ struct ObjectiveParams {
 /// factors q (1-255), one byte each, best in the lowest byte.
 using Coverage = std::vector<uint32_t>;
 
+/// Which of a set of views gives each voxel what factor: lets local search take a few views out
+/// of the set's coverage without adding all the others again (Objective::indexViews, removeViews).
+class CoverageIndex {
+  friend class Objective;
+  std::vector<uint32_t> offsets_;  // per voxel, its entries [offsets_[id], offsets_[id + 1])
+  std::vector<uint32_t> views_;
+  std::vector<uint8_t> q_;
+};
+
 /// Thread safe (const); counts its gain evaluations.
 class Objective {
  public:
@@ -69,6 +78,11 @@ class Objective {
   /// totals; with "best-views" an estimate (a factor counts where it is among the best). For
   /// ranking local-search moves, not for their acceptance.
   uint64_t removalLossUnits(const uint32_t* views, size_t n, const Coverage& all) const;
+  /// The index of a set of views (duplicates count once).
+  CoverageIndex indexViews(const std::vector<uint32_t>& views) const;
+  /// `c` is the coverage of the index's views; afterwards it is theirs without `removed` (n views
+  /// of the index, few): only the voxels those observe are recomputed. Equal to adding the rest.
+  void removeViews(const CoverageIndex& index, const uint32_t* removed, size_t n, Coverage& c) const;
   /// I(VP) of a set of views (duplicates count once).
   double evaluate(const std::vector<uint32_t>& views) const;
   /// Number of ROI voxels with any information in `coverage`.

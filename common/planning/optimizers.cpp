@@ -5,6 +5,7 @@
 #include <functional>
 #include <limits>
 #include <memory>
+#include <optional>
 
 #include "core/timer.hpp"
 
@@ -168,12 +169,14 @@ struct InsertionTable {
 // Grows a tour by insertion (greedy or cost-benefit), within the budget.
 class TourGrower {
  public:
-  TourGrower(const PlanningProblem& p, std::vector<uint32_t> tour)
-      : p_(p), tour_(std::move(tour)), coverage_(p.objective.emptyCoverage()), selected_(p.objective.viewCount(), 0) {
+  /// `coverage`, if given, is the tour's views' (saves adding them again).
+  TourGrower(const PlanningProblem& p, std::vector<uint32_t> tour, const Coverage* coverage = nullptr)
+      : p_(p), tour_(std::move(tour)), coverage_(coverage ? *coverage : p.objective.emptyCoverage()),
+        selected_(p.objective.viewCount(), 0) {
     for (uint32_t v : tour_) {
       if (!selected_[v]) {
         selected_[v] = 1;
-        p_.objective.add(v, coverage_);
+        if (!coverage) p_.objective.add(v, coverage_);
       }
       dist_.push_back(p_.travel.from(v));
     }
@@ -193,6 +196,11 @@ class TourGrower {
   }
   /// Starts from a table computed for this same tour (another grower's), instead of a rescan.
   void setTable(const InsertionTable& table) { table_ = table; }
+  /// The gain bounds after the first step (exact gains on the starting coverage where it
+  /// evaluated them, none elsewhere); empty before it. Valid for another grower of the same
+  /// tour: its lazy evaluation then skips what these rule out, with the same choices.
+  const std::optional<std::vector<uint64_t>>& firstStepBounds() const { return first_bounds_; }
+  void setBounds(const std::vector<uint64_t>& bounds) { bound_ = bounds; }
   /// Starts from the table of `before`, the tour this one is with its views [i, i + len) removed
   /// (i >= 1, the ends stay). Equal to a full rescan: a view whose cheapest edge survived keeps it
   /// unless the one new edge (views i - 1 and i + len of `before`) is cheaper; a view whose
@@ -274,6 +282,7 @@ class TourGrower {
       } else {
         for (const Candidate& c : cands) consider(c);
       }
+      if (!first_bounds_) first_bounds_ = bound_;  // exact gains on the starting coverage, or none
       if (best < 0 || best_gain == 0) return false;
       const Candidate c = cands[best];
       tour_.insert(tour_.begin() + static_cast<long>(c.pos) + 1, c.v);
@@ -302,6 +311,8 @@ class TourGrower {
     }
   }
   const std::vector<uint32_t>& tour() const { return tour_; }
+  /// The tour's views' coverage (its objective: Objective::value).
+  const Coverage& coverage() const { return coverage_; }
   /// Candidate-edge pairs a full rescan per step would have considered (effort, machine independent).
   uint64_t work() const { return work_; }
 
@@ -331,33 +342,41 @@ class TourGrower {
   Coverage coverage_;
   std::vector<uint8_t> selected_;
   std::vector<uint64_t> bound_;  // gain bounds: gains only shrink as the tour grows
+  std::optional<std::vector<uint64_t>> first_bounds_;
   InsertionTable table_;
   double cost_ = 0;
 };
 
-// Fills the path's spare budget from a tour whose insertion table the caller may already know
-// (`table`, of exactly path->views; computed here otherwise).
+// Fills the path's spare budget. The caller may know the path's insertion table (`set_table`
+// sets it on the first grower) and its views' coverage; both are computed here otherwise.
 void fillFrom(const PlanningProblem& problem, ViewpointPath* path, const PlannerControl& control, uint64_t* work,
-              const std::function<void(TourGrower&)>& set_table) {
+              const std::function<void(TourGrower&)>& set_table, const Coverage* path_coverage) {
   if (path->views.size() < 2) return;
   // By gain and by gain per metre: the better of the two (which one wins depends on how tight
-  // the budget is). Both start from the same table.
+  // the budget is).
+  // Both start from the same table and coverage; a grown tour's objective is its coverage's.
   ViewpointPath best;
   bool first = true;
   InsertionTable table;
+  Coverage coverage;
+  std::optional<std::vector<uint64_t>> bounds;
   for (bool cost_benefit : {false, true}) {
-    TourGrower grower(problem, path->views);
+    TourGrower grower(problem, path->views, first ? path_coverage : &coverage);
     if (first) {
       if (set_table) set_table(grower);
       table = grower.table();
+      coverage = grower.coverage();
     } else {
       grower.setTable(table);
+      if (bounds) grower.setBounds(*bounds);
     }
     ViewpointPath trial = *path;
     if (grower.grow({cost_benefit, true}, control)) trial.status = control.stopStatus();
     if (work) *work += grower.work();
+    if (first) bounds = grower.firstStepBounds();
     trial.views = grower.tour();
-    finishPath(problem, &trial);
+    trial.cost_m = pathCost(problem, trial.views);
+    trial.objective = problem.objective.value(grower.coverage());
     if (first || trial.objective > best.objective) best = trial;
     first = false;
   }
@@ -507,11 +526,11 @@ void twoOpt(const PlanningProblem& problem, ViewpointPath* path) {
 }
 
 void fillBudget(const PlanningProblem& problem, ViewpointPath* path, const PlannerControl& control) {
-  fillFrom(problem, path, control, nullptr, nullptr);
+  fillFrom(problem, path, control, nullptr, nullptr, nullptr);
 }
 
 void fillBudget(const PlanningProblem& problem, ViewpointPath* path, const PlannerControl& control, uint64_t* work) {
-  fillFrom(problem, path, control, work, nullptr);
+  fillFrom(problem, path, control, work, nullptr, nullptr);
 }
 
 void removeReinsert(const PlanningProblem& problem, ViewpointPath* path, size_t max_moves, uint64_t max_work,
@@ -551,9 +570,13 @@ void removeReinsert(const PlanningProblem& problem, ViewpointPath* path, size_t 
     std::sort(moves.begin(), moves.end(), [](const Move& a, const Move& b) {
       return a.score < b.score || (a.score == b.score && (a.i < b.i || (a.i == b.i && a.len < b.len)));
     });
-    // The round's tour's insertion table, once: a move's refill starts from it (updated for the
-    // removal) where 2-opt left the shortened tour as it was, instead of rescanning every edge.
-    const InsertionTable table = TourGrower(problem, v).table();
+    // Once per round, for every move's refill: the tour's coverage and which view gives each voxel
+    // what (a shortened tour's coverage is then this one with the removed views taken out), and
+    // its insertion table (updated for the removal where 2-opt left the shortened tour as it was).
+    Coverage tour_coverage = all;
+    if (std::find(v.begin(), v.end() - 1, v.back()) == v.end() - 1) obj.add(v.back(), tour_coverage);
+    const CoverageIndex index = obj.indexViews(v);
+    const InsertionTable table = TourGrower(problem, v, &tour_coverage).table();
     bool improved = false;
     for (size_t m = 0; m < std::min(moves.size(), kTriesPerRound) && !out_of_time(); ++m) {
       ++tried;
@@ -561,13 +584,17 @@ void removeReinsert(const PlanningProblem& problem, ViewpointPath* path, size_t 
       ViewpointPath trial = *path;
       trial.views.erase(trial.views.begin() + static_cast<long>(i), trial.views.begin() + static_cast<long>(i + len));
       const std::vector<uint32_t> shortened = trial.views;
+      std::vector<uint32_t> removed;  // the views no longer on the tour
+      for (size_t k = i; k < i + len; ++k)
+        if (std::find(shortened.begin(), shortened.end(), v[k]) == shortened.end()) removed.push_back(v[k]);
+      Coverage coverage = tour_coverage;
+      obj.removeViews(index, removed.data(), removed.size(), coverage);
       twoOpt(problem, &trial);
       std::function<void(TourGrower&)> from_round;
       if (trial.views == shortened)
         from_round = [&](TourGrower& g) { g.setTableAfterRemoval(v, table, i, len); };
-      fillFrom(problem, &trial, control, &work, from_round);
-      twoOpt(problem, &trial);
-      finishPath(problem, &trial);
+      fillFrom(problem, &trial, control, &work, from_round, &coverage);
+      twoOpt(problem, &trial);  // the same views: the objective fillFrom gave stays
       if (trial.objective > path->objective + 1e-9 && trial.cost_m <= problem.budget_m + 1e-9) {
         trial.status = path->status;
         *path = trial;

@@ -1,4 +1,5 @@
 #include <catch2/catch.hpp>
+#include <algorithm>
 #include <random>
 
 #include "house_fixture.hpp"
@@ -142,4 +143,35 @@ TEST_CASE("views already flown count as gained: a plan is worth only what it add
   CHECK(after.maximum() < plain.maximum());
   after.setGained({});  // nothing flown: the plain objective again
   CHECK(after.evaluate({5, 99}) == plain.evaluate({5, 99}));
+}
+
+TEST_CASE("taking views out of a coverage equals adding the others, for every model and gained views", "[planning]") {
+  const ViewpointGraph& g = test::house().graph();
+  std::mt19937 rng(11);
+  for (const char* model : {"paper", "uncertainty", "best-views"}) {
+    for (bool gained : {false, true}) {
+      INFO(model << (gained ? ", with views flown before" : ""));
+      Objective obj(g, ObjectiveParams{model});
+      if (gained) obj.setGained({g.observations[1], g.observations[2]});
+      std::uniform_int_distribution<uint32_t> pick(0, static_cast<uint32_t>(g.nodeCount() - 1));
+      std::vector<uint32_t> set;
+      while (set.size() < 40) {
+        const uint32_t v = pick(rng);
+        if (std::find(set.begin(), set.end(), v) == set.end()) set.push_back(v);
+      }
+      const CoverageIndex index = obj.indexViews(set);
+      Coverage all = obj.emptyCoverage();
+      for (uint32_t v : set) obj.add(v, all);
+      for (size_t first : {size_t{0}, size_t{17}, size_t{32}}) {
+        for (size_t n : {size_t{1}, size_t{3}, size_t{8}}) {
+          Coverage taken_out = all;
+          obj.removeViews(index, set.data() + first, n, taken_out);
+          Coverage rest = obj.emptyCoverage();
+          for (size_t i = 0; i < set.size(); ++i)
+            if (i < first || i >= first + n) obj.add(set[i], rest);
+          CHECK(taken_out == rest);
+        }
+      }
+    }
+  }
 }

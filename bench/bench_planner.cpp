@@ -5,7 +5,8 @@
 //
 //   build/bin/bench_planner [--scene S] [--graph FILE] [--candidates N] [--budgets 300,600,...]
 //                           [--out DIR] [--speed-budget B] [--methods m1,m2,...]
-//                           [--objective best-views|paper|uncertainty]
+//                           [--objective best-views|paper|uncertainty] [--parts lazy,portfolio,budgets]
+#include <algorithm>
 #include <cstdio>
 #include <fstream>
 #include <map>
@@ -42,6 +43,7 @@ int run(int argc, char** argv) {
   for (const PlanMethod& m : planMethods())
     if (m.in_bench) methods.push_back(m.name);
   double speed_budget = 900;
+  std::vector<std::string> parts = {"lazy", "portfolio", "budgets"};
   ObjectiveParams objective_params;
   for (int i = 1; i + 1 < argc; i += 2) {
     const std::string a = argv[i], v = argv[i + 1];
@@ -52,6 +54,7 @@ int run(int argc, char** argv) {
     if (a == "--speed-budget") speed_budget = std::stod(v);
     if (a == "--methods") methods = split(v);
     if (a == "--objective") objective_params.model = v;
+    if (a == "--parts") parts = split(v);
     if (a == "--budgets") {
       budgets.clear();
       for (const auto& b : split(v)) budgets.push_back(std::stod(b));
@@ -67,8 +70,9 @@ int run(int argc, char** argv) {
               p.job().scene.name.c_str(), g.nodeCount(), g.edges.size(), g.voxel_centers_m.size(),
               p.graphLoaded() ? "loaded" : "built", objective_params.model.c_str());
 
+  auto part = [&](const char* name) { return std::find(parts.begin(), parts.end(), name) != parts.end(); };
   // 1. Lazy vs plain, the optimiser alone (no improvement), same problem.
-  {
+  if (part("lazy")) {
     const Objective objective(g, objective_params);
     const TravelDistances travel(g);
     PlanningProblem problem{objective, travel, 0, 0, speed_budget, 0.0, {}};
@@ -96,32 +100,51 @@ int run(int argc, char** argv) {
   }
 
   // 1b. The portfolio's whole planning step (planJob, as plan3d plan), its seeds one after the
-  // other and in parallel, side by side on the same graph; one +improved method for scale.
-  {
+  // other and in parallel, side by side on the same graph; one +improved method for scale; each
+  // also with the local search refilling every move from scratch (its form before issue 18's
+  // speed work: a full rescan of every edge and every view added again per move).
+  if (part("portfolio")) {
     std::printf("\nportfolio at %.0f m (whole planning step, %d threads):\n", speed_budget, activeThreads());
-    std::printf("%-30s %12s %12s %10s %s\n", "method", "planning s", "objective", "captures", "seed");
-    auto plan = [&](const std::string& method, bool parallel) {
+    std::printf("%-48s %12s %12s %10s %s\n", "method", "planning s", "objective", "captures", "seed");
+    auto plan = [&](const std::string& method, bool parallel, bool incremental) {
       PlanJobOptions o;
       o.objective = objective_params;
       o.method = method;
       o.budget = {Budget::Kind::kDistance, speed_budget};
       o.optimiser.parallel_seeds = parallel;
+      o.optimiser.incremental_local_search = incremental;
       return planJob(p, o).plan;
     };
-    const Plan improved = plan("recursive+improved", true);
-    const Plan sequential = plan("portfolio", false);
-    const Plan parallel = plan("portfolio", true);
-    auto row = [](const char* name, const Plan& r) {
-      std::printf("%-30s %12.2f %12.1f %10zu %s\n", name, r.planning_s, r.objective, r.captures(), r.seed.c_str());
+    auto same = [](const Plan& a, const Plan& b) {
+      bool equal = a.viewpoints.size() == b.viewpoints.size();
+      for (size_t i = 0; equal && i < a.viewpoints.size(); ++i) equal = a.viewpoints[i].node == b.viewpoints[i].node;
+      return equal;
     };
+    auto row = [](const char* name, const Plan& r) {
+      std::printf("%-48s %12.2f %12.1f %10zu %s\n", name, r.planning_s, r.objective, r.captures(), r.seed.c_str());
+    };
+    const Plan improved_scratch = plan("recursive+improved", true, false);
+    row("recursive+improved, local search from scratch", improved_scratch);
+    const Plan improved = plan("recursive+improved", true, true);
     row("recursive+improved", improved);
+    const Plan sequential_scratch = plan("portfolio", false, false);
+    row("portfolio, seeds sequential, from scratch", sequential_scratch);
+    const Plan sequential = plan("portfolio", false, true);
     row("portfolio, seeds sequential", sequential);
+    const Plan parallel = plan("portfolio", true, true);
     row("portfolio, seeds parallel", parallel);
-    bool same = sequential.viewpoints.size() == parallel.viewpoints.size();
-    for (size_t i = 0; same && i < sequential.viewpoints.size(); ++i)
-      same = sequential.viewpoints[i].node == parallel.viewpoints[i].node;
+    std::printf("incremental / from scratch: recursive+improved %.2fx faster, same plan: %s; portfolio (sequential) "
+                "%.2fx faster, same plan: %s\n",
+                improved_scratch.planning_s / std::max(improved.planning_s, 1e-9),
+                same(improved, improved_scratch) ? "yes" : "NO",
+                sequential_scratch.planning_s / std::max(sequential.planning_s, 1e-9),
+                same(sequential, sequential_scratch) ? "yes" : "NO");
     std::printf("parallel / sequential: %.2fx faster, same plan: %s\n",
-                sequential.planning_s / std::max(parallel.planning_s, 1e-9), same ? "yes" : "NO");
+                sequential.planning_s / std::max(parallel.planning_s, 1e-9), same(sequential, parallel) ? "yes" : "NO");
+  }
+  if (!part("budgets")) {
+    std::printf("\n(%.0f s total)\n", total.seconds());
+    return 0;
   }
 
   // 2. Objective vs budget, every method through the whole planning step (as plan3d plan).

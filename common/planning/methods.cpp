@@ -126,7 +126,8 @@ void improvePath(const PlanningProblem& problem, const OptimiserOptions& o, cons
   twoOpt(problem, p);
   fillBudget(problem, p, ctl);
   twoOpt(problem, p);
-  removeReinsert(problem, p, static_cast<size_t>(o.local_search_moves), o.local_search_work, ctl);
+  removeReinsert(problem, p, static_cast<size_t>(o.local_search_moves), o.local_search_work, ctl,
+                 o.incremental_local_search);
 }
 
 const std::vector<std::string>& portfolioSeeds() {

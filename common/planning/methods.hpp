@@ -23,6 +23,9 @@ struct OptimiserOptions {
   /// bounds it on large graphs
   uint64_t local_search_work = 1000000000ull;
   bool parallel_seeds = true;  ///< portfolio: plan and improve its seeds in parallel (TBB)
+  /// +improved and portfolio: each local-search move refills from its round's insertion table
+  /// and coverage; false rescans and re-adds everything per move (the slower form, same plans)
+  bool incremental_local_search = true;
   MilpParams milp;
   void check() const;
   template <class V>
@@ -33,6 +36,9 @@ struct OptimiserOptions {
     v(Field{"local_search_work", "", "local search effort bound (insertion costs)"}, local_search_work);
     v(Field{"parallel_seeds", "sequential-seeds", "portfolio: its seeds one after the other, not in parallel"},
       parallel_seeds);
+    v(Field{"incremental_local_search", "full-rescan-local-search",
+            "local search: rescan every edge and re-add every view per move (slower, same plans)"},
+      incremental_local_search);
     v(Field{"milp", "", "MILP"}, milp);
   }
 };

@@ -534,7 +534,7 @@ void fillBudget(const PlanningProblem& problem, ViewpointPath* path, const Plann
 }
 
 void removeReinsert(const PlanningProblem& problem, ViewpointPath* path, size_t max_moves, uint64_t max_work,
-                    const PlannerControl& control) {
+                    const PlannerControl& control, bool incremental) {
   const Objective& obj = problem.objective;
   size_t tried = 0;
   uint64_t work = 0;
@@ -573,10 +573,15 @@ void removeReinsert(const PlanningProblem& problem, ViewpointPath* path, size_t 
     // Once per round, for every move's refill: the tour's coverage and which view gives each voxel
     // what (a shortened tour's coverage is then this one with the removed views taken out), and
     // its insertion table (updated for the removal where 2-opt left the shortened tour as it was).
-    Coverage tour_coverage = all;
-    if (std::find(v.begin(), v.end() - 1, v.back()) == v.end() - 1) obj.add(v.back(), tour_coverage);
-    const CoverageIndex index = obj.indexViews(v);
-    const InsertionTable table = TourGrower(problem, v, &tour_coverage).table();
+    Coverage tour_coverage;
+    CoverageIndex index;
+    InsertionTable table;
+    if (incremental) {
+      tour_coverage = all;
+      if (std::find(v.begin(), v.end() - 1, v.back()) == v.end() - 1) obj.add(v.back(), tour_coverage);
+      index = obj.indexViews(v);
+      table = TourGrower(problem, v, &tour_coverage).table();
+    }
     bool improved = false;
     for (size_t m = 0; m < std::min(moves.size(), kTriesPerRound) && !out_of_time(); ++m) {
       ++tried;
@@ -584,16 +589,19 @@ void removeReinsert(const PlanningProblem& problem, ViewpointPath* path, size_t 
       ViewpointPath trial = *path;
       trial.views.erase(trial.views.begin() + static_cast<long>(i), trial.views.begin() + static_cast<long>(i + len));
       const std::vector<uint32_t> shortened = trial.views;
-      std::vector<uint32_t> removed;  // the views no longer on the tour
-      for (size_t k = i; k < i + len; ++k)
-        if (std::find(shortened.begin(), shortened.end(), v[k]) == shortened.end()) removed.push_back(v[k]);
-      Coverage coverage = tour_coverage;
-      obj.removeViews(index, removed.data(), removed.size(), coverage);
+      Coverage coverage;
+      if (incremental) {
+        std::vector<uint32_t> removed;  // the views no longer on the tour
+        for (size_t k = i; k < i + len; ++k)
+          if (std::find(shortened.begin(), shortened.end(), v[k]) == shortened.end()) removed.push_back(v[k]);
+        coverage = tour_coverage;
+        obj.removeViews(index, removed.data(), removed.size(), coverage);
+      }
       twoOpt(problem, &trial);
       std::function<void(TourGrower&)> from_round;
-      if (trial.views == shortened)
+      if (incremental && trial.views == shortened)
         from_round = [&](TourGrower& g) { g.setTableAfterRemoval(v, table, i, len); };
-      fillFrom(problem, &trial, control, &work, from_round, &coverage);
+      fillFrom(problem, &trial, control, &work, from_round, incremental ? &coverage : nullptr);
       twoOpt(problem, &trial);  // the same views: the objective fillFrom gave stays
       if (trial.objective > path->objective + 1e-9 && trial.cost_m <= problem.budget_m + 1e-9) {
         trial.status = path->status;

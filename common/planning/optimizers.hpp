@@ -48,9 +48,10 @@ void fillBudget(const PlanningProblem& problem, ViewpointPath* path, const Plann
 /// least objective per metre of travel they free first), 2-opt, refill the budget by insertion,
 /// 2-opt; keep the result if its objective is higher; repeat until no move helps, `max_moves`
 /// moves were tried, `max_work` insertion costs were computed (the effort bound on large graphs),
-/// or the control stops it. Never lowers the objective; deterministic.
+/// or the control stops it. Never lowers the objective; deterministic. `incremental`: a move's
+/// refill starts from the round's insertion table and coverage (false: from scratch; same path).
 void removeReinsert(const PlanningProblem& problem, ViewpointPath* path, size_t max_moves,
-                    uint64_t max_work = 3000000000ull, const PlannerControl& control = {});
+                    uint64_t max_work = 3000000000ull, const PlannerControl& control = {}, bool incremental = true);
 
 /// The node with the largest information of its own (a start when none is given), among the
 /// nodes of the largest connected component.

@@ -195,6 +195,9 @@ TEST_CASE("local search equals its full-rescan reference", "[planning]") {
       CHECK(searched.objective > start.objective);  // the case exercises accepted moves
       CHECK(searched.views == reference.views);
       CHECK(searched.objective == reference.objective);
+      ViewpointPath from_scratch = start;
+      removeReinsert(pr.problem, &from_scratch, 80, 3000000000ull, {}, false);
+      CHECK(from_scratch.views == reference.views);
     }
   }
 }

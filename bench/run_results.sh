@@ -6,7 +6,7 @@
 #   bench/run_results.sh eval      # plan3d bench (P / R / F), every scene
 #   bench/run_results.sh dds       # plan request round trips, plain and with DDS Security (docs/DDS.md)
 #   bench/run_results.sh gap       # optimality gap per instance (bench_gap), docs/results/gap
-#   bench/run_results.sh speed     # the portfolio, seeds sequential vs parallel (bench_planner)
+#   bench/run_results.sh speed     # the portfolio's planning time, side by side (bench_planner)
 # NOTE (issue 18): the evaluation protocol of the issue (budgets at ~40% / 75% of saturation, mean
 # and min-max over 3 candidate seeds x 2 depth-noise seeds, bold only outside the spread) is not
 # implemented yet: `eval` still runs one seed at one budget per scene.
@@ -45,8 +45,15 @@ if [ "$what" = gap ] || [ "$what" = all ]; then
   build/bin/bench_gap --sizes 15,20,25 --instances 2 --time-limit 60 --out docs/results/gap | tee docs/results/gap/gap.txt
 fi
 if [ "$what" = speed ] || [ "$what" = all ]; then
-  # The portfolio's planning time, seeds sequential vs parallel, side by side (10,000 candidates).
+  # The portfolio's planning time (10,000 candidates) side by side in one run: seeds sequential vs
+  # parallel, local search incremental vs from scratch; at 900 m and at 3000 m. SPEED_GRAPH: a
+  # graph file of builtin:courtyard (plan3d graph --scene builtin:courtyard) instead of building
+  # it again (15 min).
   mkdir -p docs/results/planner/portfolio_speed
-  build/bin/bench_planner --scene builtin:courtyard --budgets 900 --methods recursive \
-    --out docs/results/planner/portfolio_speed | tee docs/results/planner/portfolio_speed/courtyard.txt
+  for budget in 900 3000; do
+    out=docs/results/planner/portfolio_speed/courtyard.txt
+    [ "$budget" = 900 ] || out=docs/results/planner/portfolio_speed/courtyard_$budget.txt
+    build/bin/bench_planner --scene builtin:courtyard ${SPEED_GRAPH:+--graph "$SPEED_GRAPH"} --parts portfolio \
+      --speed-budget "$budget" --out docs/results/planner/portfolio_speed | tee "$out"
+  done
 fi

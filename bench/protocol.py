@@ -1,0 +1,225 @@
+#!/usr/bin/env python3
+"""Issue 18's comparison protocol for one scene: every method at the budgets where the informed
+methods reach about 40% and 75% of their saturated objective, and at the saturating one; every
+cell the mean and min-max over candidate seeds x depth-noise seeds; a method is bold only where
+its minimum beats every other method's maximum, otherwise the leaders are a tie.
+
+  bench/protocol.py SCENE OUT_DIR [--seeds 1,2,3] [--noise-seeds 1,2] [--budgets B1,B2,B3]
+                    [--methods m1,m2,...] [--grid 50,100,...] [--report-only]
+  bench/protocol.py --self-test      # the bold / tie rule on made-up cells
+
+Steps (each skipped when its output is already there, so an interrupted run resumes):
+  1. the objective curve of the informed methods on seed 1 over --grid (bench_planner), from
+     which the budgets are found (unless --budgets gives them);
+  2. per candidate seed, one graph (plan3d graph --seed S);
+  3. per seed, noise seed and budget, plan3d bench on that graph (P / R / F, objective);
+  4. OUT_DIR/protocol.md and protocol.txt: the tables and the verdicts.
+Needs a Release build (build/bin).
+"""
+import argparse
+import csv
+import os
+import statistics
+import subprocess
+import sys
+
+ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+BIN = os.path.join(ROOT, "build", "bin")
+INFORMED = ["portfolio", "cost-benefit+improved", "greedy-tour+improved", "recursive+improved"]
+DEFAULT_METHODS = [
+    "circle", "meander", "hemisphere",
+    "greedy", "greedy+improved", "cost-benefit", "cost-benefit+improved",
+    "greedy-tour", "greedy-tour+improved", "recursive", "recursive+improved", "portfolio",
+]
+METRICS = ["fscore", "precision", "recall", "objective"]
+
+
+def run(cmd, log):
+    print("+ " + " ".join(cmd), flush=True)
+    with open(log + ".tmp", "w") as out:
+        subprocess.run(cmd, stdout=out, stderr=subprocess.STDOUT, check=True, cwd=ROOT)
+    os.replace(log + ".tmp", log)
+
+
+def graph_file(scene, out, seed, allow_run=True):
+    """The candidate graph of this seed (plan3d graph --seed), built once."""
+    graph = os.path.join(out, f"graph_seed{seed}.bin")
+    if not os.path.exists(graph) and allow_run:
+        run([os.path.join(BIN, "plan3d"), "graph", "--scene", scene, "--seed", str(seed), "--out", graph], graph + ".log")
+    return graph
+
+
+def objective_curve(scene, out, grid):
+    """{method: {budget: objective}} from bench_planner's CSV (seed 1's graph)."""
+    curve_dir = os.path.join(out, "curve")
+    os.makedirs(curve_dir, exist_ok=True)
+    log = os.path.join(curve_dir, "bench_planner.txt")
+    if not os.path.exists(log):
+        run([os.path.join(BIN, "bench_planner"), "--scene", scene, "--graph", graph_file(scene, out, 1),
+             "--parts", "budgets", "--methods",
+             ",".join(INFORMED), "--budgets", ",".join(str(b) for b in grid), "--out", curve_dir], log)
+    csvs = [f for f in os.listdir(curve_dir) if f.endswith(".csv")]
+    if len(csvs) != 1:
+        sys.exit(f"protocol: expected one CSV in {curve_dir}, found {csvs}")
+    curve = {}
+    with open(os.path.join(curve_dir, csvs[0])) as f:
+        for row in csv.DictReader(f):
+            curve.setdefault(row["method"], {})[float(row["budget_m"])] = float(row["objective"])
+    return curve
+
+
+def find_budgets(curve):
+    """The smallest grid budgets where the informed methods' mean objective reaches 40% and 75% of
+    its largest value on the grid, and the smallest where it reaches 98% (saturated)."""
+    budgets = sorted(next(iter(curve.values())).keys())
+    mean = {b: statistics.mean(curve[m][b] for m in curve) for b in budgets}
+    top = max(mean.values())
+    pick = lambda share: next(b for b in budgets if mean[b] >= share * top)
+    return [pick(0.40), pick(0.75), pick(0.98)], mean, top
+
+
+def bench_runs(scene, out, seeds, noise_seeds, budgets, methods, allow_run=True):
+    rows = []  # (seed, noise, budget, method label, {metric: value})
+    for seed in seeds:
+        graph = graph_file(scene, out, seed, allow_run)
+        for noise in noise_seeds:
+            for budget in budgets:
+                cell = os.path.join(out, f"seed{seed}_noise{noise}_{budget:g}m")
+                results = os.path.join(cell, "results.csv")
+                if not os.path.exists(results):
+                    if not allow_run:
+                        sys.exit(f"protocol: --report-only, but {results} is missing")
+                    os.makedirs(cell, exist_ok=True)
+                    run([os.path.join(BIN, "plan3d"), "bench", "--scene", scene, "--graph", graph, "--seed", str(seed),
+                         "--noise-seed", str(noise), "--budget-m", f"{budget:g}", "--methods", ",".join(methods),
+                         "--chart-milp-time", "1", "--budget-fractions", "1", "--out", cell],
+                        os.path.join(cell, "bench.txt"))
+                with open(results) as f:
+                    for r in csv.DictReader(f):
+                        rows.append((seed, noise, budget, r["method"], {m: float(r[m]) for m in METRICS}))
+    return rows
+
+
+def verdicts(cells, metric):
+    """Per method: 'bold' if its min beats every other's max, 'tie' if its max reaches the best
+    min-max range of another leader, else ''."""
+    lo = {m: min(v[metric]) for m, v in cells.items()}
+    hi = {m: max(v[metric]) for m, v in cells.items()}
+    out = {}
+    for m in cells:
+        others = [hi[o] for o in cells if o != m]
+        if others and lo[m] > max(others):
+            out[m] = "bold"
+    if not out:
+        # No method is outside the others' spread: the leaders (whose range reaches the best
+        # minimum) tie.
+        best_lo = max(lo.values())
+        for m in cells:
+            if hi[m] >= best_lo:
+                out[m] = "tie"
+    return out
+
+
+def self_test():
+    """The bold/tie rule on made-up cells: a method outside every other's range is bold; an
+    overlap is a tie of the leaders; a method whose range stays below the best minimum is neither."""
+    cells = {"a": {"fscore": [90.0, 91.0]}, "b": {"fscore": [85.0, 89.9]}, "c": {"fscore": [70.0, 71.0]}}
+    assert verdicts(cells, "fscore") == {"a": "bold"}, verdicts(cells, "fscore")
+    cells["b"]["fscore"] = [85.0, 90.5]
+    assert verdicts(cells, "fscore") == {"a": "tie", "b": "tie"}, verdicts(cells, "fscore")
+    cells["b"]["fscore"] = [89.0, 90.0]  # touches a's minimum: not outside it
+    assert verdicts(cells, "fscore") == {"a": "tie", "b": "tie"}, verdicts(cells, "fscore")
+    print("protocol: self-test passed")
+
+
+def fmt(values, decimals):
+    return f"{statistics.mean(values):.{decimals}f} ({min(values):.{decimals}f}-{max(values):.{decimals}f})"
+
+
+def report(scene, out, rows, budgets, seeds, noise_seeds, budget_note):
+    md = [f"Scene `{scene}`: every cell the mean (min-max) over candidate seeds {seeds} x depth-noise seeds "
+          f"{noise_seeds} ({len(seeds) * len(noise_seeds)} runs). **Bold**: its minimum beats every other "
+          f"method's maximum; *tie*: no method is outside the others' spread, and this one's range reaches "
+          f"the best minimum. {budget_note}", ""]
+    claims = []
+    for budget in budgets:
+        cells = {}
+        for seed, noise, b, method, values in rows:
+            if b != budget:
+                continue
+            c = cells.setdefault(method, {m: [] for m in METRICS})
+            for m in METRICS:
+                c[m].append(values[m])
+        expected = len(seeds) * len(noise_seeds)
+        short = [m for m, c in cells.items() if len(c["fscore"]) != expected]
+        if short:
+            sys.exit(f"protocol: at {budget:g} m, methods {short} lack runs")
+        f_verdict = verdicts(cells, "fscore")
+        o_verdict = verdicts(cells, "objective")
+        md += [f"Budget {budget:g} m:", "", "| method | F-score | precision | recall | objective |", "|---|---|---|---|---|"]
+        for method, c in cells.items():
+            f = fmt(c["fscore"], 2)
+            f = f"**{f}**" if f_verdict.get(method) == "bold" else (f"{f} *tie*" if f_verdict.get(method) == "tie" else f)
+            o = fmt(c["objective"], 1)
+            o = f"**{o}**" if o_verdict.get(method) == "bold" else (f"{o} *tie*" if o_verdict.get(method) == "tie" else o)
+            md.append(f"| {method} | {f} | {fmt(c['precision'], 2)} | {fmt(c['recall'], 2)} | {o} |")
+        md.append("")
+        # The paper's claim: recursive greedy above greedy and cost-benefit at equal budget, as
+        # published and with equal help; a win only outside the spread.
+        for suffix in ["", " +improved"]:
+            ours = cells.get("recursive greedy (ours)" + suffix)
+            if not ours:
+                continue
+            for rival in ["next best view", "cost-benefit"]:
+                r = cells.get(rival + suffix)
+                if not r:
+                    continue
+                for metric in ["fscore", "objective"]:
+                    if min(ours[metric]) > max(r[metric]):
+                        word = "beats"
+                    elif max(ours[metric]) < min(r[metric]):
+                        word = "loses to"
+                    else:
+                        word = "ties"
+                    claims.append(f"{budget:g} m, {metric}: recursive greedy{suffix} {word} {rival}{suffix} "
+                                  f"({fmt(ours[metric], 2)} vs {fmt(r[metric], 2)})")
+    md += ["The paper's claim (recursive greedy above next best view and cost-benefit at equal budget), "
+           "by the same rule:", ""] + [f"- {c}" for c in claims] + [""]
+    text = "\n".join(md)
+    for name in ["protocol.md", "protocol.txt"]:
+        with open(os.path.join(out, name + ".tmp"), "w") as f:
+            f.write(text)
+        os.replace(os.path.join(out, name + ".tmp"), os.path.join(out, name))
+    print(text)
+
+
+def main():
+    if sys.argv[1:] == ["--self-test"]:
+        return self_test()
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("scene")
+    ap.add_argument("out")
+    ap.add_argument("--seeds", default="1,2,3")
+    ap.add_argument("--noise-seeds", default="1,2")
+    ap.add_argument("--budgets", default="")
+    ap.add_argument("--methods", default=",".join(DEFAULT_METHODS))
+    ap.add_argument("--grid", default="50,100,150,200,300,450,600,900,1200,1500,2000,3000")
+    ap.add_argument("--report-only", action="store_true")
+    a = ap.parse_args()
+    os.makedirs(a.out, exist_ok=True)
+    seeds = [int(s) for s in a.seeds.split(",")]
+    noise_seeds = [int(s) for s in a.noise_seeds.split(",")]
+    if a.budgets:
+        budgets = [float(b) for b in a.budgets.split(",")]
+        note = "Budgets as given."
+    else:
+        budgets, mean, top = find_budgets(objective_curve(a.scene, a.out, [float(b) for b in a.grid.split(",")]))
+        note = (f"Budgets from the informed methods' mean objective curve on seed 1 (curve/): "
+                f"{', '.join(f'{b:g} m ({100 * mean[b] / top:.0f}%)' for b in budgets)} of its largest value "
+                f"{top:.1f} on the grid.")
+    rows = bench_runs(a.scene, a.out, seeds, noise_seeds, budgets, a.methods.split(","), not a.report_only)
+    report(a.scene, a.out, rows, budgets, seeds, noise_seeds, note)
+
+
+if __name__ == "__main__":
+    main()

@@ -48,6 +48,7 @@ void run(const Args& a) {
   if (!a.save_clouds.empty()) {
     writePly(a.save_clouds + "/fused.ply", r.fused);
     writePly(a.save_clouds + "/gt.ply", gt.raw);
+    writePly(a.save_clouds + "/gt_resampled.ply", gt.resampled);  // recall's reference
   }
   Json j = evalToJson(r, gt, params);
   j["scene"] = job.scene.name;
@@ -98,7 +99,7 @@ void addEvalCommand(CLI::App& app) {
                   "plan.json to evaluate; repeatable: the captures of every flight given, together")
       ->required();
   cmd->add_option("--json", args->json, "JSON results to write");
-  cmd->add_option("--save-clouds", args->save_clouds, "write fused.ply and gt.ply (before resampling) here");
+  cmd->add_option("--save-clouds", args->save_clouds, "write fused.ply and gt.ply (before resampling) and gt_resampled.ply (recall's reference) here");
   cmd->add_flag("--with-initial", args->with_initial, "also use the initial scan's images");
   cmd->callback([args] { run(*args); });
 }

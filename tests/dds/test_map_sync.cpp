@@ -9,6 +9,7 @@
 // updates). Maps are compared voxel by voxel over all of space (both trees walked together).
 #include <catch2/catch.hpp>
 
+#include "statuses.hpp"
 #include "running.hpp"
 #include "../house_fixture.hpp"
 
@@ -677,18 +678,8 @@ TEST_CASE("a live plan equals the plan on the map the same images built offline:
 
 namespace {
 
-using StatusMsg = plan3d_msgs_msg_dds__ServiceStatus_;
-
-/// The last error of the service's status (rt/plan3d/status, 1 Hz) once it names `what`.
-std::string statusError(const dds::Reader<StatusMsg>& statuses, const std::string& what) {
-  std::string last;
-  const auto until = std::chrono::steady_clock::now() + 30s;
-  while (last.find(what) == std::string::npos && std::chrono::steady_clock::now() < until) {
-    statuses.waitForData(1s);
-    statuses.take([&](const StatusMsg& m, const dds_sample_info_t&) { last = dds::str(m.last_error_); });
-  }
-  return last;
-}
+using test::StatusMsg;
+using test::statusError;
 
 /// Writes a point cloud and its sensor origin, both at `stamp_s`.
 void sendCloud(const dds::Writer<sensor_msgs_msg_dds__PointCloud2_>& clouds,

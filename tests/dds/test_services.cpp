@@ -5,6 +5,7 @@
 
 #include "forge.hpp"
 #include "running.hpp"
+#include "statuses.hpp"
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -137,6 +138,14 @@ TEST_CASE("a latched topic reaches a participant that joins after the write", "[
   CHECK(volatile_reader.take([](const auto&, const auto&) {}) == 0);
 }
 
+namespace {
+// Replaces a string toRequest set (the sample owns its strings: the old one is freed).
+void replaceString(char*& field, const std::string& value) {
+  dds_string_free(field);
+  field = dds::dupString(value);
+}
+}  // namespace
+
 TEST_CASE("malformed plan requests get an error reply naming the field, and the service keeps serving",
           "[dds][services]") {
   constexpr dds_domainid_t kDomain = 43;
@@ -170,7 +179,7 @@ TEST_CASE("malformed plan requests get an error reply naming the field, and the 
       {"NaN ROI", [&](auto& a) { a.prepare.site.roi = Region::fromBox(Box3(Vec3(nan, 0, 0), Vec3(5, 5, 5))); }, {},
        "request.roi"},
       {"unknown method", [](auto& a) { a.plan.method = "teleport"; }, {}, "request.method = teleport"},
-      {"unknown budget kind", {}, [](Request& r) { r.budget_kind_ = dds::dupString("fuel"); }, "request.budget_kind"},
+      {"unknown budget kind", {}, [](Request& r) { replaceString(r.budget_kind_, "fuel"); }, "request.budget_kind"},
       {"huge candidate count", [](auto& a) { a.prepare.graph.candidates.max_count = 2000000000; }, {},
        "request.options.prepare.graph.candidates.max_count"},
       {"huge image", [](auto& a) { a.prepare.scan.camera.width_px = 100000; }, {}, "request.options.prepare.scan.camera"},
@@ -184,18 +193,18 @@ TEST_CASE("malformed plan requests get an error reply naming the field, and the 
       {"huge scene name", [](auto& a) { a.prepare.site.scene = std::string(100000, 'x'); }, {}, "request.scene"},
       {"a scene file of the service's", [](auto& a) { a.prepare.site.scene = "/etc/passwd"; }, {},
        "request.scene = /etc/passwd: is not a built-in scene"},
-      {"options not JSON", {}, [](Request& r) { r.options_ = dds::dupString("{\"plan\": "); }, "request.options"},
-      {"unknown setting", {}, [](Request& r) { r.options_ = dds::dupString(R"({"plan": {"warp": 9}})"); },
+      {"options not JSON", {}, [](Request& r) { replaceString(r.options_, "{\"plan\": "); }, "request.options"},
+      {"unknown setting", {}, [](Request& r) { replaceString(r.options_, R"({"plan": {"warp": 9}})"); },
        "request.options.plan.warp"},
       {"a setting of the wrong type", {},
-       [](Request& r) { r.options_ = dds::dupString(R"({"plan": {"optimiser": {"lazy": "yes"}}})"); },
+       [](Request& r) { replaceString(r.options_, R"({"plan": {"optimiser": {"lazy": "yes"}}})"); },
        "request.options.plan.optimiser.lazy"},
       {"a map file of the service's", {},
-       [](Request& r) { r.options_ = dds::dupString(R"({"prepare": {"map_file": "/etc/passwd"}})"); },
+       [](Request& r) { replaceString(r.options_, R"({"prepare": {"map_file": "/etc/passwd"}})"); },
        "request.options.prepare.map_file"},
       {"a normals mesh file", [](auto& a) { a.prepare.graph.normals = "/etc/passwd"; }, {},
        "request.options.prepare.graph.normals"},
-      {"the budget twice", {}, [](Request& r) { r.options_ = dds::dupString(R"({"plan": {"budget": {"value": 5}}})"); },
+      {"the budget twice", {}, [](Request& r) { replaceString(r.options_, R"({"plan": {"budget": {"value": 5}}})"); },
        "request.options.plan.budget"},
       {"a live plan before any image arrived",
        [](auto& a) {
@@ -215,9 +224,9 @@ TEST_CASE("malformed plan requests get an error reply naming the field, and the 
          a.map_file = "site.ot";
        },
        {}, "request.map_file = site.ot: this planner has no data folder"},
-      {"an unknown map source", {}, [](Request& r) { r.map_source_ = dds::dupString("dream"); }, "request.map_source"},
+      {"an unknown map source", {}, [](Request& r) { replaceString(r.map_source_, "dream"); }, "request.map_source"},
       {"a scene with a live map", [](auto& a) { a.map_source = services::MapSource::kLive; },
-       [](Request& r) { r.scene_ = dds::dupString("builtin:house"); }, "request.scene"},
+       [](Request& r) { replaceString(r.scene_, "builtin:house"); }, "request.scene"},
       {"a flown view that is not a pose", [&](auto& a) { a.plan.flown.push_back(ViewPose{Vec3(nan, 0, 0), 0, 0}); }, {},
        "request.flown[0].position.x"},
       {"a start in occupied space", [](auto& a) { a.plan.home_m = Vec3(0, 0, 1); }, {}, "home = 0,0,1: is not in known free space"},
@@ -237,31 +246,32 @@ TEST_CASE("malformed plan requests get an error reply naming the field, and the 
        "request.no_fly[0]"},
       {"unknown region kind", {}, [](Request& r) { r.roi_.kind_ = 9; r.has_roi_ = true; }, "request.roi"},
       // The site in WGS84 (request.site): checked and placed at the boundary.
-      {"a site that is not JSON", {}, [](Request& r) { r.site_ = dds::dupString("{\"origin\": "); }, "request.site"},
+      {"a site that is not JSON", {}, [](Request& r) { replaceString(r.site_, "{\"origin\": "); }, "request.site"},
       {"a site origin's latitude out of range", {},
-       [](Request& r) { r.site_ = dds::dupString(R"({"origin": {"latitude_deg": 123, "longitude_deg": 4.37}})"); },
+       [](Request& r) { replaceString(r.site_, R"({"origin": {"latitude_deg": 123, "longitude_deg": 4.37}})"); },
        "request.site.origin.latitude_deg = 123"},
       {"a lon/lat polygon without an origin", {},
        [](Request& r) {
-         r.site_ = dds::dupString(
+         replaceString(
+             r.site_,
              R"({"roi": {"polygon_lonlat": [[4.37, 52], [4.3701, 52], [4.3701, 52.0001]], "floor_m": 0, "ceiling_m": 9}})");
        },
        "request.site.roi.polygon_lonlat = present: a geographic polygon needs the site's origin"},
       {"a zones file in the site", {},
        [](Request& r) {
-         r.site_ = dds::dupString(R"({"origin": {"latitude_deg": 52, "longitude_deg": 4.37}, "zones": {"file": "/etc/passwd"}})");
+         replaceString(r.site_, R"({"origin": {"latitude_deg": 52, "longitude_deg": 4.37}, "zones": {"file": "/etc/passwd"}})");
        },
        "request.site.zones"},
       {"a polygon of too many vertices", {},
        [](Request& r) {
          std::string ring = "[";
          for (int i = 0; i < 10001; ++i) ring += std::string(i ? "," : "") + "[4.37, 52]";
-         r.site_ = dds::dupString(R"({"origin": {"latitude_deg": 52, "longitude_deg": 4.37}, "roi": {"polygon_lonlat": )" +
-                                  ring + R"(], "floor_m": 0, "ceiling_m": 9}})");
+         replaceString(r.site_, R"({"origin": {"latitude_deg": 52, "longitude_deg": 4.37}, "roi": {"polygon_lonlat": )" +
+                                    ring + R"(], "floor_m": 0, "ceiling_m": 9}})");
        },
        "request.site.roi.polygon_lonlat = 10001 vertices"},
       {"the site through options", {},
-       [](Request& r) { r.options_ = dds::dupString(R"({"prepare": {"site": {"inline_site": {}}}})"); },
+       [](Request& r) { replaceString(r.options_, R"({"prepare": {"site": {"inline_site": {}}}})"); },
        "request.options.prepare.site.inline_site"},
   };
   for (const Bad& b : bad) {
@@ -752,4 +762,37 @@ TEST_CASE("the mapping service's incremental updates rebuild its map exactly", "
   }
   CHECK(wrong == 0);
   CHECK(occupied > 100);
+}
+
+TEST_CASE("a scoring worker refuses a task of more views than a planner sends, naming the field and the count",
+          "[dds][services][security]") {
+  // A planner sends at most ScoringCoordinator::kTaskViews views per task; a bigger task in a
+  // worker's name (from anyone on the domain) is refused before any view is read or scored.
+  constexpr dds_domainid_t kDomain = 68;
+  const dds::Participant worker_side(kDomain);
+  services::StatusPublisher worker_status(worker_side, "scoring");
+  services::ScoringWorker worker(worker_side, worker_status);
+  const Running running(worker);
+
+  const dds::Participant sender(kDomain);
+  const dds::Topic<plan3d_msgs_msg_dds__ScoringTask_> task_topic(sender, dds::topics::kScoringTasks);
+  const dds::Writer<plan3d_msgs_msg_dds__ScoringTask_> tasks(sender, task_topic, dds::Qos(dds::Profile::kWorkQueue));
+  const dds::Topic<test::StatusMsg> status_topic(sender, dds::topics::kStatus);
+  const dds::Reader<test::StatusMsg> statuses(sender, status_topic, dds::Qos());
+  REQUIRE(tasks.waitForMatch(1, 10s));
+  REQUIRE(statuses.waitForMatch(1, 10s));
+  const auto too_many = static_cast<uint32_t>(services::ScoringCoordinator::kTaskViews + 1);
+  dds::Owned<plan3d_msgs_msg_dds__ScoringTask_> t;
+  t->job_ = 7;
+  t->task_ = 0;
+  t->first_ = 0;
+  t->worker_ = dds::dupString(worker_status.instance());
+  dds::allocSequence<dds_sequence_plan3d_msgs_msg_dds__ViewPose_, plan3d_msgs_msg_dds__ViewPose_>(t->views_, too_many);
+  for (uint32_t i = 0; i < too_many; ++i) dds::toMsg(ViewPose{{1.0 * i, 0, 10}, 0, -0.5}, &t->views_._buffer[i]);
+  tasks.write(*t);
+  const std::string error = test::statusError(statuses, "scoring_task.views");
+  INFO(error);
+  CHECK(error.find("scoring_task.views") != std::string::npos);
+  CHECK(error.find(toText(too_many) + " views") != std::string::npos);
+  CHECK(error.find("at most " + toText(services::ScoringCoordinator::kTaskViews)) != std::string::npos);
 }

@@ -121,5 +121,7 @@ find_package(Python3 COMPONENTS Interpreter)
 if(Python3_Interpreter_FOUND)
   add_test(NAME check_docs COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/bench/check_docs.py ${PROJECT_SOURCE_DIR})
   add_test(NAME check_docs_self_test COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/bench/check_docs.py --self-test)
-  set_tests_properties(check_docs check_docs_self_test PROPERTIES LABELS docs)
+  # The comparison protocol's rule (bold only outside every other method's range, else tie).
+  add_test(NAME protocol_rule_self_test COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/bench/protocol.py --self-test)
+  set_tests_properties(check_docs check_docs_self_test protocol_rule_self_test PROPERTIES LABELS docs)
 endif()

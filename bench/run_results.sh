@@ -8,8 +8,9 @@
 #   bench/run_results.sh gap       # optimality gap per instance (bench_gap), docs/results/gap
 #   bench/run_results.sh speed     # the portfolio's planning time, side by side (bench_planner)
 # NOTE (issue 18): the evaluation protocol of the issue (budgets at ~40% / 75% of saturation, mean
-# and min-max over 3 candidate seeds x 2 depth-noise seeds, bold only outside the spread) is not
-# implemented yet: `eval` still runs one seed at one budget per scene.
+# and min-max over 3 candidate seeds x 2 depth-noise seeds, bold only outside the spread) is
+# bench/protocol.py SCENE OUT_DIR, one scene at a time; it has not been run on the scenes yet, and
+# `eval` below still runs one seed at one budget per scene (docs/RESULTS.md's tables).
 set -euo pipefail
 cd "$(dirname "${BASH_SOURCE[0]}")/.."
 shared=${PLAN3D_SHARED_DIR:-../shared}

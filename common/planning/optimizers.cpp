@@ -533,6 +533,29 @@ void fillBudget(const PlanningProblem& problem, ViewpointPath* path, const Plann
   fillFrom(problem, path, control, work, nullptr, nullptr);
 }
 
+std::vector<RemovalMove> rankRemovalMoves(const PlanningProblem& problem, const std::vector<uint32_t>& v,
+                                          const Coverage& all) {
+  constexpr size_t kSegmentLengths[] = {1, 2, 4, 8};
+  // Each position's distance row, held here (no cache lookups per move).
+  std::vector<Distances> rows(v.size());
+  for (size_t i = 0; i < v.size(); ++i) rows[i] = problem.travel.from(v[i]);
+  auto d = [&](size_t i, size_t j) -> double { return (*rows[i])[v[j]]; };
+  std::vector<RemovalMove> moves;
+  for (size_t len : kSegmentLengths) {
+    for (size_t i = 1; i + len < v.size(); ++i) {
+      const uint64_t loss = problem.objective.removalLossUnits(v.data() + i, len, all);
+      double saved = d(i - 1, i) + d(i + len - 1, i + len) - d(i - 1, i + len);
+      for (size_t k = i; k + 1 < i + len; ++k) saved += d(k, k + 1);
+      saved += problem.view_cost_m * static_cast<double>(len);
+      moves.push_back({static_cast<double>(loss) / std::max(saved, 0.1), i, len});
+    }
+  }
+  std::sort(moves.begin(), moves.end(), [](const RemovalMove& a, const RemovalMove& b) {
+    return a.score < b.score || (a.score == b.score && (a.i < b.i || (a.i == b.i && a.len < b.len)));
+  });
+  return moves;
+}
+
 void removeReinsert(const PlanningProblem& problem, ViewpointPath* path, size_t max_moves, uint64_t max_work,
                     const PlannerControl& control, bool incremental) {
   const Objective& obj = problem.objective;
@@ -541,35 +564,13 @@ void removeReinsert(const PlanningProblem& problem, ViewpointPath* path, size_t 
   // Budgets of moves and of work (insertion costs), not a clock, so that the result is
   // deterministic; the control's deadline still stops it early.
   auto out_of_time = [&] { return tried >= max_moves || work >= max_work || control.stop(); };
-  constexpr size_t kSegmentLengths[] = {1, 2, 4, 8};
   constexpr size_t kTriesPerRound = 200;  // moves tried before giving up on a round
   finishPath(problem, path);
   while (!out_of_time() && path->views.size() > 2) {
-    // Moves: remove the segment views[i .. i+len) (interior only). Rank them by what the
-    // objective loses per metre of travel they free: cheap removals first.
     const std::vector<uint32_t>& v = path->views;
-    std::vector<Distances> rows(v.size());
-    for (size_t i = 0; i < v.size(); ++i) rows[i] = problem.travel.from(v[i]);
-    auto d = [&](size_t i, size_t j) -> double { return (*rows[i])[v[j]]; };
     Coverage all = obj.emptyCoverage();
     for (size_t i = 0; i + 1 < v.size(); ++i) obj.add(v[i], all);
-    struct Move {
-      double score;
-      size_t i, len;
-    };
-    std::vector<Move> moves;
-    for (size_t len : kSegmentLengths) {
-      for (size_t i = 1; i + len < v.size(); ++i) {
-        const uint64_t loss = obj.removalLossUnits(v.data() + i, len, all);
-        double saved = d(i - 1, i) + d(i + len - 1, i + len) - d(i - 1, i + len);
-        for (size_t k = i; k + 1 < i + len; ++k) saved += d(k, k + 1);
-        saved += problem.view_cost_m * static_cast<double>(len);
-        moves.push_back({static_cast<double>(loss) / std::max(saved, 0.1), i, len});
-      }
-    }
-    std::sort(moves.begin(), moves.end(), [](const Move& a, const Move& b) {
-      return a.score < b.score || (a.score == b.score && (a.i < b.i || (a.i == b.i && a.len < b.len)));
-    });
+    const std::vector<RemovalMove> moves = rankRemovalMoves(problem, v, all);
     // Once per round, for every move's refill: the tour's coverage and which view gives each voxel
     // what (a shortened tour's coverage is then this one with the removed views taken out), and
     // its insertion table (updated for the removal where 2-opt left the shortened tour as it was).

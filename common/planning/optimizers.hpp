@@ -44,6 +44,16 @@ void twoOpt(const PlanningProblem& problem, ViewpointPath* path);
 /// the least travel. Used after 2-opt has shortened a path.
 void fillBudget(const PlanningProblem& problem, ViewpointPath* path, const PlannerControl& control = {});
 
+/// A local-search move: take the views [i, i + len) out of a path.
+struct RemovalMove {
+  double score;  ///< objective lost per metre of travel freed (units / m): lower first
+  size_t i, len;
+};
+/// removeReinsert's moves on a path (interior runs of 1, 2, 4 or 8 views), cheapest removals
+/// first (ties: by position, then length). `all`: the coverage of the path's views but its last.
+std::vector<RemovalMove> rankRemovalMoves(const PlanningProblem& problem, const std::vector<uint32_t>& views,
+                                          const Coverage& all);
+
 /// Local search on a path: remove a run of 1, 2, 4 or 8 consecutive views (those that lose the
 /// least objective per metre of travel they free first), 2-opt, refill the budget by insertion,
 /// 2-opt; keep the result if its objective is higher; repeat until no move helps, `max_moves`

@@ -83,8 +83,8 @@ std::vector<uint32_t> referenceTour(const PlanningProblem& p, bool cost_benefit)
 }
 
 // Local search with every move's refill a full rescan of every edge (fillBudget), the form before
-// removeReinsert carried the round's insertion table over: the reference for it. The moves are
-// ranked as removeReinsert documents (objective lost per metre freed, ties by position, length).
+// removeReinsert carried the round's insertion table and coverage over: the reference for it, on
+// the same ranking of moves (rankRemovalMoves).
 ViewpointPath referenceLocalSearch(const PlanningProblem& p, ViewpointPath path, size_t max_moves) {
   const Objective& obj = p.objective;
   size_t tried = 0;
@@ -93,24 +93,7 @@ ViewpointPath referenceLocalSearch(const PlanningProblem& p, ViewpointPath path,
     const std::vector<uint32_t>& v = path.views;
     Coverage all = obj.emptyCoverage();
     for (size_t i = 0; i + 1 < v.size(); ++i) obj.add(v[i], all);
-    struct Move {
-      double score;
-      size_t i, len;
-    };
-    std::vector<Move> moves;
-    for (size_t len : {1, 2, 4, 8}) {
-      for (size_t i = 1; i + len < v.size(); ++i) {
-        double saved = p.travel.between(v[i - 1], v[i]) + p.travel.between(v[i + len - 1], v[i + len]) -
-                       p.travel.between(v[i - 1], v[i + len]);
-        for (size_t k = i; k + 1 < i + len; ++k) saved += p.travel.between(v[k], v[k + 1]);
-        saved += p.view_cost_m * static_cast<double>(len);
-        const double loss = static_cast<double>(obj.removalLossUnits(v.data() + i, len, all));
-        moves.push_back({loss / std::max(saved, 0.1), i, len});
-      }
-    }
-    std::sort(moves.begin(), moves.end(), [](const Move& a, const Move& b) {
-      return a.score < b.score || (a.score == b.score && (a.i < b.i || (a.i == b.i && a.len < b.len)));
-    });
+    const std::vector<RemovalMove> moves = rankRemovalMoves(p, v, all);
     bool improved = false;
     for (size_t m = 0; m < std::min<size_t>(moves.size(), 200) && tried < max_moves; ++m) {
       ++tried;

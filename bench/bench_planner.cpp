@@ -6,6 +6,7 @@
 //   build/bin/bench_planner [--scene S] [--graph FILE] [--candidates N] [--budgets 300,600,...]
 //                           [--out DIR] [--speed-budget B] [--methods m1,m2,...]
 //                           [--objective best-views|paper|uncertainty] [--parts lazy,portfolio,budgets]
+//                           [--count-box x0,y0,z0,x1,y1,z1]   (part "voxels": ROI surface voxels in it)
 #include <algorithm>
 #include <cstdio>
 #include <fstream>
@@ -44,6 +45,7 @@ int run(int argc, char** argv) {
     if (m.in_bench) methods.push_back(m.name);
   double speed_budget = 900;
   std::vector<std::string> parts = {"lazy", "portfolio", "budgets"};
+  std::vector<std::vector<std::string>> count_boxes;
   ObjectiveParams objective_params;
   for (int i = 1; i + 1 < argc; i += 2) {
     const std::string a = argv[i], v = argv[i + 1];
@@ -55,6 +57,7 @@ int run(int argc, char** argv) {
     if (a == "--methods") methods = split(v);
     if (a == "--objective") objective_params.model = v;
     if (a == "--parts") parts = split(v);
+    if (a == "--count-box") count_boxes.push_back(split(v));
     if (a == "--budgets") {
       budgets.clear();
       for (const auto& b : split(v)) budgets.push_back(std::stod(b));
@@ -71,6 +74,23 @@ int run(int argc, char** argv) {
               p.graphLoaded() ? "loaded" : "built", objective_params.model.c_str());
 
   auto part = [&](const char* name) { return std::find(parts.begin(), parts.end(), name) != parts.end(); };
+  // 0. What the objective holds in given boxes: its ROI surface voxels there (issue 18 part 5).
+  if (part("voxels")) {
+    for (const std::vector<std::string>& b : count_boxes) {
+      if (b.size() != 6) throw std::invalid_argument("--count-box needs x0,y0,z0,x1,y1,z1");
+      const Eigen::Vector3f lo(std::stof(b[0]), std::stof(b[1]), std::stof(b[2]));
+      const Eigen::Vector3f hi(std::stof(b[3]), std::stof(b[4]), std::stof(b[5]));
+      size_t n = 0, seen_by_scan = 0;
+      for (size_t i = 0; i < g.voxel_centers_m.size(); ++i) {
+        const Eigen::Vector3f& c = g.voxel_centers_m[i];
+        if ((c.array() < lo.array()).any() || (c.array() > hi.array()).any()) continue;
+        ++n;
+        seen_by_scan += i < g.voxel_observations.size() && g.voxel_observations[i] > 0;
+      }
+      std::printf("ROI surface voxels in box %s,%s,%s,%s,%s,%s: %zu (%zu observed by the initial scan)\n",
+                  b[0].c_str(), b[1].c_str(), b[2].c_str(), b[3].c_str(), b[4].c_str(), b[5].c_str(), n, seen_by_scan);
+    }
+  }
   // 1. Lazy vs plain, the optimiser alone (no improvement), same problem.
   if (part("lazy")) {
     const Objective objective(g, objective_params);

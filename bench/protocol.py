@@ -10,7 +10,7 @@ its minimum beats every other method's maximum, otherwise the leaders are a tie.
 
 Steps (each skipped when its output is already there, so an interrupted run resumes):
   1. the objective curve of the informed methods on seed 1 over --grid (bench_planner), from
-     which the budgets are found (unless --budgets gives them);
+     which the budgets are found (unless --budgets gives them; --budgets-only stops there);
   2. per candidate seed, one graph (plan3d graph --seed S);
   3. per seed, noise seed and budget, plan3d bench on that graph (P / R / F, objective);
   4. OUT_DIR/protocol.md and protocol.txt: the tables and the verdicts.
@@ -69,12 +69,23 @@ def objective_curve(scene, out, grid):
 
 
 def find_budgets(curve):
-    """The smallest grid budgets where the informed methods' mean objective reaches 40% and 75% of
-    its largest value on the grid, and the smallest where it reaches 98% (saturated)."""
+    """The budgets where the informed methods' mean objective reaches 40% and 75% of its largest
+    value on the grid, and 98% (saturated): interpolated linearly between the grid's budgets and
+    rounded to 10 m (a coarse grid's next point can be far past the share)."""
     budgets = sorted(next(iter(curve.values())).keys())
     mean = {b: statistics.mean(curve[m][b] for m in curve) for b in budgets}
     top = max(mean.values())
-    pick = lambda share: next(b for b in budgets if mean[b] >= share * top)
+
+    def pick(share):
+        target = share * top
+        if mean[budgets[0]] >= target:
+            return budgets[0]
+        for lo, hi in zip(budgets, budgets[1:]):
+            if mean[hi] >= target:
+                b = lo + (hi - lo) * (target - mean[lo]) / (mean[hi] - mean[lo])
+                return max(budgets[0], round(b / 10.0) * 10.0)
+        return budgets[-1]
+
     return [pick(0.40), pick(0.75), pick(0.98)], mean, top
 
 
@@ -129,6 +140,11 @@ def self_test():
     assert verdicts(cells, "fscore") == {"a": "tie", "b": "tie"}, verdicts(cells, "fscore")
     cells["b"]["fscore"] = [89.0, 90.0]  # touches a's minimum: not outside it
     assert verdicts(cells, "fscore") == {"a": "tie", "b": "tie"}, verdicts(cells, "fscore")
+    # Budgets interpolated on the mean curve (top 11000): 40% at the first point already, 75%
+    # between 100 and 150 m, 98% between 150 and 300 m.
+    curve = {"a": {50.0: 4000, 100.0: 8000, 150.0: 10000, 300.0: 11000},
+             "b": {50.0: 5000, 100.0: 7000, 150.0: 10000, 300.0: 11000}}
+    assert find_budgets(curve)[0] == [50.0, 120.0, 270.0], find_budgets(curve)[0]
     print("protocol: self-test passed")
 
 
@@ -205,6 +221,7 @@ def main():
     ap.add_argument("--methods", default=",".join(DEFAULT_METHODS))
     ap.add_argument("--grid", default="50,100,150,200,300,450,600,900,1200,1500,2000,3000")
     ap.add_argument("--report-only", action="store_true")
+    ap.add_argument("--budgets-only", action="store_true", help="find the budgets (step 1), print them, stop")
     a = ap.parse_args()
     os.makedirs(a.out, exist_ok=True)
     seeds = [int(s) for s in a.seeds.split(",")]
@@ -214,9 +231,14 @@ def main():
         note = "Budgets as given."
     else:
         budgets, mean, top = find_budgets(objective_curve(a.scene, a.out, [float(b) for b in a.grid.split(",")]))
-        note = (f"Budgets from the informed methods' mean objective curve on seed 1 (curve/): "
-                f"{', '.join(f'{b:g} m ({100 * mean[b] / top:.0f}%)' for b in budgets)} of its largest value "
-                f"{top:.1f} on the grid.")
+        note = (f"Budgets from the informed methods' mean objective curve on seed 1 (curve/), where it "
+                f"reaches 40%, 75% and 98% of its largest value on the grid ({top:.1f}), interpolated: "
+                f"{', '.join(f'{b:g} m' for b in budgets)}.")
+    if a.budgets_only:
+        with open(os.path.join(a.out, "budgets.txt"), "w") as f:
+            f.write(note + "\n")
+        print(note)
+        return
     rows = bench_runs(a.scene, a.out, seeds, noise_seeds, budgets, a.methods.split(","), not a.report_only)
     report(a.scene, a.out, rows, budgets, seeds, noise_seeds, note)
 

@@ -149,7 +149,7 @@ def self_test():
 
 
 def fmt(values, decimals):
-    return f"{statistics.mean(values):.{decimals}f} ({min(values):.{decimals}f}-{max(values):.{decimals}f})"
+    return f"{statistics.mean(values):.{decimals}f} ({min(values):.{decimals}f} to {max(values):.{decimals}f})"
 
 
 def report(scene, out, rows, budgets, seeds, noise_seeds, budget_note):

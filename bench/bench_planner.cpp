@@ -7,6 +7,8 @@
 //                           [--out DIR] [--speed-budget B] [--methods m1,m2,...]
 //                           [--objective best-views|paper|uncertainty] [--parts lazy,portfolio,budgets]
 //                           [--count-box x0,y0,z0,x1,y1,z1]   (part "voxels": ROI surface voxels in it)
+//                           [--plan plan.json]   (part "voxels", repeatable: each plan's objective per box,
+//                                                 split into voxels the map observed and unknown ones)
 #include <algorithm>
 #include <cstdio>
 #include <fstream>
@@ -17,6 +19,7 @@
 #include "core/parallel.hpp"
 #include "core/timer.hpp"
 #include "core/files.hpp"
+#include "io/plan_json.hpp"
 #include "io/plot.hpp"
 #include "pipeline/plan_job.hpp"
 #include "planning/optimizers.hpp"
@@ -46,6 +49,7 @@ int run(int argc, char** argv) {
   double speed_budget = 900;
   std::vector<std::string> parts = {"lazy", "portfolio", "budgets"};
   std::vector<std::vector<std::string>> count_boxes;
+  std::vector<std::string> plan_files;
   ObjectiveParams objective_params;
   for (int i = 1; i + 1 < argc; i += 2) {
     const std::string a = argv[i], v = argv[i + 1];
@@ -58,6 +62,7 @@ int run(int argc, char** argv) {
     if (a == "--objective") objective_params.model = v;
     if (a == "--parts") parts = split(v);
     if (a == "--count-box") count_boxes.push_back(split(v));
+    if (a == "--plan") plan_files.push_back(v);
     if (a == "--budgets") {
       budgets.clear();
       for (const auto& b : split(v)) budgets.push_back(std::stod(b));
@@ -89,6 +94,40 @@ int run(int argc, char** argv) {
       }
       std::printf("ROI surface voxels in box %s,%s,%s,%s,%s,%s: %zu (%zu observed by the initial scan)\n",
                   b[0].c_str(), b[1].c_str(), b[2].c_str(), b[3].c_str(), b[4].c_str(), b[5].c_str(), n, seen_by_scan);
+    }
+    // Where each plan's objective lies: per box, from voxels the map observed (occupied) and from
+    // unknown ones (the free space's boundary towards unobserved space), which no camera images.
+    const Objective objective(g, objective_params);
+    for (const std::string& file : plan_files) {
+      const Plan plan = loadPlan(file);
+      Coverage coverage = objective.emptyCoverage();
+      std::vector<bool> added(g.nodeCount(), false);  // a closed tour captures its start twice: count it once
+      for (size_t k = 0; k < plan.viewpoints.size(); ++k) {
+        const PlanViewpoint& vp = plan.viewpoints[k];
+        if (vp.type != PlanViewpoint::Type::kCapture) continue;
+        // The plan must be of this graph: same node, same place.
+        if (vp.node >= g.nodeCount() || (g.views[vp.node].position_m - vp.pose.position_m).norm() > 1e-3)
+          throw std::invalid_argument(file + ": viewpoint " + std::to_string(k) + " (node " +
+                                      std::to_string(vp.node) + ") is not this graph's node");
+        if (!added[vp.node]) objective.add(vp.node, coverage);
+        added[vp.node] = true;
+      }
+      std::printf("plan %s (%s): objective %.1f here, %.1f in the file\n", file.c_str(), plan.method.c_str(),
+                  objective.value(coverage), plan.objective);
+      for (const std::vector<std::string>& b : count_boxes) {
+        const Eigen::Vector3f lo(std::stof(b[0]), std::stof(b[1]), std::stof(b[2]));
+        const Eigen::Vector3f hi(std::stof(b[3]), std::stof(b[4]), std::stof(b[5]));
+        double observed = 0, unknown = 0;
+        for (size_t i = 0; i < g.voxel_centers_m.size(); ++i) {
+          const Eigen::Vector3f& c = g.voxel_centers_m[i];
+          if ((c.array() < lo.array()).any() || (c.array() > hi.array()).any()) continue;
+          const double value = objective.voxelValue(static_cast<uint32_t>(i), coverage);
+          (i < g.voxel_observations.size() && g.voxel_observations[i] > 0 ? observed : unknown) += value;
+        }
+        std::printf("  box %s,%s,%s,%s,%s,%s: objective %.1f (observed voxels %.1f, unknown voxels %.1f)\n",
+                    b[0].c_str(), b[1].c_str(), b[2].c_str(), b[3].c_str(), b[4].c_str(), b[5].c_str(),
+                    observed + unknown, observed, unknown);
+      }
     }
   }
   // 1. Lazy vs plain, the optimiser alone (no improvement), same problem.

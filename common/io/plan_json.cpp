@@ -1,5 +1,7 @@
 #include "io/plan_json.hpp"
 
+#include <cmath>
+
 #include "core/error.hpp"
 #include "core/files.hpp"
 
@@ -111,6 +113,12 @@ Plan planFromJson(const Json& j, const std::string& field) {
       throw InputError(f + ".type", type, "must be capture, matching or home");
     }
     v.information = numberMember(views[i], "information", 0.0, f);
+    // The graph node: meaningful only against the graph the plan was made on (whoever uses it
+    // checks it there); here only that it is a node id.
+    const double node = numberMember(views[i], "node", 0.0, f);
+    if (!(node >= 0 && node <= 4294967295.0) || node != std::floor(node))
+      throw InputError(f + ".node", views[i]["node"].dump(), "must be an integer in [0, 2^32)");
+    v.node = static_cast<uint32_t>(node);
     plan.viewpoints.push_back(v);
   }
   if (j.contains("segments") && j["segments"].is_array()) {

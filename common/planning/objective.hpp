@@ -15,6 +15,7 @@
 /// observations), so gains are exact: lazy and plain evaluation agree bit for bit, and a gain
 /// never grows as the path grows (the premise of lazy evaluation) even by a rounding error.
 
+#include <algorithm>
 #include <atomic>
 #include <cstdint>
 #include <string>
@@ -94,6 +95,10 @@ class Objective {
   int bestViews() const { return best_views_; }
   /// A voxel's saturation level, in units.
   uint32_t capUnits(uint32_t voxel) const { return caps_[voxel]; }
+  /// One voxel's share of value(coverage) (before the flown views' share is taken off).
+  double voxelValue(uint32_t voxel, const Coverage& coverage) const {
+    return unitsToInformation(std::min(voxelUnits(coverage[voxel]), caps_[voxel]));
+  }
 
   size_t evaluations() const { return evaluations_.load(); }
   void resetEvaluations() const { evaluations_ = 0; }

@@ -119,8 +119,15 @@ TEST_CASE("plan.json round trip keeps viewpoints, types and segments", "[plannin
   for (size_t i = 0; i < back.viewpoints.size(); ++i) {
     CHECK((back.viewpoints[i].pose.position_m - r.plan.viewpoints[i].pose.position_m).norm() < 1e-9);
     CHECK(back.viewpoints[i].type == r.plan.viewpoints[i].type);
+    CHECK(back.viewpoints[i].node == r.plan.viewpoints[i].node);
   }
   CHECK(back.segments.size() == r.plan.segments.size());
+  // A graph node is an id: a negative, fractional or oversized one names the field.
+  for (double node : {-1.0, 2.5, 5e9}) {
+    Json bad_node = j;
+    bad_node["viewpoints"][0]["node"] = node;
+    CHECK_THROWS_WITH(planFromJson(bad_node), Catch::Contains("plan.viewpoints[0].node"));
+  }
   Json bad = j;
   bad["viewpoints"][0]["pitch_deg"] = 30;
   CHECK_THROWS_WITH(planFromJson(bad), Catch::Contains("plan.viewpoints[0].pitch"));

@@ -19,6 +19,7 @@ Needs a Release build (build/bin).
 import argparse
 import csv
 import os
+import re
 import statistics
 import subprocess
 import sys
@@ -152,6 +153,28 @@ def fmt(values, decimals):
     return f"{statistics.mean(values):.{decimals}f} ({min(values):.{decimals}f} to {max(values):.{decimals}f})"
 
 
+def last_seconds(path, pattern):
+    """The seconds a step's log reports at its end (e.g. 'wrote ... (63 s)'), or None."""
+    if not os.path.exists(path):
+        return None
+    found = re.findall(pattern, open(path).read())
+    return float(found[-1]) if found else None
+
+
+def timing(out, seeds, noise_seeds, budgets):
+    """The protocol's own cost on this machine, from its steps' logs: graphs, curve, cells."""
+    graphs = [last_seconds(os.path.join(out, f"graph_seed{s}.bin.log"), r"\(([0-9.]+) s total\)") for s in seeds]
+    curve = last_seconds(os.path.join(out, "curve", "bench_planner.txt"), r"\(([0-9.]+) s total\)")
+    cells = [last_seconds(os.path.join(out, f"seed{s}_noise{n}_{b:g}m", "bench.txt"), r"\(([0-9.]+) s\)\s*$")
+             for s in seeds for n in noise_seeds for b in budgets]
+    known = [t for t in graphs + [curve] + cells if t is not None]
+    missing = len(graphs) + 1 + len(cells) - len(known)
+    line = (f"Its cost on this machine (from the steps' logs): graphs {sum(t for t in graphs if t):.0f} s, "
+            f"objective curve {curve or 0:.0f} s, {len(cells)} cells {sum(t for t in cells if t):.0f} s "
+            f"(slowest {max((t for t in cells if t), default=0):.0f} s); total {sum(known) / 60:.1f} min")
+    return line + (f" ({missing} steps without a time in their log)." if missing else ".")
+
+
 def report(scene, out, rows, budgets, seeds, noise_seeds, budget_note):
     md = [f"Scene `{scene}`: every cell the mean (min-max) over candidate seeds {seeds} x depth-noise seeds "
           f"{noise_seeds} ({len(seeds) * len(noise_seeds)} runs). **Bold**: its minimum beats every other "
@@ -201,6 +224,7 @@ def report(scene, out, rows, budgets, seeds, noise_seeds, budget_note):
                                   f"({fmt(ours[metric], 2)} vs {fmt(r[metric], 2)})")
     md += ["The paper's claim (recursive greedy above next best view and cost-benefit at equal budget), "
            "by the same rule:", ""] + [f"- {c}" for c in claims] + [""]
+    md += [timing(out, seeds, noise_seeds, budgets), ""]
     text = "\n".join(md)
     for name in ["protocol.md", "protocol.txt"]:
         with open(os.path.join(out, name + ".tmp"), "w") as f:

@@ -91,7 +91,7 @@ void gaps(Preparation& p, const ObjectiveParams& objective_params, const std::ve
           double time_limit_s, const std::string& out_dir) {
   const ViewpointGraph& g = p.graph();
   const Objective objective(g, objective_params);
-  const TravelDistances travel(g);
+  const TravelDistances travel(g, OptimiserOptions{}.distanceCacheSources(g.nodeCount()));
   const uint32_t start = bestStartView(objective);
   const auto from_start = travel.from(start);
   std::printf("scene %s: %zu candidates, objective %s, CBC %.0f s per instance\n", p.job().scene.name.c_str(),

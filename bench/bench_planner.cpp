@@ -133,7 +133,7 @@ int run(int argc, char** argv) {
   // 1. Lazy vs plain, the optimiser alone (no improvement), same problem.
   if (part("lazy")) {
     const Objective objective(g, objective_params);
-    const TravelDistances travel(g);
+    const TravelDistances travel(g, OptimiserOptions{}.distanceCacheSources(g.nodeCount()));
     PlanningProblem problem{objective, travel, 0, 0, speed_budget, 0.0, {}};
     problem.start = problem.end = bestStartView(objective);
     std::printf("\nlazy vs plain evaluation at %.0f m (optimiser only, %d threads):\n", speed_budget, activeThreads());
@@ -165,15 +165,18 @@ int run(int argc, char** argv) {
   if (part("portfolio")) {
     std::printf("\nportfolio at %.0f m (whole planning step, %d threads):\n", speed_budget, activeThreads());
     std::printf("%-48s %12s %12s %10s %s\n", "method", "planning s", "objective", "captures", "seed");
-    auto plan = [&](const std::string& method, bool parallel, bool incremental) {
+    auto plan = [&](const std::string& method, bool parallel, bool incremental, double cache_mb = 0) {
       PlanJobOptions o;
       o.objective = objective_params;
       o.method = method;
       o.budget = {Budget::Kind::kDistance, speed_budget};
       o.optimiser.parallel_seeds = parallel;
       o.optimiser.incremental_local_search = incremental;
+      if (cache_mb > 0) o.optimiser.distance_cache_mb = cache_mb;
       return planJob(p, o).plan;
     };
+    // The distance cache before it was sized in memory: 2,048 sources, whatever the graph.
+    const double cache_2048_mb = 2048.0 * 4.0 * static_cast<double>(g.nodeCount()) / 1048576.0;
     auto same = [](const Plan& a, const Plan& b) {
       bool equal = a.viewpoints.size() == b.viewpoints.size();
       for (size_t i = 0; equal && i < a.viewpoints.size(); ++i) equal = a.viewpoints[i].node == b.viewpoints[i].node;
@@ -190,8 +193,14 @@ int run(int argc, char** argv) {
     row("portfolio, seeds sequential, from scratch", sequential_scratch);
     const Plan sequential = plan("portfolio", false, true);
     row("portfolio, seeds sequential", sequential);
+    const Plan parallel_2048 = plan("portfolio", true, true, cache_2048_mb);
+    row("portfolio, seeds parallel, cache of 2048 sources", parallel_2048);
     const Plan parallel = plan("portfolio", true, true);
     row("portfolio, seeds parallel", parallel);
+    std::printf("distance cache: %zu sources (%.0f MB, every node: %s) / 2048 sources: %.2fx faster, same plan: %s\n",
+                OptimiserOptions{}.distanceCacheSources(g.nodeCount()), OptimiserOptions{}.distance_cache_mb,
+                OptimiserOptions{}.distanceCacheSources(g.nodeCount()) >= g.nodeCount() ? "yes" : "no",
+                parallel_2048.planning_s / std::max(parallel.planning_s, 1e-9), same(parallel, parallel_2048) ? "yes" : "NO");
     std::printf("incremental / from scratch: recursive+improved %.2fx faster, same plan: %s; portfolio (sequential) "
                 "%.2fx faster, same plan: %s\n",
                 improved_scratch.planning_s / std::max(improved.planning_s, 1e-9),

@@ -119,7 +119,8 @@ std::vector<uint32_t> addNodes(ViewpointGraph& graph, const std::vector<ViewPose
 /// Thread safe.
 class TravelDistances {
  public:
-  explicit TravelDistances(const ViewpointGraph& graph, size_t max_cached_sources = 2048);
+  /// max_cached_sources: rows kept (OptimiserOptions::distanceCacheSources gives the default).
+  TravelDistances(const ViewpointGraph& graph, size_t max_cached_sources);
   /// Distances (m) from `source`; +inf where unreachable. The reference stays valid until
   /// max_cached_sources other sources have been asked for.
   std::shared_ptr<const std::vector<float>> from(uint32_t source) const;

@@ -98,7 +98,7 @@ PlanJobResult planJob(Preparation& prep, const PlanJobOptions& o, const PlannerC
 
   Objective objective(graph, o.objective);
   if (!o.flown.empty()) objective.setGained(prep.scoring().scorer->scoreAll(o.flown));
-  const TravelDistances travel(graph);
+  const TravelDistances travel(graph, o.optimiser.distanceCacheSources(graph.nodeCount()));
   PlanningProblem problem{objective, travel, 0, 0, 0.0, 0.0, {}};
   problem.budget_m = o.budget.optimizerBudget_m(o.assembly.trajectory);
   problem.view_cost_m = o.budget.optimizerViewCost_m(o.assembly.trajectory);

@@ -138,7 +138,13 @@ const std::vector<std::string>& portfolioSeeds() {
 
 void OptimiserOptions::check() const {
   if (local_search_moves < 0) throw InputError("local_search_moves", toText(local_search_moves), "must not be negative");
+  requireInRange(distance_cache_mb, 1.0, 1048576.0, "distance_cache_mb");
   milp.check();
+}
+
+size_t OptimiserOptions::distanceCacheSources(size_t nodes) const {
+  const double row_bytes = 4.0 * static_cast<double>(std::max<size_t>(nodes, 1));
+  return std::max<size_t>(1, static_cast<size_t>(distance_cache_mb * 1048576.0 / row_bytes));
 }
 
 const std::vector<PlanMethod>& planMethods() {

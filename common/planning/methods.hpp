@@ -26,8 +26,14 @@ struct OptimiserOptions {
   /// +improved and portfolio: each local-search move refills from its round's insertion table
   /// and coverage; false rescans and re-adds everything per move (the slower form, same plans)
   bool incremental_local_search = true;
+  /// Travel distances kept in memory: rows of one float per graph node, one per source asked
+  /// for. 512 MB holds every row of a 10,000-candidate graph (400 MB), so the portfolio's four
+  /// seeds at long budgets never compute a row twice.
+  double distance_cache_mb = 512;
   MilpParams milp;
   void check() const;
+  /// How many sources' distance rows distance_cache_mb holds on a graph of `nodes` nodes.
+  size_t distanceCacheSources(size_t nodes) const;
   template <class V>
   void fields(V&& v) {
     v(Field{"lazy", "plain", "plain instead of lazy gain evaluation"}, lazy);
@@ -39,6 +45,7 @@ struct OptimiserOptions {
     v(Field{"incremental_local_search", "full-rescan-local-search",
             "local search: rescan every edge and re-add every view per move (slower, same plans)"},
       incremental_local_search);
+    v(Field{"distance_cache_mb", "distance-cache-mb", "travel distances kept in memory (MB)"}, distance_cache_mb);
     v(Field{"milp", "", "MILP"}, milp);
   }
 };

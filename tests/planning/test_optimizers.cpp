@@ -19,7 +19,7 @@ struct Problem {
   TravelDistances travel;
   PlanningProblem problem;
   explicit Problem(double budget_m, double view_cost_m = 0, const std::string& cap = "best-views")
-      : objective(test::house().graph(), ObjectiveParams{cap}), travel(test::house().graph()),
+      : objective(test::house().graph(), ObjectiveParams{cap}), travel(test::house().graph(), OptimiserOptions{}.distanceCacheSources(test::house().graph().nodeCount())),
         problem{objective, travel, 0, 0, budget_m, view_cost_m, {}} {
     problem.start = problem.end = bestStartView(objective);
   }

@@ -187,11 +187,40 @@ void run(const Args& a) {
   std::string csv = "method,precision,recall,fscore,objective,captures,matching,length_m,total_time_s,planning_s,recheck\n";
   std::vector<Row> rows;
   std::vector<Series> curves;
+  // The evaluation is deterministic in the captures (in order) and the noise seed, so a plan
+  // another method already gave (the portfolio's is always one of its seeds') is not rendered,
+  // fused and scored again: its result is reused, named in the log.
+  struct Evaluated {
+    std::vector<ViewPose> captures;
+    EvalResult result;
+    std::string method;
+  };
+  std::vector<Evaluated> evaluated;
+  auto samePoses = [](const std::vector<ViewPose>& x, const std::vector<ViewPose>& y) {
+    if (x.size() != y.size()) return false;
+    for (size_t i = 0; i < x.size(); ++i)
+      if (x[i].position_m != y[i].position_m || x[i].yaw_rad != y[i].yaw_rad || x[i].pitch_rad != y[i].pitch_rad)
+        return false;
+    return true;
+  };
   for (const Variant& v : variants(job.roi.bounds(), job.scene.ground_z_m, a)) {
     const PlanJobResult r = planJob(p, v.options);
     const Plan& plan = r.plan;
     writeJsonFile(a.out + "/plan_" + slug(v.name) + ".json", planToJson(plan, r.check_errors));
-    const EvalResult e = evaluateViews(job, scene, captureViews(plan), gt, eval_params, false);
+    const std::vector<ViewPose> captures = captureViews(plan);
+    std::string reused;
+    EvalResult e;
+    for (const Evaluated& done : evaluated)
+      if (samePoses(done.captures, captures)) {
+        e = done.result;
+        e.total_s = 0;
+        reused = done.method;
+        break;
+      }
+    if (reused.empty()) {
+      e = evaluateViews(job, scene, captures, gt, eval_params, false);
+      evaluated.push_back({captures, e, v.name});
+    }
     const size_t caps = plan.captures();
     const Row row{v.name,           e.scores,          plan.objective,   caps, plan.viewpoints.size() - caps,
                   plan.length_m,    plan.total_time_s, plan.planning_s, r.check_errors.empty()};
@@ -204,9 +233,10 @@ void run(const Args& a) {
     char line[512];
     std::snprintf(line, sizeof(line),
                   "  %-26s P %5.1f  R %5.1f  F %5.1f | objective %9.1f, %3zu views, %6.0f m, planned %5.1f s, "
-                  "evaluated %5.1f s, chart %5.1f s%s",
+                  "evaluated %5.1f s, chart %5.1f s%s%s",
                   v.name.c_str(), e.scores.precision, e.scores.recall, e.scores.fscore, plan.objective, caps, plan.length_m,
-                  plan.planning_s, e.total_s, chart_s, row.recheck_ok ? "" : "  RECHECK FAILED");
+                  plan.planning_s, e.total_s, chart_s, row.recheck_ok ? "" : "  RECHECK FAILED",
+                  reused.empty() ? "" : ("  (the plan of " + reused + ": its evaluation)").c_str());
     say(line);
   }
   const std::string md = resultsTable(

@@ -81,19 +81,28 @@ int run(int argc, char** argv) {
   auto part = [&](const char* name) { return std::find(parts.begin(), parts.end(), name) != parts.end(); };
   // 0. What the objective holds in given boxes: its ROI surface voxels there (issue 18 part 5).
   if (part("voxels")) {
+    // Each box as given (its label) and the ROI surface voxels whose centres lie in it.
+    struct CountBox {
+      std::string label;
+      std::vector<uint32_t> voxels;
+    };
+    std::vector<CountBox> boxes;
     for (const std::vector<std::string>& b : count_boxes) {
       if (b.size() != 6) throw std::invalid_argument("--count-box needs x0,y0,z0,x1,y1,z1");
       const Eigen::Vector3f lo(std::stof(b[0]), std::stof(b[1]), std::stof(b[2]));
       const Eigen::Vector3f hi(std::stof(b[3]), std::stof(b[4]), std::stof(b[5]));
-      size_t n = 0, seen_by_scan = 0;
+      CountBox box{b[0] + "," + b[1] + "," + b[2] + "," + b[3] + "," + b[4] + "," + b[5], {}};
       for (size_t i = 0; i < g.voxel_centers_m.size(); ++i) {
         const Eigen::Vector3f& c = g.voxel_centers_m[i];
-        if ((c.array() < lo.array()).any() || (c.array() > hi.array()).any()) continue;
-        ++n;
-        seen_by_scan += i < g.voxel_observations.size() && g.voxel_observations[i] > 0;
+        if ((c.array() >= lo.array()).all() && (c.array() <= hi.array()).all()) box.voxels.push_back(static_cast<uint32_t>(i));
       }
-      std::printf("ROI surface voxels in box %s,%s,%s,%s,%s,%s: %zu (%zu observed by the initial scan)\n",
-                  b[0].c_str(), b[1].c_str(), b[2].c_str(), b[3].c_str(), b[4].c_str(), b[5].c_str(), n, seen_by_scan);
+      boxes.push_back(std::move(box));
+    }
+    auto seenByScan = [&](uint32_t i) { return i < g.voxel_observations.size() && g.voxel_observations[i] > 0; };
+    for (const CountBox& box : boxes) {
+      const size_t seen = static_cast<size_t>(std::count_if(box.voxels.begin(), box.voxels.end(), seenByScan));
+      std::printf("ROI surface voxels in box %s: %zu (%zu observed by the initial scan)\n", box.label.c_str(),
+                  box.voxels.size(), seen);
     }
     // Where each plan's objective lies: per box, from voxels the map observed (occupied) and from
     // unknown ones (the free space's boundary towards unobserved space), which no camera images.
@@ -114,18 +123,10 @@ int run(int argc, char** argv) {
       }
       std::printf("plan %s (%s): objective %.1f here, %.1f in the file\n", file.c_str(), plan.method.c_str(),
                   objective.value(coverage), plan.objective);
-      for (const std::vector<std::string>& b : count_boxes) {
-        const Eigen::Vector3f lo(std::stof(b[0]), std::stof(b[1]), std::stof(b[2]));
-        const Eigen::Vector3f hi(std::stof(b[3]), std::stof(b[4]), std::stof(b[5]));
+      for (const CountBox& box : boxes) {
         double observed = 0, unknown = 0;
-        for (size_t i = 0; i < g.voxel_centers_m.size(); ++i) {
-          const Eigen::Vector3f& c = g.voxel_centers_m[i];
-          if ((c.array() < lo.array()).any() || (c.array() > hi.array()).any()) continue;
-          const double value = objective.voxelValue(static_cast<uint32_t>(i), coverage);
-          (i < g.voxel_observations.size() && g.voxel_observations[i] > 0 ? observed : unknown) += value;
-        }
-        std::printf("  box %s,%s,%s,%s,%s,%s: objective %.1f (observed voxels %.1f, unknown voxels %.1f)\n",
-                    b[0].c_str(), b[1].c_str(), b[2].c_str(), b[3].c_str(), b[4].c_str(), b[5].c_str(),
+        for (uint32_t i : box.voxels) (seenByScan(i) ? observed : unknown) += objective.voxelValue(i, coverage);
+        std::printf("  box %s: objective %.1f (observed voxels %.1f, unknown voxels %.1f)\n", box.label.c_str(),
                     observed + unknown, observed, unknown);
       }
     }

@@ -258,9 +258,9 @@ def main():
         note = (f"Budgets from the informed methods' mean objective curve on seed 1 (curve/), where it "
                 f"reaches 40%, 75% and 98% of its largest value on the grid ({top:.1f}), interpolated: "
                 f"{', '.join(f'{b:g} m' for b in budgets)}.")
+    with open(os.path.join(a.out, "budgets.txt"), "w") as f:  # also for a run that stops before its report
+        f.write(note + "\n")
     if a.budgets_only:
-        with open(os.path.join(a.out, "budgets.txt"), "w") as f:
-            f.write(note + "\n")
         print(note)
         return
     rows = bench_runs(a.scene, a.out, seeds, noise_seeds, budgets, a.methods.split(","), not a.report_only)

@@ -7,6 +7,8 @@
 #   bench/run_results.sh dds       # plan request round trips, plain and with DDS Security (docs/DDS.md)
 #   bench/run_results.sh gap       # optimality gap per instance (bench_gap), docs/results/gap
 #   bench/run_results.sh speed     # the portfolio's planning time, side by side (bench_planner)
+#   bench/run_results.sh integration  # map integration vs OctoMap's insertPointCloud (bench_integration)
+#   bench/run_results.sh scoring   # scorer vs raw Embree vs OctoMap castRay (bench_scoring, largest shared scene)
 # NOTE (issue 18): the evaluation protocol of the issue (budgets at ~40% / 75% of saturation, mean
 # and min-max over 3 candidate seeds x 2 depth-noise seeds, bold only outside the spread) is
 # bench/protocol.py SCENE OUT_DIR, one scene at a time; it has not been run on the scenes yet, and
@@ -57,4 +59,13 @@ if [ "$what" = speed ] || [ "$what" = all ]; then
     build/bin/bench_planner --scene builtin:courtyard ${SPEED_GRAPH:+--graph "$SPEED_GRAPH"} --parts portfolio \
       --speed-budget "$budget" --out docs/results/planner/portfolio_speed | tee "$out"
   done
+fi
+if [ "$what" = integration ] || [ "$what" = all ]; then
+  # Alone on the cores: OctoMap's insertPointCloud runs on one thread, ours on both.
+  mkdir -p docs/results/bench_integration
+  build/bin/bench_integration | tee docs/results/bench_integration/house.txt
+fi
+if [ "$what" = scoring ] || [ "$what" = all ]; then
+  mkdir -p docs/results/bench_scoring
+  build/bin/bench_scoring | tee docs/results/bench_scoring/largest_shared_scene.txt
 fi

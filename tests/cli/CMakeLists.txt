@@ -87,6 +87,11 @@ plan3d_cli_error_test(bench_bad_objective "objective = fancy: must be paper, unc
   bench --objective fancy --out ${CLI_OUT}/bench_bad_objective)
 plan3d_cli_test(bench_small "wrote .*results.md" bench ${SMALL_JOB} --budget-m 120 --methods "small circle,greedy,recursive"
   --budget-fractions 0.5,1 --local-search 20 --gt-spacing 0.02 --out ${CLI_OUT}/bench)
+# A plan another method already gave is not evaluated again: the portfolio's is one of its seeds'
+# (listed before it), so its row reuses that evaluation and says whose.
+plan3d_cli_test(bench_reuses_evaluation "portfolio .*\\(the plan of .*: its evaluation\\)" bench ${SMALL_JOB}
+  --budget-m 120 --methods "greedy+improved,cost-benefit+improved,greedy-tour+improved,recursive+improved,portfolio"
+  --budget-fractions 1 --local-search 20 --gt-spacing 0.02 --out ${CLI_OUT}/bench_reuse)
 plan3d_cli_error_test(bench_bad_fraction "--budget-fractions = 0.5,x: \"x\" is not a number"
   bench --budget-fractions 0.5,x --out ${CLI_OUT}/bench_bad)
 plan3d_cli_error_test(bench_unknown_method "--methods = teleport: matches no method"

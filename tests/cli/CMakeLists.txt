@@ -92,6 +92,8 @@ plan3d_cli_test(bench_small "wrote .*results.md" bench ${SMALL_JOB} --budget-m 1
 plan3d_cli_test(bench_reuses_evaluation "portfolio .*\\(the plan of .*: its evaluation\\)" bench ${SMALL_JOB}
   --budget-m 120 --methods "greedy+improved,cost-benefit+improved,greedy-tour+improved,recursive+improved,portfolio"
   --budget-fractions 1 --local-search 20 --gt-spacing 0.02 --out ${CLI_OUT}/bench_reuse)
+plan3d_cli_error_test(plan_bad_distance_cache "distance_cache_mb = 0: must be within"
+  plan --distance-cache-mb 0 --out ${CLI_OUT}/plan_bad_cache.json)
 plan3d_cli_error_test(bench_bad_fraction "--budget-fractions = 0.5,x: \"x\" is not a number"
   bench --budget-fractions 0.5,x --out ${CLI_OUT}/bench_bad)
 plan3d_cli_error_test(bench_unknown_method "--methods = teleport: matches no method"

@@ -15,13 +15,14 @@ shift 3
 name=${scene##*/}; name=${name%.obj}; name=${name/builtin:/}
 name=${OUT_NAME:-$name}
 out=docs/results/regions/$name
+bin=${BIN:-build/bin}
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
 mkdir -p "$out"
 # The graph once, so that the bench and the objective's breakdown see the same one.
 # shellcheck disable=SC2086
-build/bin/plan3d graph --scene "$scene" ${GRAPH_ARGS:-} --out "$work/graph.bin" > "$work/graph.log"
-build/bin/plan3d bench --scene "$scene" --graph "$work/graph.bin" --budget-m "$budget" --methods "$methods" \
+"$bin"/plan3d graph --scene "$scene" ${GRAPH_ARGS:-} --out "$work/graph.bin" > "$work/graph.log"
+"$bin"/plan3d bench --scene "$scene" --graph "$work/graph.bin" --budget-m "$budget" --methods "$methods" \
   --budget-fractions 1 --out "$out" "$@" | tee "$out/bench.txt"
 args=()
 recalls=()
@@ -29,7 +30,7 @@ plans=()
 for plan in "$out"/plan_*.json; do
   label=$(basename "$plan" .json); label=${label#plan_}
   mkdir -p "$work/$label"
-  build/bin/plan3d eval --scene "$scene" --plan "$plan" --save-clouds "$work/$label" --json "$work/$label/eval.json" >/dev/null
+  "$bin"/plan3d eval --scene "$scene" --plan "$plan" --save-clouds "$work/$label" --json "$work/$label/eval.json" >/dev/null
   recalls+=(--recall "$(/usr/bin/python3 -c "import json,sys; print(json.load(open(sys.argv[1]))['recall'])" "$work/$label/eval.json")")
   args+=("$label=$work/$label")
   plans+=(--plan "$plan")
@@ -39,6 +40,6 @@ if [ -n "${COUNT_BOXES:-}" ]; then
   boxes=()
   for b in $COUNT_BOXES; do boxes+=(--count-box "$b"); done
   { echo "# bench_planner --scene $scene --graph GRAPH --parts voxels ${boxes[*]} ${plans[*]}"
-    build/bin/bench_planner --scene "$scene" --graph "$work/graph.bin" --parts voxels "${boxes[@]}" "${plans[@]}"; } |
+    "$bin"/bench_planner --scene "$scene" --graph "$work/graph.bin" --parts voxels "${boxes[@]}" "${plans[@]}"; } |
     tee "$out/objective_by_box.txt"
 fi

@@ -30,6 +30,11 @@ struct InfoParams {
   // distance before the voxel on: a mesh surface nearer than that would lie in known free space.
   static constexpr double kDefaultCreaseDistance_m = 0.5;
   static constexpr double kDefaultCreaseFactor = 0.2;
+  // Unknown voxels on the free boundary (a frontier) have no surface of their own: by default they
+  // are scored as occupied ones (mesh normal, crease rule), which under an overhang gives them the
+  // crease factor. A value in [0, 1] gives every ray that meets one this incidence factor instead
+  // (the value of looking into unknown space). Issue 18 part 5 measures it; off by default.
+  static constexpr double kDefaultUnknownFactor = -1.0;
   // Rays stop here (distance to the voxel centre); at 60 m vi_r is already down to 0.2.
   static constexpr double kDefaultMaxRange_m = 60.0;
   // Matchability works on coarse cells of this many voxels per side (0.8 m at 0.2 m voxels).
@@ -42,6 +47,7 @@ struct InfoParams {
   double discount = kDefaultDiscount;  ///< xi
   double crease_distance_m = kDefaultCreaseDistance_m;
   double crease_factor = kDefaultCreaseFactor;
+  double unknown_factor = kDefaultUnknownFactor;  ///< < 0: unknown voxels scored as occupied ones
   double max_range_m = kDefaultMaxRange_m;
   int coarse_factor = kDefaultCoarseFactor;
   CameraIntrinsics camera;  ///< one ray per pixel: the flight camera (set by the pipeline, not a field)
@@ -62,6 +68,9 @@ struct InfoParams {
     v(Field{"crease_distance_m", "crease-distance", "crease rule: mesh and voxel this far apart (m)"},
       crease_distance_m);
     v(Field{"crease_factor", "crease-factor", "crease rule: the incidence factor there"}, crease_factor);
+    v(Field{"unknown_factor", "unknown-factor",
+            "incidence factor of unknown frontier voxels, in [0, 1]; -1: scored as occupied ones (mesh normal, crease rule)"},
+      unknown_factor);
     v(Field{"max_range_m", "scoring-range", "scoring rays stop here (m)"}, max_range_m);
     v(Field{"coarse_factor", "", "matchability cells: voxels per side"}, coarse_factor);
   }

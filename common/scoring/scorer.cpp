@@ -126,6 +126,9 @@ void InfoParams::check() const {
   requireInRange(discount, 1e-3, 1e6, "scoring.discount");
   requirePositive(crease_distance_m, "scoring.crease_distance");
   requireInRange(crease_factor, 0.0, 1.0, "scoring.crease_factor");
+  if (unknown_factor != kDefaultUnknownFactor && !(unknown_factor >= 0.0 && unknown_factor <= 1.0))
+    throw InputError("scoring.unknown_factor", toText(unknown_factor),
+                     "must be -1 (unknown voxels scored as occupied ones) or within [0, 1]");
   requireInRange(max_range_m, 0.1, 10000.0, "scoring.max_range");
   if (coarse_factor < 1 || coarse_factor > 64 || (coarse_factor & (coarse_factor - 1)) != 0)
     throw InputError("scoring.coarse_factor", toText(coarse_factor), "must be a power of two within [1, 64]");
@@ -195,6 +198,8 @@ ViewObservations RaycastScorer::score(const ViewPose& view, ScoringStats* stats)
     float t_voxel;
   } pending[16];
   const float cos_full = cosFull(params_);
+  const bool fixed_unknown = params_.unknown_factor >= 0.0;
+  const float unknown_factor = static_cast<float>(params_.unknown_factor);
   size_t roi_hits = 0, mesh_rays = 0;
   forEachPixelPacket(cam.width_px, cam.height_px, [&](const PixelPacket& px) {
     {
@@ -216,10 +221,14 @@ ViewObservations RaycastScorer::score(const ViewPose& view, ScoringStats* stats)
         acc.seeCoarse(coarseCellOf(voxel));
         const uint32_t id = surface_.surfaceIdAt(rh.hit.primID[k], voxel);
         if (id == ObservableSurface::kNone) continue;
+        ++roi_hits;
+        if (fixed_unknown && surface_.isUnknown(id)) {  // no surface to take a normal from
+          acc.seeVoxel(id, unknown_factor);
+          continue;
+        }
         pending[k] = {id, t};
         mesh_valid[k] = -1;
         any = true;
-        ++roi_hits;
       }
       if (!any) return;
       if (use_mesh) {
@@ -338,6 +347,10 @@ ViewObservations ReferenceScorer::score(const ViewPose& view) const {
       acc.seeCoarse(coarseIndex(coarse_dims_, voxel, log2Of(params_.coarse_factor)));
       const uint32_t id = surface_.idOfGridIndex(grid.index(voxel.x(), voxel.y(), voxel.z()));
       if (id == ObservableSurface::kNone) continue;
+      if (params_.unknown_factor >= 0.0 && surface_.isUnknown(id)) {
+        acc.seeVoxel(id, static_cast<float>(params_.unknown_factor));
+        continue;
+      }
       const Vec3 centre = grid.center(voxel.x(), voxel.y(), voxel.z());
       const double t_voxel = entryDistance(o, d, centre - Vec3::Constant(res / 2), centre + Vec3::Constant(res / 2));
       bool mesh_hit = false;

@@ -190,8 +190,10 @@ void ObservableSurface::buildFaceTable() {
 // Map normals: towards the free voxels among the 26 neighbours.
 void ObservableSurface::computeMapNormals() {
   map_normal_.resize(surface_grid_index_.size());
+  unknown_.resize(surface_grid_index_.size());
   tbb::parallel_for(size_t(0), surface_grid_index_.size(), [&](size_t id) {
     const Eigen::Vector3i c = grid_.coordsOf(surface_grid_index_[id]);
+    unknown_[id] = grid_.at(c.x(), c.y(), c.z()) == VoxelState::kUnknown;
     Eigen::Vector3f n = Eigen::Vector3f::Zero();
     for (int dz = -1; dz <= 1; ++dz)
       for (int dy = -1; dy <= 1; ++dy)
@@ -266,6 +268,7 @@ Eigen::Vector3i ObservableSurface::voxelAt(uint32_t ri, const Vec3& p) const {
 
 size_t ObservableSurface::memoryBytes() const {
   return surface_grid_index_.capacity() * sizeof(size_t) + map_normal_.capacity() * sizeof(Eigen::Vector3f) +
+         unknown_.capacity() +
          rects_.capacity() * sizeof(Rect) + face_surface_id_.capacity() * sizeof(uint32_t) +
          rects_.size() * (4 * 3 * sizeof(float) + 4 * sizeof(uint32_t));
 }

@@ -42,6 +42,8 @@ class ObservableSurface {
   Vec3 centerOf(uint32_t id) const;
   /// Unit normal estimated from the map: towards the free voxels around it.
   const Eigen::Vector3f& mapNormal(uint32_t id) const { return map_normal_[id]; }
+  /// Whether the voxel is unknown (a frontier voxel), not occupied.
+  bool isUnknown(uint32_t id) const { return unknown_[id] != 0; }
   /// The surface id of a grid voxel, or kNone if it is not an ROI surface voxel.
   uint32_t idOfGridIndex(size_t grid_index) const;
 
@@ -76,7 +78,7 @@ class ObservableSurface {
   void collectRoiVoxels(const std::vector<uint64_t>& faces, const Region& roi);  // surface_grid_index_
   void mergeRects(const std::vector<uint64_t>& faces);                           // rects_
   void buildFaceTable();                                                         // face_surface_id_
-  void computeMapNormals();                                                      // map_normal_
+  void computeMapNormals();                                                      // map_normal_, unknown_
   void buildScene();                                                             // scene_
 
   const VoxelGrid& grid_;
@@ -86,6 +88,7 @@ class ObservableSurface {
   float inv_resolution_f_;
   std::vector<size_t> surface_grid_index_;  // sorted
   std::vector<Eigen::Vector3f> map_normal_;
+  std::vector<uint8_t> unknown_;  // per id: 1 where the voxel is unknown
   std::vector<Rect> rects_;
   std::vector<uint32_t> face_surface_id_;
   EmbreeScene scene_;

@@ -157,3 +157,48 @@ TEST_CASE("the crease rule: without a mesh surface near the voxel, incidence cou
   // A good mesh gives more information than all-crease.
   CHECK(with_mesh.score(v).totalInformation() > creased.score(v).totalInformation());
 }
+
+TEST_CASE("unknown_factor: unknown frontier voxels get that incidence factor, occupied ones are unchanged", "[scoring]") {
+  const SmallWorld& w = world();
+  size_t unknown = 0;
+  for (uint32_t id = 0; id < w.surface.size(); ++id) {
+    const Eigen::Vector3i c = w.grid.coordsOf(w.surface.gridIndexOf(id));
+    CHECK(w.surface.isUnknown(id) == (w.grid.at(c.x(), c.y(), c.z()) == VoxelState::kUnknown));
+    unknown += w.surface.isUnknown(id);
+  }
+  REQUIRE(unknown > 100);  // the small initial circle leaves frontiers
+  InfoParams p = smallCamera();
+  const RaycastScorer scored_as_occupied(w.surface, p, w.mesh);
+  p.unknown_factor = 0.75;
+  const RaycastScorer fixed(w.surface, p, w.mesh);
+  p.incidence_threshold_deg = 90;  // vi_i = 1 everywhere: fixed / flat is the factor alone
+  p.unknown_factor = -1;
+  const RaycastScorer flat(w.surface, p, nullptr);
+  size_t unknown_seen = 0, occupied_seen = 0;
+  for (size_t i = 0; i < w.views.size(); i += 3) {
+    const auto before = asMap(scored_as_occupied.score(w.views[i]));
+    const auto after = asMap(fixed.score(w.views[i]));
+    const auto f = asMap(flat.score(w.views[i]));
+    REQUIRE(after.size() == before.size());  // the same voxels are seen, only factors change
+    for (const auto& [id, vi] : after) {
+      if (w.surface.isUnknown(id)) {
+        CHECK(vi == Approx(0.75f * f.at(id)).margin(1.0 / 255));
+        ++unknown_seen;
+      } else {
+        CHECK(vi == before.at(id));
+        ++occupied_seen;
+      }
+    }
+  }
+  CHECK(unknown_seen > 0);
+  CHECK(occupied_seen > 0);
+  // The reference scorer applies it the same way.
+  const ReferenceScorer slow(w.map, w.surface, [] {
+    InfoParams q = smallCamera();
+    q.unknown_factor = 0.75;
+    return q;
+  }(), w.mesh);
+  CHECK(agreement(fixed.score(w.views[0]), slow.score(w.views[0])) >= 0.99);
+  p.unknown_factor = 1.5;
+  CHECK_THROWS_WITH(p.check(), Catch::Contains("scoring.unknown_factor") && Catch::Contains("1.5"));
+}

@@ -6,10 +6,14 @@ overhang), on every scene, side by side on the same candidate seeds.
   bench/unknown_factor.py OUT_DIR [--factor 1] [--seeds 1,2] [--scenes s1,s2,...] [--report-only]
 
 Per scene and candidate seed: one graph as today and one with the factor (plan3d graph --seed S),
-then plan3d bench on each at the scene's budget (depth-noise seed 1) with --methods. A setting
+then plan3d bench on each at the scene's budget (depth-noise seed 1) with --methods (default:
+the portfolio, plan3d plan's default). A setting
 wins on a scene only where its minimum over the seeds beats the other's maximum; otherwise tie.
 Writes OUT_DIR/SCENE/seedS_{today,unknownF}/ (bench.txt, results.csv) and OUT_DIR/summary.md.
 Resumes: a run whose results.csv is there is skipped. Graphs go to a temporary folder.
+Today's run is taken from bench/protocol.py's cell of the same graph seed, noise seed 1 and budget
+where there is one (docs/results/protocol/SCENE/seedS_noise1_Bm/results.csv): the same command on
+the same graph, so the same plan and evaluation (the house's cells agree to the last digit).
 """
 import argparse
 import csv
@@ -26,11 +30,13 @@ SHARED = os.environ.get("PLAN3D_SHARED_SCENES", os.path.join(ROOT, "..", "shared
 # region studies' budgets for canopy and porch, else the paper-style tables' 900 m.
 SCENES = [
     ("builtin:canopy", 300), ("builtin:porch", 150), ("builtin:house", 130), ("builtin:courtyard", 900),
-    ("builtin:street", 900), ("cj_rotterdam_twobuildings_m.obj", 380), ("cj_geores_lod3.obj", 770),
+    ("cj_rotterdam_twobuildings_m.obj", 380), ("cj_geores_lod3.obj", 770), ("builtin:street", 900),
     ("cj_munich_LOD2_4424_5482_solid.obj", 900), ("cj_delfshaven_block150.obj", 900),
     ("cj_denhaag_block150.obj", 900),
 ]
 METRICS = ["fscore", "precision", "recall", "objective"]
+# The rows' labels in results.csv of the methods this script may be given.
+METHOD_LABELS = {"portfolio": "portfolio (best improved path)", "cost-benefit+improved": "cost-benefit +improved"}
 
 
 def scene_path(name):
@@ -53,6 +59,18 @@ def run(cmd, log):
 def one_run(scene, budget, seed, factor, methods, out, tmp):
     label = "today" if factor is None else f"unknown{factor:g}"
     cell = os.path.join(out, short(scene), f"seed{seed}_{label}")
+    protocol_cell = os.path.join(ROOT, "docs", "results", "protocol", short(scene), f"seed{seed}_noise1_{budget:g}m")
+    if factor is None and not os.path.exists(os.path.join(cell, "results.csv")) and \
+            os.path.exists(os.path.join(protocol_cell, "results.csv")):
+        os.makedirs(cell, exist_ok=True)
+        with open(os.path.join(protocol_cell, "results.csv")) as f:
+            lines = f.read().splitlines()
+        keep = [METHOD_LABELS.get(m, m) for m in methods.split(",")]
+        with open(os.path.join(cell, "results.csv"), "w") as f:
+            f.write("\n".join([lines[0]] + [l for l in lines[1:] if l.split(",")[0] in keep]) + "\n")
+        with open(os.path.join(cell, "bench.txt"), "w") as f:
+            f.write(f"taken from {os.path.relpath(protocol_cell, ROOT)}/results.csv (bench/protocol.py, same graph "
+                    f"seed, noise seed 1, budget {budget:g} m), rows: {', '.join(keep)}\n")
     if not os.path.exists(os.path.join(cell, "results.csv")):
         os.makedirs(cell, exist_ok=True)
         graph = os.path.join(tmp, f"{short(scene)}_{seed}_{label}.bin")
@@ -91,7 +109,7 @@ def main():
     ap.add_argument("--factor", type=float, default=1.0)
     ap.add_argument("--seeds", default="1,2")
     ap.add_argument("--scenes", default="")
-    ap.add_argument("--methods", default="portfolio,cost-benefit+improved")
+    ap.add_argument("--methods", default="portfolio")
     ap.add_argument("--report-only", action="store_true")
     a = ap.parse_args()
     seeds = [int(s) for s in a.seeds.split(",")]
@@ -123,7 +141,9 @@ def main():
             md += [f"`{short(scene)}` at {budget} m:", "",
                    "| method | scoring | F-score | precision | recall | objective | F verdict |",
                    "|---|---|---|---|---|---|---|"]
-            for method in runs[(None, seeds[0])]:
+            # Methods every run has (a scene run with fewer --methods has fewer rows).
+            methods = [m for m in runs[(None, seeds[0])] if all(m in r for r in runs.values())]
+            for method in methods:
                 for factor in (None, a.factor):
                     vals = {m: [runs[(factor, s)][method][m] for s in seeds] for m in METRICS}
                     other = [runs[(None if factor is not None else a.factor, s)][method]["fscore"] for s in seeds]

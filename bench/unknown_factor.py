@@ -9,7 +9,8 @@ Per scene and candidate seed: one graph as today and one with the factor (plan3d
 then plan3d bench on each at the scene's budget (depth-noise seed 1) with --methods (default:
 the portfolio, plan3d plan's default). A setting
 wins on a scene only where its minimum over the seeds beats the other's maximum; otherwise tie.
-Writes OUT_DIR/SCENE/seedS_{today,unknownF}/ (bench.txt, results.csv) and OUT_DIR/summary.md.
+Writes OUT_DIR/SCENE/seedS_{today,unknownF}/ (bench.txt, results.csv) and OUT_DIR/summary.md
+(--summary names another).
 Resumes: a run whose results.csv is there is skipped. Graphs go to a temporary folder.
 Today's run is taken from bench/protocol.py's cell of the same graph seed, noise seed 1 and budget
 where there is one (docs/results/protocol/SCENE/seedS_noise1_Bm/results.csv): the same command on
@@ -111,6 +112,7 @@ def main():
     ap.add_argument("--scenes", default="")
     ap.add_argument("--methods", default="portfolio")
     ap.add_argument("--report-only", action="store_true")
+    ap.add_argument("--summary", default="summary.md", help="the table's file name in OUT_DIR")
     a = ap.parse_args()
     seeds = [int(s) for s in a.seeds.split(",")]
     wanted = [s for s in a.scenes.split(",") if s]
@@ -155,7 +157,7 @@ def main():
     finally:
         shutil.rmtree(tmp, ignore_errors=True)
     os.makedirs(a.out, exist_ok=True)
-    with open(os.path.join(a.out, "summary.md"), "w") as f:
+    with open(os.path.join(a.out, a.summary), "w") as f:
         f.write("\n".join(md) + "\n")
     print("\n".join(md))
 

@@ -92,7 +92,7 @@ def one_run(scene, budget, seed, factor, methods, out, tmp):
 
 def span(values, decimals):
     mean = sum(values) / len(values)
-    return f"{mean:.{decimals}f} ({min(values):.{decimals}f}-{max(values):.{decimals}f})"
+    return f"{mean:.{decimals}f} ({min(values):.{decimals}f} to {max(values):.{decimals}f})"
 
 
 def verdict(a, b):

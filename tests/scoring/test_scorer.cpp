@@ -192,12 +192,21 @@ TEST_CASE("unknown_factor: unknown frontier voxels get that incidence factor, oc
   }
   CHECK(unknown_seen > 0);
   CHECK(occupied_seen > 0);
-  // The reference scorer applies it the same way.
+  // The reference scorer applies it the same way: on the unknown voxels it sees, the factor alone.
   const ReferenceScorer slow(w.map, w.surface, [] {
     InfoParams q = smallCamera();
     q.unknown_factor = 0.75;
     return q;
   }(), w.mesh);
+  const auto f0 = asMap(flat.score(w.views[0]));
+  size_t slow_unknown = 0, slow_fixed = 0;
+  for (const auto& [id, vi] : asMap(slow.score(w.views[0]))) {
+    if (!w.surface.isUnknown(id) || !f0.count(id)) continue;
+    ++slow_unknown;
+    slow_fixed += std::abs(vi - 0.75f * f0.at(id)) <= 1.0f / 255;
+  }
+  REQUIRE(slow_unknown > 0);
+  CHECK(double(slow_fixed) / slow_unknown >= 0.99);
   CHECK(agreement(fixed.score(w.views[0]), slow.score(w.views[0])) >= 0.99);
   p.unknown_factor = 1.5;
   CHECK_THROWS_WITH(p.check(), Catch::Contains("scoring.unknown_factor") && Catch::Contains("1.5"));

@@ -175,11 +175,28 @@ def timing(out, seeds, noise_seeds, budgets):
     return line + (f" ({missing} steps without a time in their log)." if missing else ".")
 
 
+def scoring_note(out, seeds):
+    """The graphs' rule for unknown voxels, from plan3d graph's log ('' for graphs made before the
+    log named it, which scored unknown voxels as occupied ones: rule occupied)."""
+    rules = set()
+    for s in seeds:
+        log = os.path.join(out, f"graph_seed{s}.bin.log")
+        found = re.findall(r"unknown voxels: rule (\w+), factor ([0-9.]+)", open(log).read()) if os.path.exists(log) else []
+        if found:
+            rules.add(found[-1])
+    if not rules:
+        return ""
+    if len(rules) > 1:
+        sys.exit(f"protocol: the graphs in {out} were scored with different unknown-voxel rules: {sorted(rules)}")
+    rule, factor = rules.pop()
+    return f" Graphs scored with unknown-voxel rule {rule}, factor {factor} (`plan3d graph` logs)."
+
+
 def report(scene, out, rows, budgets, seeds, noise_seeds, budget_note):
     md = [f"Scene `{scene}`: every cell the mean (min-max) over candidate seeds {seeds} x depth-noise seeds "
           f"{noise_seeds} ({len(seeds) * len(noise_seeds)} runs). **Bold**: its minimum beats every other "
           f"method's maximum; *tie*: no method is outside the others' spread, and this one's range reaches "
-          f"the best minimum. {budget_note}", ""]
+          f"the best minimum. {budget_note}{scoring_note(out, seeds)}", ""]
     claims = []
     for budget in budgets:
         cells = {}

@@ -1,9 +1,11 @@
 #!/usr/bin/env python3
-"""Issue 18 part 5: the effect of scoring unknown frontier voxels with a fixed incidence factor
-(`--unknown-factor F`) instead of as occupied ones (mesh normal, crease rule: 0.2 under an
-overhang), on every scene, side by side on the same candidate seeds.
+"""Issue 18 part 5: the effect of a rule for unknown frontier voxels (`--unknown-rule fixed`: the
+factor `--unknown-factor F` on every ray; `frontier`: F x the incidence at the frontier where no
+mesh surface explains the voxel) against scoring them as occupied ones (`--unknown-rule occupied`:
+mesh normal, crease rule: 0.2 under an overhang), on every scene, side by side on the same
+candidate seeds.
 
-  bench/unknown_factor.py OUT_DIR [--factor 1] [--seeds 1,2] [--scenes s1,s2,...] [--report-only]
+  bench/unknown_factor.py OUT_DIR [--rule fixed] [--factor 1] [--seeds 1,2] [--scenes s1,s2,...] [--report-only]
 
 Per scene and candidate seed: one graph as today and one with the factor (plan3d graph --seed S),
 then plan3d bench on each at the scene's budget (depth-noise seed 1) with --methods (default:
@@ -12,9 +14,10 @@ wins on a scene only where its minimum over the seeds beats the other's maximum;
 Writes OUT_DIR/SCENE/seedS_{today,unknownF}/ (bench.txt, results.csv) and OUT_DIR/summary.md
 (--summary names another).
 Resumes: a run whose results.csv is there is skipped. Graphs go to a temporary folder.
-Today's run is taken from bench/protocol.py's cell of the same graph seed, noise seed 1 and budget
-where there is one (docs/results/protocol/SCENE/seedS_noise1_Bm/results.csv): the same command on
-the same graph, so the same plan and evaluation (the house's cells agree to the last digit).
+The first study's runs under the occupied rule ("today", before the rule had a name) were taken
+from bench/protocol.py's cells of the same graph seed, noise seed 1 and budget (the same command
+on the same graph, so the same plan and evaluation: the house's cells agree to the last digit);
+those files are kept, and new ones are run with --unknown-rule occupied.
 """
 import argparse
 import csv
@@ -57,26 +60,22 @@ def run(cmd, log):
     os.replace(log + ".tmp", log)
 
 
-def one_run(scene, budget, seed, factor, methods, out, tmp):
-    label = "today" if factor is None else f"unknown{factor:g}"
+def label_of(rule, factor):
+    """The run folder's label: 'today' for the occupied rule (its name in the first study)."""
+    if rule is None:
+        return "today"
+    return ("unknown" if rule == "fixed" else rule) + f"{factor:g}"
+
+
+def one_run(scene, budget, seed, rule, factor, methods, out, tmp):
+    label = label_of(rule, factor)
     cell = os.path.join(out, short(scene), f"seed{seed}_{label}")
-    protocol_cell = os.path.join(ROOT, "docs", "results", "protocol", short(scene), f"seed{seed}_noise1_{budget:g}m")
-    if factor is None and not os.path.exists(os.path.join(cell, "results.csv")) and \
-            os.path.exists(os.path.join(protocol_cell, "results.csv")):
-        os.makedirs(cell, exist_ok=True)
-        with open(os.path.join(protocol_cell, "results.csv")) as f:
-            lines = f.read().splitlines()
-        keep = [METHOD_LABELS.get(m, m) for m in methods.split(",")]
-        with open(os.path.join(cell, "results.csv"), "w") as f:
-            f.write("\n".join([lines[0]] + [l for l in lines[1:] if l.split(",")[0] in keep]) + "\n")
-        with open(os.path.join(cell, "bench.txt"), "w") as f:
-            f.write(f"taken from {os.path.relpath(protocol_cell, ROOT)}/results.csv (bench/protocol.py, same graph "
-                    f"seed, noise seed 1, budget {budget:g} m), rows: {', '.join(keep)}\n")
     if not os.path.exists(os.path.join(cell, "results.csv")):
         os.makedirs(cell, exist_ok=True)
         graph = os.path.join(tmp, f"{short(scene)}_{seed}_{label}.bin")
         cmd = [os.path.join(BIN, "plan3d"), "graph", "--scene", scene_path(scene), "--seed", str(seed), "--out", graph]
-        if factor is not None:
+        cmd += ["--unknown-rule", rule or "occupied"]
+        if rule is not None:
             cmd += ["--unknown-factor", f"{factor:g}"]
         run(cmd, os.path.join(cell, "graph.txt"))
         run([os.path.join(BIN, "plan3d"), "bench", "--scene", scene_path(scene), "--graph", graph, "--seed", str(seed),
@@ -107,6 +106,7 @@ def verdict(a, b):
 def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("out")
+    ap.add_argument("--rule", choices=["fixed", "crease", "frontier"], default="fixed")
     ap.add_argument("--factor", type=float, default=1.0)
     ap.add_argument("--seeds", default="1,2")
     ap.add_argument("--scenes", default="")
@@ -118,8 +118,12 @@ def main():
     wanted = [s for s in a.scenes.split(",") if s]
     scenes = [(s, b) for s, b in SCENES if not wanted or short(s) in wanted]
     tmp = tempfile.mkdtemp()
-    md = [f"Unknown frontier voxels scored with incidence factor {a.factor:g} (`--unknown-factor {a.factor:g}`) "
-          f"against today's scoring (as occupied voxels: mesh normal, crease rule), on candidate seeds {seeds}, "
+    rule_text = {"fixed": f"scored with incidence factor {a.factor:g}",
+                 "crease": f"scored with {a.factor:g} instead of the crease factor where no mesh surface explains them",
+                 "frontier": f"scored with {a.factor:g} x the incidence at the frontier where no mesh surface explains them"}
+    name = label_of(a.rule, a.factor).replace(f"{a.factor:g}", f" {a.factor:g}")
+    md = [f"Unknown frontier voxels {rule_text[a.rule]} (`--unknown-rule {a.rule} --unknown-factor {a.factor:g}`, "
+          f"'{name}') against scoring them as occupied voxels (mesh normal, crease rule; 'today'), on candidate seeds {seeds}, "
           "depth-noise seed 1. Each cell: mean (min-max) over the seeds. **better** / worse: its minimum beats "
           "the other's maximum / its maximum is below the other's minimum; otherwise tie. Objectives are on each "
           "setting's own scale (the factor changes what a view is worth).", ""]
@@ -130,13 +134,13 @@ def main():
                 continue
             runs = {}
             complete = True
-            for factor in (None, a.factor):
+            for rule in (None, a.rule):
                 for seed in seeds:
-                    cell = os.path.join(a.out, short(scene), f"seed{seed}_{'today' if factor is None else f'unknown{factor:g}'}")
+                    cell = os.path.join(a.out, short(scene), f"seed{seed}_{label_of(rule, a.factor)}")
                     if a.report_only and not os.path.exists(os.path.join(cell, "results.csv")):
                         complete = False
                         continue
-                    runs[(factor, seed)] = one_run(scene, budget, seed, factor, a.methods, a.out, tmp)
+                    runs[(rule, seed)] = one_run(scene, budget, seed, rule, a.factor, a.methods, a.out, tmp)
             if not complete:
                 md += [f"`{short(scene)}` at {budget} m: not complete.", ""]
                 continue
@@ -146,11 +150,11 @@ def main():
             # Methods every run has (a scene run with fewer --methods has fewer rows).
             methods = [m for m in runs[(None, seeds[0])] if all(m in r for r in runs.values())]
             for method in methods:
-                for factor in (None, a.factor):
-                    vals = {m: [runs[(factor, s)][method][m] for s in seeds] for m in METRICS}
-                    other = [runs[(None if factor is not None else a.factor, s)][method]["fscore"] for s in seeds]
-                    v = verdict(vals["fscore"], other) if factor is not None else ""
-                    md.append(f"| {method} | {'today' if factor is None else f'unknown {a.factor:g}'} | "
+                for rule in (None, a.rule):
+                    vals = {m: [runs[(rule, s)][method][m] for s in seeds] for m in METRICS}
+                    other = [runs[(None if rule is not None else a.rule, s)][method]["fscore"] for s in seeds]
+                    v = verdict(vals["fscore"], other) if rule is not None else ""
+                    md.append(f"| {method} | {'today' if rule is None else name} | "
                               f"{span(vals['fscore'], 2)} | {span(vals['precision'], 2)} | {span(vals['recall'], 2)} | "
                               f"{span(vals['objective'], 0)} | {v} |")
             md.append("")

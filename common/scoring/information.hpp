@@ -14,6 +14,7 @@
 #include <string>
 
 #include "core/camera.hpp"
+#include "core/fields.hpp"
 
 namespace plan3d {
 
@@ -30,11 +31,24 @@ struct InfoParams {
   // distance before the voxel on: a mesh surface nearer than that would lie in known free space.
   static constexpr double kDefaultCreaseDistance_m = 0.5;
   static constexpr double kDefaultCreaseFactor = 0.2;
-  // Unknown voxels on the free boundary (a frontier) have no surface of their own: by default they
-  // are scored as occupied ones (mesh normal, crease rule), which under an overhang gives them the
-  // crease factor. A value in [0, 1] gives every ray that meets one this incidence factor instead
-  // (the value of looking into unknown space). Issue 18 part 5 measures it; off by default.
-  static constexpr double kDefaultUnknownFactor = -1.0;
+  // Unknown voxels on the free boundary (a frontier) have no surface of their own. How a ray that
+  // meets one is scored (issue 18 part 5):
+  //   occupied: as an occupied voxel (mesh normal, crease rule). Under an overhang no mesh
+  //             surface explains them, so they get the crease factor and a few glances into the
+  //             unknown saturate them.
+  //   fixed:    unknown_factor for every ray, whatever its incidence.
+  //   crease:   a mesh surface within the crease distance gives its normal, as for an occupied
+  //             voxel; where none explains the voxel, unknown_factor instead of the crease factor.
+  //   frontier: a mesh surface within the crease distance gives its normal, as for an occupied
+  //             voxel; where none explains the voxel, unknown_factor x vi_i at the frontier's own
+  //             normal (towards its free neighbours): the unseen surface is taken to face the
+  //             free space it borders, so looking straight into the unknown is worth most.
+  enum class UnknownRule { kOccupied, kFixed, kCrease, kFrontier };
+  // crease by default: it fixes the canopy and ties or better everywhere else (docs/RESULTS.md,
+  // part 5); fixed costs precision where grazing looks into unknown facades pay, frontier loses
+  // the canopy's gain.
+  static constexpr UnknownRule kDefaultUnknownRule = UnknownRule::kCrease;
+  static constexpr double kDefaultUnknownFactor = 1.0;
   // Rays stop here (distance to the voxel centre); at 60 m vi_r is already down to 0.2.
   static constexpr double kDefaultMaxRange_m = 60.0;
   // Matchability works on coarse cells of this many voxels per side (0.8 m at 0.2 m voxels).
@@ -47,7 +61,8 @@ struct InfoParams {
   double discount = kDefaultDiscount;  ///< xi
   double crease_distance_m = kDefaultCreaseDistance_m;
   double crease_factor = kDefaultCreaseFactor;
-  double unknown_factor = kDefaultUnknownFactor;  ///< < 0: unknown voxels scored as occupied ones
+  UnknownRule unknown_rule = kDefaultUnknownRule;
+  double unknown_factor = kDefaultUnknownFactor;  ///< rules fixed, crease and frontier
   double max_range_m = kDefaultMaxRange_m;
   int coarse_factor = kDefaultCoarseFactor;
   CameraIntrinsics camera;  ///< one ray per pixel: the flight camera (set by the pipeline, not a field)
@@ -68,8 +83,12 @@ struct InfoParams {
     v(Field{"crease_distance_m", "crease-distance", "crease rule: mesh and voxel this far apart (m)"},
       crease_distance_m);
     v(Field{"crease_factor", "crease-factor", "crease rule: the incidence factor there"}, crease_factor);
-    v(Field{"unknown_factor", "unknown-factor",
-            "incidence factor of unknown frontier voxels, in [0, 1]; -1: scored as occupied ones (mesh normal, crease rule)"},
+    v(Field{"unknown_rule", "unknown-rule",
+            "rays meeting unknown frontier voxels: occupied (mesh normal, crease rule), fixed (the unknown factor), "
+            "crease (the unknown factor where no mesh explains them), frontier (the unknown factor x incidence at "
+            "the frontier there)"},
+      unknown_rule);
+    v(Field{"unknown_factor", "unknown-factor", "unknown frontier voxels' factor for rules fixed, crease and frontier, in [0, 1]"},
       unknown_factor);
     v(Field{"max_range_m", "scoring-range", "scoring rays stop here (m)"}, max_range_m);
     v(Field{"coarse_factor", "", "matchability cells: voxels per side"}, coarse_factor);
@@ -84,6 +103,15 @@ struct InfoParams {
     const double px = camera.fx_px * voxel_size_m / distance_m;
     return std::exp(-resolution_falloff_per_px * std::max(resolution_threshold_px - px, 0.0));
   }
+};
+
+template <>
+struct EnumNames<InfoParams::UnknownRule> {
+  static constexpr std::array<std::pair<InfoParams::UnknownRule, const char*>, 4> values{
+      {{InfoParams::UnknownRule::kOccupied, "occupied"},
+       {InfoParams::UnknownRule::kFixed, "fixed"},
+       {InfoParams::UnknownRule::kCrease, "crease"},
+       {InfoParams::UnknownRule::kFrontier, "frontier"}}};
 };
 
 }  // namespace plan3d

@@ -16,16 +16,33 @@ namespace {
 
 // vi_i of one pixel's ray. vi_r depends only on the voxel's distance, so a view's vi for a voxel
 // is vi_r times the best vi_i over its pixels (Eq. 7 without the 1/xi discount).
-//   t_voxel: distance along the ray to where it enters the voxel
-//   mesh_hit: whether the normals mesh was hit near it; t_mesh, normal: that hit
-float incidenceOfRay(const InfoParams& p, float cos_full, const Eigen::Vector3f& unit_dir, float t_voxel,
-                     bool use_mesh, bool mesh_hit, float t_mesh, const Eigen::Vector3f& normal) {
-  if (use_mesh && (!mesh_hit || std::abs(t_mesh - t_voxel) >= p.crease_distance_m)) {
-    return static_cast<float>(p.crease_factor);  // the crease rule: the mesh does not explain this voxel
-  }
+// vi_i of a ray at a surface normal.
+float incidenceAt(const InfoParams& p, float cos_full, const Eigen::Vector3f& unit_dir, const Eigen::Vector3f& normal) {
   const float c = std::min(1.0f, std::abs(unit_dir.dot(normal)));
   if (c >= cos_full) return 1.0f;  // within beta_i_T: no need for acos and exp
   return static_cast<float>(p.incidenceFactor(radToDeg(std::acos(static_cast<double>(c)))));
+}
+
+// vi_i of a ray meeting a voxel.
+//   t_voxel: distance along the ray to where it enters the voxel
+//   mesh_hit: whether the normals mesh was hit near it; t_mesh, normal: that hit
+//   unknown: the voxel is unknown and the rule (crease or frontier) treats it apart;
+//   frontier_normal: its map normal (towards its free neighbours)
+float incidenceOfRay(const InfoParams& p, float cos_full, const Eigen::Vector3f& unit_dir, float t_voxel,
+                     bool use_mesh, bool mesh_hit, float t_mesh, const Eigen::Vector3f& normal, bool unknown,
+                     const Eigen::Vector3f& frontier_normal) {
+  using Rule = InfoParams::UnknownRule;
+  const float unknown_factor = static_cast<float>(p.unknown_factor);
+  if (use_mesh && (!mesh_hit || std::abs(t_mesh - t_voxel) >= p.crease_distance_m)) {
+    // The crease rule: the mesh does not explain this voxel.
+    if (unknown && p.unknown_rule == Rule::kCrease) return unknown_factor;
+    if (unknown && p.unknown_rule == Rule::kFrontier)
+      return unknown_factor * incidenceAt(p, cos_full, unit_dir, frontier_normal);
+    return static_cast<float>(p.crease_factor);
+  }
+  if (unknown && !use_mesh && p.unknown_rule == Rule::kFrontier)  // map normals: the normal is the frontier's own
+    return unknown_factor * incidenceAt(p, cos_full, unit_dir, normal);
+  return incidenceAt(p, cos_full, unit_dir, normal);
 }
 
 // cos of the incidence threshold: rays closer to the normal than this get the full factor.
@@ -126,9 +143,7 @@ void InfoParams::check() const {
   requireInRange(discount, 1e-3, 1e6, "scoring.discount");
   requirePositive(crease_distance_m, "scoring.crease_distance");
   requireInRange(crease_factor, 0.0, 1.0, "scoring.crease_factor");
-  if (unknown_factor != kDefaultUnknownFactor && !(unknown_factor >= 0.0 && unknown_factor <= 1.0))
-    throw InputError("scoring.unknown_factor", toText(unknown_factor),
-                     "must be -1 (unknown voxels scored as occupied ones) or within [0, 1]");
+  requireInRange(unknown_factor, 0.0, 1.0, "scoring.unknown_factor");
   requireInRange(max_range_m, 0.1, 10000.0, "scoring.max_range");
   if (coarse_factor < 1 || coarse_factor > 64 || (coarse_factor & (coarse_factor - 1)) != 0)
     throw InputError("scoring.coarse_factor", toText(coarse_factor), "must be a power of two within [1, 64]");
@@ -198,7 +213,9 @@ ViewObservations RaycastScorer::score(const ViewPose& view, ScoringStats* stats)
     float t_voxel;
   } pending[16];
   const float cos_full = cosFull(params_);
-  const bool fixed_unknown = params_.unknown_factor >= 0.0;
+  const bool fixed_unknown = params_.unknown_rule == InfoParams::UnknownRule::kFixed;
+  const bool apart_unknown = params_.unknown_rule == InfoParams::UnknownRule::kCrease ||
+                             params_.unknown_rule == InfoParams::UnknownRule::kFrontier;
   const float unknown_factor = static_cast<float>(params_.unknown_factor);
   size_t roi_hits = 0, mesh_rays = 0;
   forEachPixelPacket(cam.width_px, cam.height_px, [&](const PixelPacket& px) {
@@ -249,7 +266,7 @@ ViewObservations RaycastScorer::score(const ViewPose& view, ScoringStats* stats)
         const Eigen::Vector3f d(rh.ray.dir_x[k], rh.ray.dir_y[k], rh.ray.dir_z[k]);
         bool mesh_hit = false;
         float t_mesh = 0;
-        Eigen::Vector3f normal;
+        Eigen::Vector3f normal = Eigen::Vector3f::UnitZ();  // set by every path that reads it
         if (use_mesh) {
           ++mesh_rays;
           mesh_hit = mh.hit.geomID[k] != RTC_INVALID_GEOMETRY_ID;
@@ -260,8 +277,9 @@ ViewObservations RaycastScorer::score(const ViewPose& view, ScoringStats* stats)
         } else {
           normal = surface_.mapNormal(pending[k].id);
         }
-        acc.seeVoxel(pending[k].id,
-                     incidenceOfRay(params_, cos_full, d, pending[k].t_voxel, use_mesh, mesh_hit, t_mesh, normal));
+        const uint32_t id = pending[k].id;
+        acc.seeVoxel(id, incidenceOfRay(params_, cos_full, d, pending[k].t_voxel, use_mesh, mesh_hit, t_mesh, normal,
+                                        apart_unknown && surface_.isUnknown(id), surface_.mapNormal(id)));
       }
     }
   });
@@ -347,7 +365,7 @@ ViewObservations ReferenceScorer::score(const ViewPose& view) const {
       acc.seeCoarse(coarseIndex(coarse_dims_, voxel, log2Of(params_.coarse_factor)));
       const uint32_t id = surface_.idOfGridIndex(grid.index(voxel.x(), voxel.y(), voxel.z()));
       if (id == ObservableSurface::kNone) continue;
-      if (params_.unknown_factor >= 0.0 && surface_.isUnknown(id)) {
+      if (params_.unknown_rule == InfoParams::UnknownRule::kFixed && surface_.isUnknown(id)) {
         acc.seeVoxel(id, static_cast<float>(params_.unknown_factor));
         continue;
       }
@@ -361,8 +379,11 @@ ViewObservations ReferenceScorer::score(const ViewPose& view) const {
         t_mesh = mesh_->castRay(o, d, std::max(0.0, t_voxel - crease), t_voxel + crease, &normal);
         mesh_hit = std::isfinite(t_mesh);
       }
+      const bool apart = (params_.unknown_rule == InfoParams::UnknownRule::kCrease ||
+                          params_.unknown_rule == InfoParams::UnknownRule::kFrontier) &&
+                         surface_.isUnknown(id);
       acc.seeVoxel(id, incidenceOfRay(params_, cos_full, d.cast<float>(), static_cast<float>(t_voxel), mesh_ != nullptr,
-                                      mesh_hit, static_cast<float>(t_mesh), normal));
+                                      mesh_hit, static_cast<float>(t_mesh), normal, apart, surface_.mapNormal(id)));
     }
   }
   return acc.finish(params_.discount, [&](uint32_t id) {

@@ -21,6 +21,8 @@ TEST_CASE("Eq. 7 factors: full within the thresholds, exponential decay beyond",
   CHECK(p.discount == 3.0);
   CHECK(p.crease_factor == 0.2);
   CHECK(p.crease_distance_m == 0.5);
+  CHECK(p.unknown_rule == InfoParams::UnknownRule::kCrease);  // issue 18 part 5
+  CHECK(p.unknown_factor == 1.0);
 }
 
 TEST_CASE("bad information parameters are clear errors", "[scoring]") {

@@ -141,12 +141,15 @@ TEST_CASE("scoring is deterministic and independent of the thread count", "[scor
 TEST_CASE("the crease rule: without a mesh surface near the voxel, incidence counts 0.2", "[scoring]") {
   const SmallWorld& w = world();
   InfoParams p = smallCamera();
+  const InfoParams by_default = p;
+  p.unknown_rule = InfoParams::UnknownRule::kOccupied;  // unknown voxels too, as before issue 18 part 5
   const RaycastScorer with_mesh(w.surface, p, w.mesh);
   // A mesh far from everything: every ray is a crease, so each factor is 0.2 * vi_r.
   TriangleMesh far;
   mesh_builder::addGround(far, 0, 0, 10, -500);
   const MeshRaycaster far_mesh(far);
   const RaycastScorer creased(w.surface, p, &far_mesh);
+  const RaycastScorer creased_by_default(w.surface, by_default, &far_mesh);
   p.incidence_threshold_deg = 90;  // incidence factor 1 everywhere
   const RaycastScorer flat(w.surface, p, nullptr);
   const ViewPose& v = w.views[0];
@@ -156,9 +159,16 @@ TEST_CASE("the crease rule: without a mesh surface near the voxel, incidence cou
   for (const auto& [id, vi] : c) CHECK(vi == Approx(0.2f * f.at(id)).margin(1.0 / 255));
   // A good mesh gives more information than all-crease.
   CHECK(with_mesh.score(v).totalInformation() > creased.score(v).totalInformation());
+  // By default (unknown rule crease) a creased unknown voxel gets the unknown factor, 1.
+  size_t unknown = 0;
+  for (const auto& [id, vi] : asMap(creased_by_default.score(v))) {
+    CHECK(vi == Approx((w.surface.isUnknown(id) ? 1.0f : 0.2f) * f.at(id)).margin(1.0 / 255));
+    unknown += w.surface.isUnknown(id);
+  }
+  CHECK(unknown > 0);
 }
 
-TEST_CASE("unknown_factor: unknown frontier voxels get that incidence factor, occupied ones are unchanged", "[scoring]") {
+TEST_CASE("unknown rule fixed: unknown frontier voxels get the unknown factor, occupied ones are unchanged", "[scoring]") {
   const SmallWorld& w = world();
   size_t unknown = 0;
   for (uint32_t id = 0; id < w.surface.size(); ++id) {
@@ -168,11 +178,13 @@ TEST_CASE("unknown_factor: unknown frontier voxels get that incidence factor, oc
   }
   REQUIRE(unknown > 100);  // the small initial circle leaves frontiers
   InfoParams p = smallCamera();
+  p.unknown_rule = InfoParams::UnknownRule::kOccupied;
   const RaycastScorer scored_as_occupied(w.surface, p, w.mesh);
+  p.unknown_rule = InfoParams::UnknownRule::kFixed;
   p.unknown_factor = 0.75;
   const RaycastScorer fixed(w.surface, p, w.mesh);
   p.incidence_threshold_deg = 90;  // vi_i = 1 everywhere: fixed / flat is the factor alone
-  p.unknown_factor = -1;
+  p.unknown_rule = InfoParams::UnknownRule::kOccupied;
   const RaycastScorer flat(w.surface, p, nullptr);
   size_t unknown_seen = 0, occupied_seen = 0;
   for (size_t i = 0; i < w.views.size(); i += 3) {
@@ -195,6 +207,7 @@ TEST_CASE("unknown_factor: unknown frontier voxels get that incidence factor, oc
   // The reference scorer applies it the same way: on the unknown voxels it sees, the factor alone.
   const ReferenceScorer slow(w.map, w.surface, [] {
     InfoParams q = smallCamera();
+    q.unknown_rule = InfoParams::UnknownRule::kFixed;
     q.unknown_factor = 0.75;
     return q;
   }(), w.mesh);
@@ -210,4 +223,76 @@ TEST_CASE("unknown_factor: unknown frontier voxels get that incidence factor, oc
   CHECK(agreement(fixed.score(w.views[0]), slow.score(w.views[0])) >= 0.99);
   p.unknown_factor = 1.5;
   CHECK_THROWS_WITH(p.check(), Catch::Contains("scoring.unknown_factor") && Catch::Contains("1.5"));
+  p.unknown_factor = -1;  // the old "scored as occupied" value is now unknown_rule occupied
+  CHECK_THROWS_WITH(p.check(), Catch::Contains("scoring.unknown_factor") && Catch::Contains("-1"));
+}
+
+TEST_CASE("unknown rules crease and frontier: the unknown factor replaces the crease factor where no mesh explains",
+          "[scoring]") {
+  const SmallWorld& w = world();
+  // 1. With vi_i = 1 everywhere, an unknown voxel seen by a ray the mesh explains keeps its value
+  //    (the resolution factor); one only creased rays reach goes from crease 0.2 to the factor.
+  InfoParams p = smallCamera();
+  p.incidence_threshold_deg = 90;
+  p.unknown_rule = InfoParams::UnknownRule::kOccupied;
+  const RaycastScorer flat(w.surface, p, nullptr);
+  const RaycastScorer occupied(w.surface, p, w.mesh);
+  for (const auto rule : {InfoParams::UnknownRule::kCrease, InfoParams::UnknownRule::kFrontier}) {
+    CAPTURE(enumName(rule));
+    p.unknown_rule = rule;
+    p.unknown_factor = 0.75;
+    const RaycastScorer apart(w.surface, p, w.mesh);
+    const ReferenceScorer slow(w.map, w.surface, p, w.mesh);
+    size_t explained = 0, creased = 0, occupied_seen = 0;
+    for (size_t i = 0; i < w.views.size(); i += 3) {
+      const auto f = asMap(flat.score(w.views[i]));
+      const auto before = asMap(occupied.score(w.views[i]));
+      const auto after = asMap(apart.score(w.views[i]));
+      REQUIRE(after.size() == before.size());
+      for (const auto& [id, vi] : after) {
+        if (!w.surface.isUnknown(id)) {
+          CHECK(vi == before.at(id));
+          ++occupied_seen;
+        } else if (std::abs(before.at(id) - f.at(id)) <= 1.0f / 255) {
+          CHECK(vi == before.at(id));
+          ++explained;
+        } else {
+          CHECK(before.at(id) == Approx(0.2f * f.at(id)).margin(1.0 / 255));
+          CHECK(vi == Approx(0.75f * f.at(id)).margin(1.0 / 255));
+          ++creased;
+        }
+      }
+      if (i == 0) CHECK(agreement(apart.score(w.views[i]), slow.score(w.views[i])) >= 0.99);
+    }
+    CHECK(explained > 0);
+    CHECK(creased > 0);
+    CHECK(occupied_seen > 0);
+  }
+  // 2. With map normals (no mesh, the paper's incidence), an unknown voxel's normal is the
+  //    frontier's own: the rule scales its value by the factor, occupied voxels are unchanged.
+  InfoParams q = smallCamera();
+  q.unknown_rule = InfoParams::UnknownRule::kOccupied;
+  const RaycastScorer map_occupied(w.surface, q, nullptr);
+  q.unknown_rule = InfoParams::UnknownRule::kFrontier;
+  q.unknown_factor = 0.5;
+  const RaycastScorer map_frontier(w.surface, q, nullptr);
+  q.unknown_rule = InfoParams::UnknownRule::kCrease;  // no mesh, no crease: nothing changes
+  const RaycastScorer map_crease(w.surface, q, nullptr);
+  size_t scaled = 0;
+  for (size_t i = 0; i < w.views.size(); i += 3) {
+    const auto before = asMap(map_occupied.score(w.views[i]));
+    CHECK(asMap(map_crease.score(w.views[i])) == before);
+    for (const auto& [id, vi] : asMap(map_frontier.score(w.views[i]))) {
+      if (w.surface.isUnknown(id)) {
+        CHECK(vi == Approx(0.5f * before.at(id)).margin(1.0 / 255));
+        scaled += before.at(id) > 2.0f / 255;
+      } else {
+        CHECK(vi == before.at(id));
+      }
+    }
+  }
+  CHECK(scaled > 0);
+  // The form names it: a bad rule is refused with the field and the value.
+  CHECK_THROWS_WITH(enumFromName<InfoParams::UnknownRule>("everywhere", "scoring.unknown_rule"),
+                    Catch::Contains("scoring.unknown_rule") && Catch::Contains("everywhere"));
 }

@@ -26,11 +26,12 @@ void run(const Args& a) {
   char line[1024];
   std::snprintf(line, sizeof(line),
                 "graph: %s, %zu candidates, %zu edges (%zu by RRT*), %zu components (largest %zu)\n"
-                "scoring %.1f s (%.1f Mrays/s, normals: %s), motions %.1f s; %zu ROI surface voxels\n"
+                "scoring %.1f s (%.1f Mrays/s, normals: %s, unknown voxels: rule %s, factor %g), motions %.1f s; "
+                "%zu ROI surface voxels\n"
                 "wrote %s%s%s (%.1f s total)",
                 p.job().scene.name.c_str(), g.nodeCount(), g.edges.size(), g.rrt_paths.size(), g.componentCount(),
                 g.largestComponentSize(), s.scoring.seconds, s.scoring.raysPerSecond() / 1e6, s.normals.c_str(),
-                s.motions_s, g.voxel_centers_m.size(), a.out.c_str(), a.json.empty() ? "" : " and ", a.json.c_str(),
+                enumName(a.prepare.graph.scoring.unknown_rule), a.prepare.graph.scoring.unknown_factor, s.motions_s, g.voxel_centers_m.size(), a.out.c_str(), a.json.empty() ? "" : " and ", a.json.c_str(),
                 total.seconds());
   say(line);
 }

@@ -14,8 +14,6 @@
 namespace plan3d {
 namespace {
 
-// vi_i of one pixel's ray. vi_r depends only on the voxel's distance, so a view's vi for a voxel
-// is vi_r times the best vi_i over its pixels (Eq. 7 without the 1/xi discount).
 // vi_i of a ray at a surface normal.
 float incidenceAt(const InfoParams& p, float cos_full, const Eigen::Vector3f& unit_dir, const Eigen::Vector3f& normal) {
   const float c = std::min(1.0f, std::abs(unit_dir.dot(normal)));
@@ -23,7 +21,8 @@ float incidenceAt(const InfoParams& p, float cos_full, const Eigen::Vector3f& un
   return static_cast<float>(p.incidenceFactor(radToDeg(std::acos(static_cast<double>(c)))));
 }
 
-// vi_i of a ray meeting a voxel.
+// vi_i of one pixel's ray meeting a voxel. vi_r depends only on the voxel's distance, so a view's
+// vi for a voxel is vi_r times the best vi_i over its pixels (Eq. 7 without the 1/xi discount).
 //   t_voxel: distance along the ray to where it enters the voxel
 //   mesh_hit: whether the normals mesh was hit near it; t_mesh, normal: that hit
 //   unknown: the voxel is unknown and the rule (crease or frontier) treats it apart;

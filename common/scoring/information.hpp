@@ -94,6 +94,10 @@ struct InfoParams {
     v(Field{"coarse_factor", "", "matchability cells: voxels per side"}, coarse_factor);
   }
 
+  /// Whether the rule scores unknown voxels apart only in the crease case (crease, frontier).
+  bool unknownApartInCrease() const {
+    return unknown_rule == UnknownRule::kCrease || unknown_rule == UnknownRule::kFrontier;
+  }
   /// vi_i for an incidence angle (deg) between the viewing ray and the surface normal.
   double incidenceFactor(double gamma_deg) const {
     return std::exp(-incidence_falloff_per_deg * std::max(gamma_deg - incidence_threshold_deg, 0.0));

@@ -213,8 +213,7 @@ ViewObservations RaycastScorer::score(const ViewPose& view, ScoringStats* stats)
   } pending[16];
   const float cos_full = cosFull(params_);
   const bool fixed_unknown = params_.unknown_rule == InfoParams::UnknownRule::kFixed;
-  const bool apart_unknown = params_.unknown_rule == InfoParams::UnknownRule::kCrease ||
-                             params_.unknown_rule == InfoParams::UnknownRule::kFrontier;
+  const bool apart_unknown = params_.unknownApartInCrease();
   const float unknown_factor = static_cast<float>(params_.unknown_factor);
   size_t roi_hits = 0, mesh_rays = 0;
   forEachPixelPacket(cam.width_px, cam.height_px, [&](const PixelPacket& px) {
@@ -378,9 +377,7 @@ ViewObservations ReferenceScorer::score(const ViewPose& view) const {
         t_mesh = mesh_->castRay(o, d, std::max(0.0, t_voxel - crease), t_voxel + crease, &normal);
         mesh_hit = std::isfinite(t_mesh);
       }
-      const bool apart = (params_.unknown_rule == InfoParams::UnknownRule::kCrease ||
-                          params_.unknown_rule == InfoParams::UnknownRule::kFrontier) &&
-                         surface_.isUnknown(id);
+      const bool apart = params_.unknownApartInCrease() && surface_.isUnknown(id);
       acc.seeVoxel(id, incidenceOfRay(params_, cos_full, d.cast<float>(), static_cast<float>(t_voxel), mesh_ != nullptr,
                                       mesh_hit, static_cast<float>(t_mesh), normal, apart, surface_.mapNormal(id)));
     }

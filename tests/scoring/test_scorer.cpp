@@ -237,6 +237,7 @@ TEST_CASE("unknown rules crease and frontier: the unknown factor replaces the cr
   p.unknown_rule = InfoParams::UnknownRule::kOccupied;
   const RaycastScorer flat(w.surface, p, nullptr);
   const RaycastScorer occupied(w.surface, p, w.mesh);
+  std::vector<std::pair<size_t, uint32_t>> creased_only;  // (view, voxel) every ray of which is a crease
   for (const auto rule : {InfoParams::UnknownRule::kCrease, InfoParams::UnknownRule::kFrontier}) {
     CAPTURE(enumName(rule));
     p.unknown_rule = rule;
@@ -260,6 +261,7 @@ TEST_CASE("unknown rules crease and frontier: the unknown factor replaces the cr
           CHECK(before.at(id) == Approx(0.2f * f.at(id)).margin(1.0 / 255));
           CHECK(vi == Approx(0.75f * f.at(id)).margin(1.0 / 255));
           ++creased;
+          if (rule == InfoParams::UnknownRule::kFrontier) creased_only.emplace_back(i, id);
         }
       }
       if (i == 0) CHECK(agreement(apart.score(w.views[i]), slow.score(w.views[i])) >= 0.99);
@@ -292,6 +294,23 @@ TEST_CASE("unknown rules crease and frontier: the unknown factor replaces the cr
     }
   }
   CHECK(scaled > 0);
+  // 3. With the mesh and the paper's incidence, a voxel only creased rays reach gets the factor
+  //    times the incidence at its frontier normal (the map normal), not at the mesh's.
+  InfoParams m = smallCamera();
+  m.unknown_rule = InfoParams::UnknownRule::kFrontier;
+  m.unknown_factor = 0.5;
+  const RaycastScorer mesh_frontier(w.surface, m, w.mesh);
+  size_t at_frontier = 0;
+  for (size_t i = 0; i < w.views.size(); i += 3) {
+    const auto by_map = asMap(map_occupied.score(w.views[i]));
+    const auto after = asMap(mesh_frontier.score(w.views[i]));
+    for (const auto& [view, id] : creased_only) {
+      if (view != i) continue;
+      CHECK(after.at(id) == Approx(0.5f * by_map.at(id)).margin(1.0 / 255));
+      at_frontier += by_map.at(id) > 2.0f / 255;
+    }
+  }
+  CHECK(at_frontier > 0);
   // The form names it: a bad rule is refused with the field and the value.
   CHECK_THROWS_WITH(enumFromName<InfoParams::UnknownRule>("everywhere", "scoring.unknown_rule"),
                     Catch::Contains("scoring.unknown_rule") && Catch::Contains("everywhere"));

@@ -44,9 +44,9 @@ struct InfoParams {
   //             normal (towards its free neighbours): the unseen surface is taken to face the
   //             free space it borders, so looking straight into the unknown is worth most.
   enum class UnknownRule { kOccupied, kFixed, kCrease, kFrontier };
-  // crease by default: it fixes the canopy and ties or better everywhere else (docs/RESULTS.md,
-  // part 5); fixed costs precision where grazing looks into unknown facades pay, frontier loses
-  // the canopy's gain.
+  // crease by default: it fixes the canopy and ties everywhere else (docs/RESULTS.md, part 5);
+  // fixed fixes it too but lost GeoRes precision on one more seed, frontier fixes the porch but
+  // loses the canopy's gain.
   static constexpr UnknownRule kDefaultUnknownRule = UnknownRule::kCrease;
   static constexpr double kDefaultUnknownFactor = 1.0;
   // Rays stop here (distance to the voxel centre); at 60 m vi_r is already down to 0.2.

@@ -39,6 +39,8 @@ const MappingOptions& checked(const MappingOptions& o) {
   o.check();
   return o;
 }
+/// The drone's data is read with ROS's default QoS, tagged as the mapping service's (types.hpp).
+const std::string kMappingUserData = std::string(dds::topics::kUserDataRoleKey) + "=" + dds::topics::kMappingRole + ";";
 }  // namespace
 
 MappingService::MappingService(const dds::Participant& p, StatusPublisher& status, const MappingOptions& o)
@@ -53,11 +55,11 @@ MappingService::MappingService(const dds::Participant& p, StatusPublisher& statu
       octomap_topic_(p, dds::topics::kOctomap),
       update_topic_(p, dds::topics::kOccupancyUpdates),
       map_sequence_topic_(p, dds::topics::kOctomapSequence),
-      images_(p, image_topic_, dds::Qos(dds::Profile::kDefault)),
-      infos_(p, info_topic_, dds::Qos(dds::Profile::kDefault)),
-      poses_(p, pose_topic_, dds::Qos(dds::Profile::kDefault)),
-      points_(p, points_topic_, dds::Qos(dds::Profile::kDefault)),
-      origins_(p, origin_topic_, dds::Qos(dds::Profile::kDefault)),
+      images_(p, image_topic_, dds::Qos(dds::Profile::kDefault).userData(kMappingUserData)),
+      infos_(p, info_topic_, dds::Qos(dds::Profile::kDefault).userData(kMappingUserData)),
+      poses_(p, pose_topic_, dds::Qos(dds::Profile::kDefault).userData(kMappingUserData)),
+      points_(p, points_topic_, dds::Qos(dds::Profile::kDefault).userData(kMappingUserData)),
+      origins_(p, origin_topic_, dds::Qos(dds::Profile::kDefault).userData(kMappingUserData)),
       octomaps_(p, octomap_topic_, dds::Qos(dds::Profile::kLatched)),
       updates_(p, update_topic_, dds::Qos(dds::Profile::kDefault)),
       map_sequences_(p, map_sequence_topic_, dds::Qos(dds::Profile::kLatched)) {

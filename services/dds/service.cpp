@@ -1,7 +1,9 @@
 #include "services/dds/service.hpp"
 
+#include <cstring>
 #include <iomanip>
 #include <sstream>
+#include <vector>
 
 namespace plan3d::dds {
 
@@ -43,16 +45,26 @@ std::string userDataValue(const std::string& user_data, const std::string& key) 
   return "";
 }
 
-bool readerWithClientIdMatched(dds_entity_t writer, const std::string& clientid) {
-  dds_instance_handle_t handles[64];
-  const dds_return_t n = dds_get_matched_subscriptions(writer, handles, 64);
-  for (dds_return_t i = 0; i < std::min<dds_return_t>(n, 64); ++i) {
-    dds_builtintopic_endpoint_t* ep = dds_get_matched_subscription_data(writer, handles[i]);
-    const std::string id = userDataValue(userDataOf(ep), "clientid");
-    if (ep) dds_builtintopic_free_endpoint(ep);
-    if (id == clientid) return true;
+std::set<ParticipantKey> readerParticipantsWith(dds_entity_t writer, const std::string& key, const std::string& value) {
+  std::vector<dds_instance_handle_t> handles(64);
+  dds_return_t n = check(dds_get_matched_subscriptions(writer, handles.data(), handles.size()), "matched subscriptions");
+  if (static_cast<size_t>(n) > handles.size()) {  // more readers than room: ask again with room for all
+    handles.resize(static_cast<size_t>(n) + 16);
+    n = check(dds_get_matched_subscriptions(writer, handles.data(), handles.size()), "matched subscriptions");
   }
-  return false;
+  std::set<ParticipantKey> out;
+  for (dds_return_t i = 0; i < std::min<dds_return_t>(n, static_cast<dds_return_t>(handles.size())); ++i) {
+    dds_builtintopic_endpoint_t* ep = dds_get_matched_subscription_data(writer, handles[i]);
+    if (ep == nullptr) continue;  // unmatched since
+    if (userDataValue(userDataOf(ep), key) == value) {
+      ParticipantKey k;
+      static_assert(sizeof(ep->participant_key.v) == sizeof(ParticipantKey));
+      std::memcpy(k.data(), ep->participant_key.v, k.size());
+      out.insert(k);
+    }
+    dds_builtintopic_free_endpoint(ep);
+  }
+  return out;
 }
 
 std::string newEndpointId(const Participant& p) {

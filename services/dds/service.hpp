@@ -19,6 +19,7 @@
 #include <atomic>
 #include <chrono>
 #include <optional>
+#include <set>
 #include <string>
 
 #include "services/dds/dds.hpp"
@@ -33,8 +34,12 @@ using ParticipantKey = std::array<uint8_t, 16>;
 bool publicationParticipant(dds_entity_t reader, dds_instance_handle_t publication, ParticipantKey* out);
 /// The value of key `key` in "k1=v1;k2=v2;" user data ("" if absent).
 std::string userDataValue(const std::string& user_data, const std::string& key);
+/// The participants with a reader matched to `writer` whose user data has key == value.
+std::set<ParticipantKey> readerParticipantsWith(dds_entity_t writer, const std::string& key, const std::string& value);
 /// True once a reader whose user data has clientid == `clientid` has matched `writer`.
-bool readerWithClientIdMatched(dds_entity_t writer, const std::string& clientid);
+inline bool readerWithClientIdMatched(dds_entity_t writer, const std::string& clientid) {
+  return !readerParticipantsWith(writer, "clientid", clientid).empty();
+}
 /// A fresh client/service id string for this participant, formatted as rmw_cyclonedds does.
 std::string newEndpointId(const Participant& p);
 

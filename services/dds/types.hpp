@@ -43,6 +43,11 @@ constexpr const char* kOccupancyUpdates = "rt/plan3d/occupancy_updates";
 /// Latched, beside each octomap: which update sequence it includes (an OccupancyUpdate with the
 /// map's stamp, sequence_ and scans_, no runs). See docs/DDS.md, "Keeping a map in sync".
 constexpr const char* kOctomapSequence = "rt/plan3d/octomap/sequence";
+// The mapping service's readers of the drone's data carry USER_DATA "plan3d=mapping;": a sender
+// (plan3d fly) waits until one participant's mapping readers of all of its topics have matched,
+// not just any reader (the planner also reads the pose), before its first sample.
+constexpr const char* kUserDataRoleKey = "plan3d";
+constexpr const char* kMappingRole = "mapping";
 constexpr const char* kDepthImage = "rt/plan3d/depth/image";
 constexpr const char* kDepthCameraInfo = "rt/plan3d/depth/camera_info";
 constexpr const char* kDepthPose = "rt/plan3d/depth/pose";

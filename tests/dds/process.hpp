@@ -78,6 +78,7 @@ class Process {
   }
   int exitCode() const { return code_; }
   pid_t pid() const { return pid_; }
+  const fs::path& logPath() const { return log_; }
   std::string output() const {
     std::ifstream in(log_);
     std::stringstream s;
@@ -98,12 +99,17 @@ class Process {
   int code_ = -1;
 };
 
-/// Runs plan3d to completion; REQUIREs exit code 0 and returns the output.
+/// Runs plan3d to completion; REQUIREs exit code 0 and returns the output. On failure the message
+/// holds its output and that of `services` (the processes it talked to): a CI log then says why.
 inline std::string run(const std::vector<std::string>& args, const fs::path& log, int timeout_s = 600,
-                       const std::vector<std::string>& prefix = {}) {
+                       const std::vector<std::string>& prefix = {}, const std::vector<const Process*>& services = {}) {
   Process p(args, log, prefix);
-  REQUIRE(p.waitExit(std::chrono::seconds(timeout_s)));
-  INFO("plan3d " << args[0] << " output:\n" << p.output());
+  const bool ended = p.waitExit(std::chrono::seconds(timeout_s));
+  std::string beside;
+  if (!ended || p.exitCode() != 0)
+    for (const Process* s : services) beside += "\n--- " + s->logPath().filename().string() + ":\n" + s->output();
+  INFO("plan3d " << args[0] << " output:\n" << p.output() << beside);
+  REQUIRE(ended);
   REQUIRE(p.exitCode() == 0);
   return p.output();
 }

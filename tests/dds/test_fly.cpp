@@ -12,6 +12,7 @@
 #include "process.hpp"
 #include "scene/scene.hpp"
 #include "services/dds/convert.hpp"
+#include "services/dds/types.hpp"
 #include "services/mapping.hpp"
 
 using namespace plan3d;
@@ -204,7 +205,7 @@ TEST_CASE(
   CHECK(mapping.running());
 }
 
-TEST_CASE("fly keeps its rate and flight clock, and without a mapping service fails within its match timeout",
+TEST_CASE("fly keeps its rate and flight clock, and without a mapping service (its tagged readers, in one participant) fails within its match timeout",
           "[dds][processes][fly]") {
   const fs::path d = workDir("fly_rate", 63);
   {
@@ -212,7 +213,39 @@ TEST_CASE("fly keeps its rate and flight clock, and without a mapping service fa
     Process fly(with(with({"fly"}, circle(2)), {"--match-timeout", "2"}), d / "alone.log");
     REQUIRE(fly.waitExit(std::chrono::seconds(60)));
     CHECK(fly.exitCode() != 0);
-    CHECK(fly.output().find("no reader of rt/plan3d/depth/image within 2 s") != std::string::npos);
+    CHECK(fly.output().find("no mapping service reading rt/plan3d/depth/image, rt/plan3d/depth/camera_info, rt/plan3d/depth/pose within 2 s") != std::string::npos);
+  }
+  {
+    // Readers of all three topics that are not a mapping service's (no USER_DATA plan3d=mapping),
+    // then a mapping service's split over two participants: neither is one to send to.
+    const std::string tag = std::string(dds::topics::kUserDataRoleKey) + "=" + dds::topics::kMappingRole + ";";
+    const dds::Participant a, b;
+    const dds::Topic<sensor_msgs_msg_dds__Image_> image_topic(a, dds::topics::kDepthImage);
+    const dds::Topic<sensor_msgs_msg_dds__CameraInfo_> info_topic(a, dds::topics::kDepthCameraInfo);
+    const dds::Topic<geometry_msgs_msg_dds__PoseStamped_> pose_topic(a, dds::topics::kDepthPose);
+    const dds::Topic<geometry_msgs_msg_dds__PoseStamped_> pose_topic_b(b, dds::topics::kDepthPose);
+    {
+      INFO("untagged readers");
+      const dds::Reader<sensor_msgs_msg_dds__Image_> images(a, image_topic, dds::Qos());
+      const dds::Reader<sensor_msgs_msg_dds__CameraInfo_> infos(a, info_topic, dds::Qos());
+      const dds::Reader<geometry_msgs_msg_dds__PoseStamped_> poses(a, pose_topic, dds::Qos());
+      Process fly(with(with({"fly"}, circle(2)), {"--match-timeout", "2"}), d / "untagged.log");
+      REQUIRE(fly.waitExit(std::chrono::seconds(60)));
+      CHECK(fly.exitCode() != 0);
+      CHECK(fly.output().find("no mapping service reading rt/plan3d/depth/image, rt/plan3d/depth/camera_info, "
+                              "rt/plan3d/depth/pose within 2 s") != std::string::npos);
+    }
+    {
+      INFO("a mapping service's readers in two participants");
+      const dds::Reader<sensor_msgs_msg_dds__Image_> images(a, image_topic, dds::Qos().userData(tag));
+      const dds::Reader<sensor_msgs_msg_dds__CameraInfo_> infos(a, info_topic, dds::Qos().userData(tag));
+      const dds::Reader<geometry_msgs_msg_dds__PoseStamped_> poses(b, pose_topic_b, dds::Qos().userData(tag));
+      Process fly(with(with({"fly"}, circle(2)), {"--match-timeout", "2"}), d / "split.log");
+      REQUIRE(fly.waitExit(std::chrono::seconds(60)));
+      CHECK(fly.exitCode() != 0);
+      CHECK(fly.output().find("no mapping service reading all of its topics in one participant within 2 s") !=
+            std::string::npos);
+    }
   }
   Process mapping({"serve", "mapping"}, d / "mapping.log");
   run(with(with({"fly"}, circle(4)),
@@ -252,14 +285,18 @@ void liveLoop(const std::string& scene, int domain) {
                   camera),
              d / "up.log");
   const std::string s = "builtin:" + scene;
-  run(with(with({"fly", "--scene", s, "--pattern", "circle", "--views", "10", "--rate-hz", "0", "--wait-integrated",
+  // Each step's failure message holds up's log too.
+  auto step = [&](const std::vector<std::string>& args, const fs::path& log, int timeout_s) {
+    return run(args, log, timeout_s, {}, {&up});
+  };
+  step(with(with({"fly", "--scene", s, "--pattern", "circle", "--views", "10", "--rate-hz", "0", "--wait-integrated",
                  "300"},
                 camera),
            {"--json", (d / "fly0.json").string()}),
       d / "fly0.log", 400);
   // The courtyard's images are 4x larger: shorter flights keep the test's time near the house's.
   const std::string budget1 = scene == "house" ? "150" : "100", budget2 = scene == "house" ? "100" : "60";
-  run(with(with(with({"call", "plan", "--map", "live", "--budget", budget1}, request), camera),
+  step(with(with(with({"call", "plan", "--map", "live", "--budget", budget1}, request), camera),
            {"--out", (d / "p1.json").string()}),
       d / "call1.log", 700);
   const Json p1 = readJson(d / "p1.json");
@@ -272,12 +309,12 @@ void liveLoop(const std::string& scene, int domain) {
                                                                   std::to_string(p1.at("map").at("sequence").get<size_t>()), 0) == 0);
   REQUIRE(p1.at("captures").get<size_t>() > 0);
   CHECK(p1.at("map").at("roi_voxels").at("occupied").get<size_t>() > 0);
-  run(with(with({"fly", "--scene", s, "--plan", (d / "p1.json").string(), "--rate-hz", "0", "--wait-integrated", "800"},
+  step(with(with({"fly", "--scene", s, "--plan", (d / "p1.json").string(), "--rate-hz", "0", "--wait-integrated", "800"},
                 camera),
            {"--json", (d / "fly1.json").string()}),
       d / "fly1.log", 900);
   const size_t flown1 = readJson(d / "fly1.json").at("images").get<size_t>();
-  run(with(with(with({"call", "plan", "--map", "live", "--flown", (d / "p1.json").string(), "--budget", budget2}, request),
+  step(with(with(with({"call", "plan", "--map", "live", "--flown", (d / "p1.json").string(), "--budget", budget2}, request),
                 camera),
            {"--out", (d / "p2.json").string()}),
       d / "call2.log", 700);
@@ -292,7 +329,7 @@ void liveLoop(const std::string& scene, int domain) {
   const Json& start2 = p2.at("viewpoints").front();
   CHECK(start2.at("type") == "home");
   for (int k = 0; k < 3; ++k) CHECK(start2.at("position")[k].get<double>() == Approx(end1[k].get<double>()).margin(1e-9));
-  run(with(with({"fly", "--scene", s, "--plan", (d / "p2.json").string(), "--rate-hz", "0", "--wait-integrated", "800"},
+  step(with(with({"fly", "--scene", s, "--plan", (d / "p2.json").string(), "--rate-hz", "0", "--wait-integrated", "800"},
                 camera),
            {"--json", (d / "fly2.json").string()}),
       d / "fly2.log", 900);

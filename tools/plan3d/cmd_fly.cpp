@@ -8,6 +8,7 @@
 #include <cstdio>
 #include <memory>
 #include <optional>
+#include <set>
 #include <thread>
 
 #include "cli_common.hpp"
@@ -15,6 +16,7 @@
 #include "io/plan_json.hpp"
 #include "pipeline/flight.hpp"
 #include "services/dds/convert.hpp"
+#include "services/dds/service.hpp"
 #include "services/dds/types.hpp"
 
 namespace plan3d::cli {
@@ -53,7 +55,7 @@ struct FlyOptions {
       match_timeout_s);
     v(Field{"wait_integrated_s", "wait-integrated",
             "then wait up to this long (s) until the mapping service reports every image integrated "
-            "(rt/plan3d/occupancy_updates); 0: do not wait"},
+            "(its rt/plan3d/occupancy_updates and latched rt/plan3d/octomap/sequence); 0: do not wait"},
       wait_integrated_s);
     v(Field{"max_ahead", "max-ahead",
             "with --wait-integrated: at most this many images beyond those the mapping service reports "
@@ -88,66 +90,111 @@ void warnIfPlannedOtherwise(const Json& plan_json, const FlyArgs& a) {
                  prepare["scan"]["camera"].dump().c_str(), optionsToJson(a.scan.camera).dump().c_str());
 }
 
-/// The mapping service's scan count from rt/plan3d/occupancy_updates (field scans_).
+/// The mapping service's scan count (field scans_), from one participant's samples only: its
+/// rt/plan3d/occupancy_updates (a few per second) and its latched rt/plan3d/octomap/sequence
+/// (with each map). The latched one also reaches a reader its writer matches late: an update
+/// written before the service had discovered this reader never arrives, a map's sequence does.
 class IntegrationWatch {
  public:
-  explicit IntegrationWatch(const dds::Participant& p)
-      : topic_(p, dds::topics::kOccupancyUpdates), reader_(p, topic_, dds::Qos(dds::Profile::kDefault)) {}
-  const dds::Reader<plan3d_msgs_msg_dds__OccupancyUpdate_>& reader() const { return reader_; }
-  /// Takes what arrived before the flight: the scan count then is a lower bound of the baseline.
-  void drain() {
-    reader_.take([&](const plan3d_msgs_msg_dds__OccupancyUpdate_& u, const dds_sample_info_t&) {
-      before_ = std::max(before_.value_or(0), u.scans_);
-      latest_ = std::max(latest_, u.scans_);
-    });
+  IntegrationWatch(const dds::Participant& p, const dds::ParticipantKey& mapping)
+      : mapping_(mapping),
+        update_topic_(p, dds::topics::kOccupancyUpdates),
+        sequence_topic_(p, dds::topics::kOctomapSequence),
+        updates_(p, update_topic_, dds::Qos(dds::Profile::kDefault)),
+        sequences_(p, sequence_topic_, dds::Qos(dds::Profile::kLatched)) {}
+  /// Before the flight: waits for the service's latched map sequence (it publishes one at start)
+  /// and takes the scans it and any update since report as the baseline. False on timeout.
+  bool waitBaseline(Clock::time_point deadline) {
+    if (!waitUntil(deadline, [&] { return seen_sequence_; })) return false;
+    baseline_ = latest_;
+    return true;
   }
-  /// The baseline (the scans before the flight) comes from the first update after the first
-  /// image (the flight holds its second image until it is seen): that update's scans less one,
-  /// or its scans if it is the service's first report, sent before it integrated anything
-  /// (sequence 1, no voxels), and never below an update seen before the flight.
-  bool hasBaseline() const { return baseline_.has_value(); }
-  uint32_t baseline() const { return *baseline_; }
+  /// Reads what arrived: the baseline rises with it until the first image is sent.
+  void beforeFirstImage() {
+    read();
+    baseline_ = latest_;
+  }
+  uint32_t baseline() const { return baseline_; }
   uint32_t latest() const { return latest_; }
-  /// The stamp (s) of the update that first reported latest(): the mapping service's clock.
+  /// The stamp (s) of the sample that first reported latest(): the mapping service's clock.
   double latestStamp() const { return latest_stamp_s_; }
-  size_t integrated() const { return baseline_ ? latest_ - *baseline_ : 0; }
-  /// Reads updates until `done()` holds or the deadline passes; false on timeout.
+  size_t integrated() const { return latest_ - baseline_; }
+  /// Reads samples until `done()` holds or the deadline passes; false on timeout.
   template <class Done>
   bool waitUntil(Clock::time_point deadline, Done done) {
     while (true) {
-      reader_.take([&](const plan3d_msgs_msg_dds__OccupancyUpdate_& u, const dds_sample_info_t&) {
-        if (!baseline_) {
-          const bool startup = u.sequence_ == 1 && u.voxels_ == 0;
-          baseline_ = std::max(before_.value_or(0), startup || u.scans_ == 0 ? u.scans_ : u.scans_ - 1);
-        }
-        if (u.scans_ > latest_ || latest_stamp_s_ == 0) {
-          latest_ = std::max(latest_, u.scans_);
-          latest_stamp_s_ = u.header_.stamp_.sec_ + 1e-9 * u.header_.stamp_.nanosec_;
-        }
-      });
+      read();
       if (done()) return true;
       const auto left = std::chrono::duration_cast<std::chrono::milliseconds>(deadline - Clock::now());
       if (left.count() <= 0) return false;
-      reader_.waitForData(std::min(left, std::chrono::milliseconds(200)));
+      updates_.waitForData(std::min(left, std::chrono::milliseconds(100)));
     }
   }
 
  private:
-  dds::Topic<plan3d_msgs_msg_dds__OccupancyUpdate_> topic_;
-  dds::Reader<plan3d_msgs_msg_dds__OccupancyUpdate_> reader_;
-  std::optional<uint32_t> before_, baseline_;
-  uint32_t latest_ = 0;
+  void read() {
+    auto from = [&](dds_entity_t reader, const dds_sample_info_t& info) {
+      dds::ParticipantKey k;
+      return dds::publicationParticipant(reader, info.publication_handle, &k) && k == mapping_;
+    };
+    auto note = [&](const plan3d_msgs_msg_dds__OccupancyUpdate_& u) {
+      if (u.scans_ > latest_ || latest_stamp_s_ == 0) {
+        latest_ = std::max(latest_, u.scans_);
+        latest_stamp_s_ = u.header_.stamp_.sec_ + 1e-9 * u.header_.stamp_.nanosec_;
+      }
+    };
+    updates_.take([&](const plan3d_msgs_msg_dds__OccupancyUpdate_& u, const dds_sample_info_t& info) {
+      if (from(updates_.get(), info)) note(u);
+    });
+    sequences_.take([&](const plan3d_msgs_msg_dds__OccupancyUpdate_& u, const dds_sample_info_t& info) {
+      if (!from(sequences_.get(), info)) return;
+      seen_sequence_ = true;
+      note(u);
+    });
+  }
+
+  dds::ParticipantKey mapping_;
+  dds::Topic<plan3d_msgs_msg_dds__OccupancyUpdate_> update_topic_, sequence_topic_;
+  dds::Reader<plan3d_msgs_msg_dds__OccupancyUpdate_> updates_, sequences_;
+  bool seen_sequence_ = false;
+  uint32_t baseline_ = 0, latest_ = 0;
   double latest_stamp_s_ = 0;
 };
 
-template <class W>
-void requireMatch(const W& writer, const char* topic, Clock::time_point deadline, double timeout_s) {
-  const auto left = std::max(std::chrono::milliseconds(0),
-                             std::chrono::duration_cast<std::chrono::milliseconds>(deadline - Clock::now()));
-  if (!writer.waitForMatch(1, left))
-    throw std::runtime_error(std::string("no reader of ") + topic + " within " + toText(timeout_s) +
-                             " s (--match-timeout): is plan3d serve mapping running on this domain "
-                             "(the same ROS_DOMAIN_ID and CYCLONEDDS_URI)?");
+/// Waits until one participant's mapping readers (USER_DATA plan3d=mapping) have matched all of
+/// `writers`: a sample written before its reader matched is not delivered, and the planner
+/// reads the pose too, so "some reader of each topic" is not enough. Returns that participant.
+dds::ParticipantKey waitForMappingReaders(const std::vector<std::pair<dds_entity_t, const char*>>& writers,
+                                          Clock::time_point deadline, double timeout_s) {
+  while (true) {
+    std::set<dds::ParticipantKey> all;
+    for (size_t k = 0; k < writers.size(); ++k) {
+      const std::set<dds::ParticipantKey> here =
+          dds::readerParticipantsWith(writers[k].first, dds::topics::kUserDataRoleKey, dds::topics::kMappingRole);
+      if (k == 0) {
+        all = here;
+        continue;
+      }
+      std::set<dds::ParticipantKey> both;
+      for (const auto& key : all)
+        if (here.count(key)) both.insert(key);
+      all = std::move(both);
+    }
+    if (!all.empty()) return *all.begin();
+    const auto left = std::chrono::duration_cast<std::chrono::milliseconds>(deadline - Clock::now());
+    if (left.count() <= 0) {
+      std::string missing;
+      for (const auto& w : writers)
+        if (dds::readerParticipantsWith(w.first, dds::topics::kUserDataRoleKey, dds::topics::kMappingRole).empty())
+          missing += std::string(missing.empty() ? "" : ", ") + w.second;
+      throw std::runtime_error("no mapping service reading " +
+                               (missing.empty() ? std::string("all of its topics in one participant") : missing) +
+                               " within " + toText(timeout_s) +
+                               " s (--match-timeout): is plan3d serve mapping running on this domain "
+                               "(the same ROS_DOMAIN_ID and CYCLONEDDS_URI)?");
+    }
+    dds::waitForStatus(writers.front().first, DDS_PUBLICATION_MATCHED_STATUS, std::min(left, std::chrono::milliseconds(100)));
+  }
 }
 
 void run(const FlyArgs& a) {
@@ -190,21 +237,19 @@ void run(const FlyArgs& a) {
   const dds::Writer<sensor_msgs_msg_dds__Image_> images(p, image_topic, qos);
   const dds::Writer<sensor_msgs_msg_dds__CameraInfo_> infos(p, info_topic, qos);
   const dds::Writer<geometry_msgs_msg_dds__PoseStamped_> poses(p, pose_topic, qos);
-  std::optional<IntegrationWatch> watch;
-  if (wait) watch.emplace(p);
-
   const auto match_deadline = Clock::now() + millis(a.fly.match_timeout_s);
-  requireMatch(images, dds::topics::kDepthImage, match_deadline, a.fly.match_timeout_s);
-  requireMatch(infos, dds::topics::kDepthCameraInfo, match_deadline, a.fly.match_timeout_s);
-  requireMatch(poses, dds::topics::kDepthPose, match_deadline, a.fly.match_timeout_s);
-  if (watch) {
-    const auto left =
-        std::max(std::chrono::milliseconds(0),
-                 std::chrono::duration_cast<std::chrono::milliseconds>(match_deadline - Clock::now()));
-    if (!watch->reader().waitForMatch(1, left))
-      throw std::runtime_error(std::string("no writer of ") + dds::topics::kOccupancyUpdates + " within " +
-                               toText(a.fly.match_timeout_s) +
-                               " s (--match-timeout): --wait-integrated needs a mapping service");
+  const dds::ParticipantKey mapping =
+      waitForMappingReaders({{images.get(), dds::topics::kDepthImage},
+                             {infos.get(), dds::topics::kDepthCameraInfo},
+                             {poses.get(), dds::topics::kDepthPose}},
+                            match_deadline, a.fly.match_timeout_s);
+  std::optional<IntegrationWatch> watch;
+  if (wait) {
+    watch.emplace(p, mapping);
+    if (!watch->waitBaseline(match_deadline))
+      throw std::runtime_error(std::string("no map from the mapping service on ") + dds::topics::kOctomapSequence +
+                               " within " + toText(a.fly.match_timeout_s) +
+                               " s (--match-timeout): --wait-integrated reads its scan count there");
   }
   say("fly: " + toText(views.size()) + " images (" + source + ") over " + job.scene.name + ", " +
       toText(a.scan.camera.width_px) + "x" + toText(a.scan.camera.height_px) + " px, " +
@@ -222,11 +267,9 @@ void run(const FlyArgs& a) {
     const PosedDepth image = camera.capture(views[i], i);
     render_s += r.seconds();
     if (watch && i > 0) {
-      // The first update after image 0 gives the baseline; then keep within max_ahead.
+      // Keep within max_ahead images of those reported integrated.
       const size_t ahead = a.fly.max_ahead > 0 ? static_cast<size_t>(a.fly.max_ahead) : views.size();
-      if (!watch->waitUntil(Clock::now() + wait_for, [&] {
-            return watch->hasBaseline() && i - std::min(i, watch->integrated()) < ahead;
-          }))
+      if (!watch->waitUntil(Clock::now() + wait_for, [&] { return i - std::min(i, watch->integrated()) < ahead; }))
         throw std::runtime_error("the mapping service reported " + toText(watch->integrated()) + " of the " +
                                  toText(i) + " images sent integrated within " +
                                  toText(a.fly.wait_integrated_s) + " s (--wait-integrated)");
@@ -241,7 +284,7 @@ void run(const FlyArgs& a) {
     const int64_t ns = start_ns + static_cast<int64_t>(std::llround(i * period_s * 1e9));
     const dds::Time stamp{static_cast<int32_t>(ns / 1000000000), static_cast<uint32_t>(ns % 1000000000)};
     im->header_.stamp_ = info->header_.stamp_ = pose->header_.stamp_ = stamp;
-    if (watch && i == 0) watch->drain();  // updates from before the flight
+    if (watch && i == 0) watch->beforeFirstImage();  // what the service reported before the flight
     images.write(*im);
     infos.write(*info);
     poses.write(*pose);
@@ -271,7 +314,7 @@ void run(const FlyArgs& a) {
     Stopwatch w;
     const bool all =
         watch->waitUntil(Clock::now() + wait_for, [&] { return watch->integrated() >= views.size(); });
-    j["scans_before"] = watch->hasBaseline() ? Json(watch->baseline()) : Json();
+    j["scans_before"] = watch->baseline();
     j["scans_after"] = watch->latest();
     j["integrated"] = watch->integrated();
     j["integration_wait_s"] = w.seconds();

@@ -7,9 +7,11 @@ A figure block is a paragraph or a table (lines up to the next blank line) that 
     <!-- figures: docs/results/planner/courtyard.txt [more files ...] -->
 
 Every number of the block, outside `code`, must be one of its sources' numbers as the doc rounds
-it: "2.02" matches 2.0191, "62,319" matches 62319.2, "60.6k" matches 60631.0, "45x" matches 44.8.
+it: "2.02" matches 2.0191, "62,319" matches 62319.2, "60.6k" matches 60631.0, "4.49 M" matches
+4492912, "45x" matches 44.8.
 A block with measured-looking figures (seconds, speed-ups, percentages, thousands) and no marker
-is an error too (`<!-- figures: none -->` marks one whose numbers are settings, not results),
+or any number with decimals is an error too (`<!-- figures: none -->` marks one whose numbers are
+settings or the paper's own, not our results),
 unless its first line is listed in bench/check_docs_pending.txt (figures whose
 source is still to be written; that list only ever shrinks). Exit status 1 on any error.
 
@@ -25,13 +27,16 @@ import tempfile
 DOCS = ["README.md", "docs/PLANNER.md", "docs/RESULTS.md"]
 MARKER = re.compile(r"<!--\s*figures:\s*(.*?)\s*-->")
 # A number: optional thousands separators, optional decimals, optional k suffix (thousands), an
-# optional x (a speed-up); not a word's part ("2-opt").
-NUMBER = re.compile(r"(?<![\w.])(\d{1,3}(?:,\d{3})+|\d+)(\.\d+)?(k)?x?(?![\w])(?!-[A-Za-z])")
+# " M" (millions), an optional x (a speed-up); not a word's part ("2-opt").
+NUMBER = re.compile(r"(?<![\w.])(\d{1,3}(?:,\d{3})+|\d+)(\.\d+)?(k| M(?=\s))?x?(?![\w])(?!-[A-Za-z])")
 # Numbers that name things, not figures: "issue 18", "Eq. 4", "Alg. 1", "Sec. 7", "Fig. 5".
 NAMING = re.compile(r"(?i:issue|Eq\.|Eqs\.|Alg\.|Sec\.|Fig\.|Table|Tables|part|session|ROS|C\+\+)\s$")
 SOURCE_NUMBER = re.compile(r"-?\d+(?:\.\d+)?(?:[eE][-+]?\d+)?")
 # What a measurement looks like in prose: a unit of time or a ratio, a percentage, thousands.
 MEASURED = re.compile(r"\d(?:\.\d+)?\s?(?:(?:s|ms|x|MB|GiB|kB|Mrays/s)\b|%)|\d,\d{3}|\d\.\d+k\b")
+# Any number with decimals ("F 96.43", "P 67.5 -> 78.0") is a figure too: a block of them needs a
+# marker, a source or `none` (settings, the paper's own figures).
+DECIMAL = re.compile(r"(?<![\w.])\d+\.\d+(?![\w.])")
 CODE = re.compile(r"`[^`]*`")
 LINK = re.compile(r"\]\([^)]*\)")
 
@@ -57,7 +62,8 @@ def doc_figures(line):
             continue
         whole, frac, k = m.group(1), m.group(2) or "", m.group(3)
         value = float(whole.replace(",", "") + frac)
-        out.append((m.group(0), value, len(frac) - 1 if frac else 0, 1000.0 if k else 1.0))
+        scale = {None: 1.0, "k": 1000.0, " M": 1e6}[k]
+        out.append((m.group(0), value, len(frac) - 1 if frac else 0, scale))
     return out
 
 
@@ -109,7 +115,8 @@ def check(root):
             if sources == ["none"]:  # settings or protocol, not measurements
                 continue
             if sources is None:
-                if any(MEASURED.search(CODE.sub("", l)) for l in block):
+                bare = [LINK.sub("]", CODE.sub("", l)) for l in block]
+                if any(MEASURED.search(l) or DECIMAL.search(l) for l in bare):
                     if block[0] in pending:
                         used_pending.add(block[0])
                     else:
@@ -150,11 +157,12 @@ def self_test(root):
         if not any(str(float(m.group(1)) + 1.0) in e for e in errors):
             print("self-test: a changed figure passed")
             return 1
-        open(readme, "w", encoding="utf-8").write(text + "\nA new run took 12.5 s.\n")
-        _, _, errors = check(tmp)
-        if not any("without a source marker" in e for e in errors):
-            print("self-test: an unmarked figure passed")
-            return 1
+        for added in ["A new run took 12.5 s.", "Ours now scores F 96.43 (P 97.1 / R 95.8)."]:
+            open(readme, "w", encoding="utf-8").write(text + "\n" + added + "\n")
+            _, _, errors = check(tmp)
+            if not any("without a source marker" in e for e in errors):
+                print("self-test: an unmarked figure passed:", added)
+                return 1
     print("check_docs self-test: a changed figure and an unmarked one both fail")
     return 0
 

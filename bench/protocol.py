@@ -132,6 +132,28 @@ def verdicts(cells, metric):
     return out
 
 
+def compare(ours, rival):
+    """'beats' if every run of ours is above every run of the rival, 'loses to' if every one is
+    below, else 'ties' (the two spreads overlap)."""
+    if min(ours) > max(rival):
+        return "beats"
+    if max(ours) < min(rival):
+        return "loses to"
+    return "ties"
+
+
+def cells_at(rows, budget):
+    """{method: {metric: [values over the runs]}} at one budget."""
+    cells = {}
+    for seed, noise, b, method, values in rows:
+        if b != budget:
+            continue
+        c = cells.setdefault(method, {m: [] for m in METRICS})
+        for m in METRICS:
+            c[m].append(values[m])
+    return cells
+
+
 def self_test():
     """The bold/tie rule on made-up cells: a method outside every other's range is bold; an
     overlap is a tie of the leaders; a method whose range stays below the best minimum is neither."""
@@ -146,6 +168,8 @@ def self_test():
     curve = {"a": {50.0: 4000, 100.0: 8000, 150.0: 10000, 300.0: 11000},
              "b": {50.0: 5000, 100.0: 7000, 150.0: 10000, 300.0: 11000}}
     assert find_budgets(curve)[0] == [50.0, 120.0, 270.0], find_budgets(curve)[0]
+    assert compare([2, 3], [1, 1.9]) == "beats" and compare([1, 2], [2, 3]) == "ties"
+    assert compare([1, 1.5], [2, 3]) == "loses to"
     print("protocol: self-test passed")
 
 
@@ -199,13 +223,7 @@ def report(scene, out, rows, budgets, seeds, noise_seeds, budget_note):
           f"the best minimum. {budget_note}{scoring_note(out, seeds)}", ""]
     claims = []
     for budget in budgets:
-        cells = {}
-        for seed, noise, b, method, values in rows:
-            if b != budget:
-                continue
-            c = cells.setdefault(method, {m: [] for m in METRICS})
-            for m in METRICS:
-                c[m].append(values[m])
+        cells = cells_at(rows, budget)
         expected = len(seeds) * len(noise_seeds)
         short = [m for m, c in cells.items() if len(c["fscore"]) != expected]
         if short:
@@ -231,12 +249,7 @@ def report(scene, out, rows, budgets, seeds, noise_seeds, budget_note):
                 if not r:
                     continue
                 for metric in ["fscore", "objective"]:
-                    if min(ours[metric]) > max(r[metric]):
-                        word = "beats"
-                    elif max(ours[metric]) < min(r[metric]):
-                        word = "loses to"
-                    else:
-                        word = "ties"
+                    word = compare(ours[metric], r[metric])
                     claims.append(f"{budget:g} m, {metric}: recursive greedy{suffix} {word} {rival}{suffix} "
                                   f"({fmt(ours[metric], 2)} vs {fmt(r[metric], 2)})")
     md += ["The paper's claim (recursive greedy above next best view and cost-benefit at equal budget), "

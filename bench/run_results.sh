@@ -9,10 +9,12 @@
 #   bench/run_results.sh speed     # the portfolio's planning time, side by side (bench_planner)
 #   bench/run_results.sh integration  # map integration vs OctoMap's insertPointCloud (bench_integration)
 #   bench/run_results.sh scoring   # scorer vs raw Embree vs OctoMap castRay (bench_scoring, largest shared scene)
+#   bench/run_results.sh evaltime  # plan3d eval of a 150-capture plan per shared scene, its phase times (docs/results/eval_time)
 # NOTE (issue 18): the evaluation protocol of the issue (budgets at ~40% / 75% of saturation, mean
 # and min-max over 3 candidate seeds x 2 depth-noise seeds, bold only outside the spread) is
-# bench/protocol.py SCENE OUT_DIR, one scene at a time; it has not been run on the scenes yet, and
-# `eval` below still runs one seed at one budget per scene (docs/RESULTS.md's tables).
+# bench/protocol.py SCENE OUT_DIR, one scene at a time (docs/results/protocol/NAME, summed up by
+# bench/protocol_summary.py); `eval` below still runs one seed at one budget per scene
+# (docs/RESULTS.md's single-run tables).
 set -euo pipefail
 cd "$(dirname "${BASH_SOURCE[0]}")/.."
 shared=${PLAN3D_SHARED_DIR:-../shared}
@@ -68,4 +70,28 @@ fi
 if [ "$what" = scoring ] || [ "$what" = all ]; then
   mkdir -p docs/results/bench_scoring
   build/bin/bench_scoring | tee docs/results/bench_scoring/largest_shared_scene.txt
+fi
+if [ "$what" = evaltime ] || [ "$what" = all ]; then
+  # Alone on the cores. The plan: the first 150 captures of the scene's greedy-tour plan from `eval`.
+  mkdir -p docs/results/eval_time
+  for s in "${scenes[@]}"; do
+    [ "${s#builtin:}" = "$s" ] || continue  # the shared scenes
+    n=$(name "$s")
+    src=docs/results/bench/$n/plan_greedy_tour__prototype_.json
+    [ -f "$src" ] || { echo "evaltime: $src missing (run eval first), skipped"; continue; }
+    python3 bench/plan_captures.py first 150 "$src" "docs/results/eval_time/$n.plan.json"
+    build/bin/plan3d eval --scene "$s" --plan "docs/results/eval_time/$n.plan.json" \
+      --json "docs/results/eval_time/$n.eval.json" | tee "docs/results/eval_time/$n.txt"
+  done
+  /usr/bin/python3 - docs/results/eval_time/*.eval.json > docs/results/eval_time/summary.md <<'PY'
+import json, os, sys
+print("| scene | ground-truth samples | eval total (s) | fusion (s) | ground truth (s) | scoring (s) |")
+print("|---|---|---|---|---|---|")
+for path in sys.argv[1:]:
+    j = json.load(open(path))
+    t = j["timings_s"]
+    print(f"| {os.path.basename(path)[:-len('.eval.json')]} | {j['points']['ground_truth_samples'] / 1e6:.0f} M | {t['total']:.1f} | "
+          f"{t['fusion']:.1f} | {t['ground_truth']:.1f} | {t['scoring']:.1f} |")
+PY
+  cat docs/results/eval_time/summary.md
 fi

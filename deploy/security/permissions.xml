@@ -209,7 +209,7 @@
       </allow_rule>
       <default>DENY</default>
     </grant>
-    <!-- drone: the drone's camera bridge (or plan3d fly): depth images, poses and point clouds out; the mapping service's updates in (fly --wait-integrated). -->
+    <!-- drone: the drone's camera bridge (or plan3d fly): depth images, poses and point clouds out; the mapping service's updates and latched map sequence in (fly --wait-integrated), not the map. -->
     <grant name="plan3d_drone">
       <subject_name>CN=plan3d-drone,O=@STATION@</subject_name>
       <validity><not_before>@NOT_BEFORE@</not_before><not_after>@NOT_AFTER@</not_after></validity>
@@ -225,6 +225,7 @@
         </topics></publish>
         <subscribe><topics>
           <topic>rt/plan3d/occupancy_updates</topic>
+          <topic>rt/plan3d/octomap/sequence</topic>
         </topics></subscribe>
       </allow_rule>
       <default>DENY</default>

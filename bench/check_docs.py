@@ -1,6 +1,6 @@
 #!/usr/bin/env python3
-"""Checks that the figures quoted in README.md, docs/PLANNER.md and docs/RESULTS.md are those of
-the bench output files they come from (issue 18). Cheap: it reads text files only.
+"""Checks that the figures quoted in README.md and docs/*.md are those of the bench output files
+they come from (issue 18). Cheap: it reads text files only.
 
 A figure block is a paragraph or a table (lines up to the next blank line) that follows a marker
 
@@ -24,7 +24,7 @@ import shutil
 import sys
 import tempfile
 
-DOCS = ["README.md", "docs/PLANNER.md", "docs/RESULTS.md"]
+DOCS = ["README.md"] + [f"docs/{n}.md" for n in ["PLANNER", "RESULTS", "DDS", "ARCHITECTURE", "FORMATS", "FIELD", "PLAN_SCHEMA"]]
 MARKER = re.compile(r"<!--\s*figures:\s*(.*?)\s*-->")
 # A number: optional thousands separators, optional decimals, optional k suffix (thousands), an
 # " M" (millions), an optional x (a speed-up); not a word's part ("2-opt").
@@ -70,7 +70,8 @@ def doc_figures(line):
 def matches(value, decimals, scale, sources):
     # The doc's figure is a source number rounded to the doc's decimals (half a unit either way).
     tol = 0.5 * 10 ** (-decimals) + 1e-9
-    return any(abs(s / scale - value) <= tol for s in sources)
+    # Magnitudes: a doc figure is read without its sign ("2.12 ms less" is the source's -2.12).
+    return any(abs(abs(s) / scale - value) <= tol for s in sources)
 
 
 def blocks(lines):
@@ -132,6 +133,9 @@ def check(root):
                     checked += 1
                     if not matches(value, decimals, scale, values):
                         errors.append(f"{doc}:{start + k + 1}: {text} is not in {' '.join(sources)}")
+    for name in sorted(os.listdir(os.path.join(root, "docs"))):
+        if name.endswith(".md") and f"docs/{name}" not in DOCS:
+            errors.append(f"docs/{name}: not checked (add it to DOCS in bench/check_docs.py)")
     for stale in sorted(pending - used_pending):
         errors.append(f"bench/check_docs_pending.txt: no longer in the docs (remove it): {stale[:90]}")
     return checked, len(used_pending), errors

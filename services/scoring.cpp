@@ -185,10 +185,11 @@ std::vector<std::string> StatusMonitor::alive(const std::string& service, std::c
   return out;
 }
 
-bool StatusMonitor::waitFor(const std::string& service, size_t n, std::chrono::milliseconds timeout) const {
+bool StatusMonitor::waitFor(const std::string& service, size_t n, std::chrono::milliseconds timeout,
+                            const StopToken& stop) const {
   const auto deadline = std::chrono::steady_clock::now() + timeout;
   while (alive(service, 3s).size() < n) {
-    if (std::chrono::steady_clock::now() > deadline) return false;
+    if (std::chrono::steady_clock::now() > deadline || stop.stop()) return false;
     reader_.waitForData(100ms);  // status samples arrive once a second per instance
     std::this_thread::yield();
   }
@@ -217,15 +218,18 @@ ScoringContext::ScoreFunction ScoringCoordinator::scorerFor(Preparation& job) {
 std::vector<ViewObservations> ScoringCoordinator::score(Preparation& job, const std::vector<ViewPose>& views,
                                                         ScoringStats* stats) {
   constexpr auto kFresh = StatusMonitor::kFresh;  // a worker silent for 3 s (status comes every second) is gone
-  // Wait once, for the first job: later jobs go on with whoever is alive (a lost worker is not waited for).
+  const StopToken& stop = job.stopToken();
+  // Wait once, for the first job: later jobs go on with whoever is alive (a lost worker is not
+  // waited for). A cancel or the request's deadline ends the wait (and the job).
   if (wait_workers_ > 0 && !std::exchange(waited_, true) &&
-      !monitor_.waitFor("scoring", wait_workers_, wait_timeout_))
+      !monitor_.waitFor("scoring", wait_workers_, wait_timeout_, stop)) {
+    stop.check("the wait for scoring workers");
     log("planner", "scoring: fewer than " + toText(wait_workers_) + " workers after " +
                        toText(wait_timeout_.count() / 1000.0) + " s; going on with those alive");
+  }
   std::vector<std::string> workers = monitor_.alive("scoring", kFresh);
   const ScoringContext& context = job.scoring();
   const RaycastScorer& local = *context.scorer;
-  const StopToken& stop = job.stopToken();
   auto score_here = [&](const std::vector<ViewPose>& part, ScoringStats* st) {
     return local.scoreAll(part, st, {}, stop);
   };

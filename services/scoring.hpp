@@ -15,6 +15,7 @@
 #include <thread>
 #include <vector>
 
+#include "core/stop.hpp"
 #include "services/dds/service.hpp"
 #include "services/dds/types.hpp"
 #include "pipeline/prepare.hpp"
@@ -68,8 +69,10 @@ class StatusMonitor {
   ~StatusMonitor();
   /// Instances of `service` alive and heard from within `fresh`.
   std::vector<std::string> alive(const std::string& service, std::chrono::milliseconds fresh) const;
-  /// Blocks until at least n instances of `service` are alive (or the timeout).
-  bool waitFor(const std::string& service, size_t n, std::chrono::milliseconds timeout) const;
+  /// Blocks until at least n instances of `service` are alive (or the timeout, or `stop`: a
+  /// cancelled request or its deadline ends the wait too). False unless they are.
+  bool waitFor(const std::string& service, size_t n, std::chrono::milliseconds timeout,
+               const StopToken& stop = {}) const;
   /// The participant whose status names `instance`; nullopt if none is known or it is contested.
   std::optional<dds::ParticipantKey> participantOf(const std::string& instance) const;
   /// Status samples rejected (an instance another participant holds, malformed).

@@ -796,3 +796,34 @@ TEST_CASE("a scoring worker refuses a task of more views than a planner sends, n
   CHECK(error.find(toText(too_many) + " views") != std::string::npos);
   CHECK(error.find("at most " + toText(services::ScoringCoordinator::kTaskViews)) != std::string::npos);
 }
+
+TEST_CASE("the wait for scoring workers ends when its request is cancelled, and the job stops", "[dds][services]") {
+  // A planner told to wait for workers that never come: the request's cancel must end the wait
+  // (before, only the 10-minute timeout did), and the job must stop, not score locally.
+  constexpr dds_domainid_t kDomain = 186;
+  const dds::Participant p(kDomain);
+  services::StatusMonitor monitor(p);
+  std::atomic<bool> cancel{false};
+  StopToken stop;
+  stop.cancel = &cancel;
+  std::thread canceller([&] {
+    std::this_thread::sleep_for(300ms);
+    cancel = true;
+  });
+  const auto t0 = std::chrono::steady_clock::now();
+  CHECK_FALSE(monitor.waitFor("scoring", 1, 600s, stop));
+  canceller.join();
+  // Generous: a wait that ignored the cancel would take the whole 600 s.
+  CHECK(std::chrono::steady_clock::now() - t0 < 60s);
+
+  PrepareOptions o;
+  o.scan.views = 4;
+  o.scan.camera = {80, 60, 46};
+  o.graph.candidates.max_count = 50;
+  Preparation job(o);
+  job.setStop(stop);  // already cancelled
+  services::ScoringCoordinator coordinator(p, monitor, /*wait_workers=*/1, 600s);
+  std::vector<ViewPose> views(3);
+  for (size_t i = 0; i < views.size(); ++i) views[i].position_m = Vec3(20, 0, 5 + double(i));
+  CHECK_THROWS_AS(coordinator.scorerFor(job)(views, nullptr), Stopped);
+}

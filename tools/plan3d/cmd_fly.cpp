@@ -6,6 +6,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <iterator>
 #include <memory>
 #include <optional>
 #include <set>
@@ -166,18 +167,15 @@ class IntegrationWatch {
 /// reads the pose too, so "some reader of each topic" is not enough. Returns that participant.
 dds::ParticipantKey waitForMappingReaders(const std::vector<std::pair<dds_entity_t, const char*>>& writers,
                                           Clock::time_point deadline, double timeout_s) {
+  auto mappingReaders = [](dds_entity_t writer) {
+    return dds::readerParticipantsWith(writer, dds::topics::kUserDataRoleKey, dds::topics::kMappingRole);
+  };
   while (true) {
-    std::set<dds::ParticipantKey> all;
-    for (size_t k = 0; k < writers.size(); ++k) {
-      const std::set<dds::ParticipantKey> here =
-          dds::readerParticipantsWith(writers[k].first, dds::topics::kUserDataRoleKey, dds::topics::kMappingRole);
-      if (k == 0) {
-        all = here;
-        continue;
-      }
+    std::set<dds::ParticipantKey> all = mappingReaders(writers.front().first);
+    for (size_t k = 1; k < writers.size(); ++k) {
+      const std::set<dds::ParticipantKey> here = mappingReaders(writers[k].first);
       std::set<dds::ParticipantKey> both;
-      for (const auto& key : all)
-        if (here.count(key)) both.insert(key);
+      std::set_intersection(all.begin(), all.end(), here.begin(), here.end(), std::inserter(both, both.end()));
       all = std::move(both);
     }
     if (!all.empty()) return *all.begin();
@@ -185,7 +183,7 @@ dds::ParticipantKey waitForMappingReaders(const std::vector<std::pair<dds_entity
     if (left.count() <= 0) {
       std::string missing;
       for (const auto& w : writers)
-        if (dds::readerParticipantsWith(w.first, dds::topics::kUserDataRoleKey, dds::topics::kMappingRole).empty())
+        if (mappingReaders(w.first).empty())
           missing += std::string(missing.empty() ? "" : ", ") + w.second;
       throw std::runtime_error("no mapping service reading " +
                                (missing.empty() ? std::string("all of its topics in one participant") : missing) +

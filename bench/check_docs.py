@@ -9,6 +9,9 @@ A figure block is a paragraph or a table (lines up to the next blank line) that 
 Every number of the block, outside `code`, must be one of its sources' numbers as the doc rounds
 it: "2.02" matches 2.0191, "62,319" matches 62319.2, "60.6k" matches 60631.0, "4.49 M" matches
 4492912, "45x" matches 44.8.
+A block that copies its source (two or more of its lines are lines of a source) must be a whole
+block of that source, line for line: a table embedded from a file that has since gained rows, or
+a summary whose counts changed, fails even where each of its numbers occurs somewhere in the file.
 A block with measured-looking figures (seconds, speed-ups, percentages, thousands) and no marker
 or any number with decimals is an error too (`<!-- figures: none -->` marks one whose numbers are
 settings or the paper's own, not our results),
@@ -39,6 +42,37 @@ MEASURED = re.compile(r"\d(?:\.\d+)?\s?(?:(?:s|ms|x|MB|GiB|kB|Mrays/s)\b|%)|\d,\
 DECIMAL = re.compile(r"(?<![\w.])\d+\.\d+(?![\w.])")
 CODE = re.compile(r"`[^`]*`")
 LINK = re.compile(r"\]\([^)]*\)")
+
+
+SEPARATOR = re.compile(r"^[\s|:-]*$")
+
+
+_BLOCKS = {}
+
+
+def source_blocks(root, files):
+    """The blank-line separated blocks of the source files, each a list of stripped lines, and
+    the set of their lines."""
+    key = (root, tuple(files))
+    if key in _BLOCKS:
+        return _BLOCKS[key]
+    out = []
+    for f in files:
+        with open(os.path.join(root, f), encoding="utf-8", errors="replace") as fh:
+            for b in fh.read().split("\n\n"):
+                lines = [l.strip() for l in b.split("\n") if l.strip()]
+                if lines:
+                    out.append(lines)
+    _BLOCKS[key] = (out, {l for b in out for l in b})
+    return _BLOCKS[key]
+
+
+def stale_copy(block, sources):
+    """True if the block copies lines of its sources but is not one of their blocks verbatim."""
+    sources_blocks, copied = sources
+    content = [l.strip() for l in block]
+    hits = sum(1 for l in content if len(l) >= 20 and not SEPARATOR.match(l) and l in copied)
+    return hits >= 2 and content not in sources_blocks
 
 
 def source_numbers(root, files):
@@ -84,7 +118,7 @@ def blocks(lines):
             in_code = not in_code
             i += 1
             continue
-        if in_code or not line.strip():
+        if in_code or not line.strip() or line.startswith("#"):  # a heading ends a block
             i += 1
             continue
         sources = None
@@ -95,7 +129,8 @@ def blocks(lines):
             if i >= n:
                 break
         start = i
-        while i < n and lines[i].strip() and not lines[i].startswith("```") and not MARKER.search(lines[i]):
+        while (i < n and lines[i].strip() and not lines[i].startswith("```") and not lines[i].startswith("#")
+               and not MARKER.search(lines[i])):
             i += 1
         yield start, sources, lines[start:i]
 
@@ -128,6 +163,9 @@ def check(root):
             except FileNotFoundError as e:
                 errors.append(f"{doc}:{start}: source {e} does not exist")
                 continue
+            if stale_copy(block, source_blocks(root, sources)):
+                errors.append(f"{doc}:{start + 1}: copies {' '.join(sources)} but is not one of its blocks "
+                              f"verbatim (re-embed it): {block[0][:70]}")
             for k, line in enumerate(block):
                 for text, value, decimals, scale in doc_figures(line):
                     checked += 1
@@ -167,7 +205,17 @@ def self_test(root):
             if not any("without a source marker" in e for e in errors):
                 print("self-test: an unmarked figure passed:", added)
                 return 1
-    print("check_docs self-test: a changed figure and an unmarked one both fail")
+        # A copied table that lost a row (its source gained one since) must fail too.
+        results = os.path.join(tmp, "docs/RESULTS.md")
+        rtext = open(results, encoding="utf-8").read()
+        rows = re.search(r"<!-- figures: [^\n]*-->\n\|[^\n]*\n\|---[^\n]*\n(\|[^\n]*\n)\|", rtext)
+        open(readme, "w", encoding="utf-8").write(text)
+        open(results, "w", encoding="utf-8").write(rtext[: rows.start(1)] + rtext[rows.end(1):])
+        _, _, errors = check(tmp)
+        if not any("verbatim" in e for e in errors):
+            print("self-test: a copied table with a row left out passed")
+            return 1
+    print("check_docs self-test: a changed figure, an unmarked one and a stale copy all fail")
     return 0
 
 

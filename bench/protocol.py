@@ -5,7 +5,7 @@ cell the mean and min-max over candidate seeds x depth-noise seeds; a method is 
 its minimum beats every other method's maximum, otherwise the leaders are a tie.
 
   bench/protocol.py SCENE OUT_DIR [--seeds 1,2,3] [--noise-seeds 1,2] [--budgets B1,B2,B3]
-                    [--methods m1,m2,...] [--grid 50,100,...] [--report-only]
+                    [--methods m1,m2,...] [--add-methods m1,...] [--grid 50,100,...] [--report-only]
   bench/protocol.py --self-test      # the bold / tie rule on made-up cells
 
 Steps (each skipped when its output is already there, so an interrupted run resumes):
@@ -13,6 +13,9 @@ Steps (each skipped when its output is already there, so an interrupted run resu
      which the budgets are found (unless --budgets gives them; --budgets-only stops there);
   2. per candidate seed, one graph (plan3d graph --seed S);
   3. per seed, noise seed and budget, plan3d bench on that graph (P / R / F, objective);
+     --add-methods runs more methods into each cell's added/ folder afterwards (the same graph,
+     seeds and budget; e.g. the MILPs, `milp,milp+improved`, on a finished run), and the report
+     reads them with the cell's own rows (every cell must have them, else it stops);
   4. OUT_DIR/protocol.md and protocol.txt: the tables and the verdicts.
 Needs a Release build (build/bin).
 """
@@ -50,11 +53,13 @@ def graph_file(scene, out, seed, allow_run=True):
     return graph
 
 
-def objective_curve(scene, out, grid):
+def objective_curve(scene, out, grid, allow_run=True):
     """{method: {budget: objective}} from bench_planner's CSV (seed 1's graph)."""
     curve_dir = os.path.join(out, "curve")
-    os.makedirs(curve_dir, exist_ok=True)
     log = os.path.join(curve_dir, "bench_planner.txt")
+    if not os.path.exists(log) and not allow_run:
+        sys.exit(f"protocol: --report-only, but {log} is missing")
+    os.makedirs(curve_dir, exist_ok=True)
     if not os.path.exists(log):
         run([os.path.join(BIN, "bench_planner"), "--scene", scene, "--graph", graph_file(scene, out, 1),
              "--parts", "budgets", "--methods",
@@ -90,25 +95,46 @@ def find_budgets(curve):
     return [pick(0.40), pick(0.75), pick(0.98)], mean, top
 
 
-def bench_runs(scene, out, seeds, noise_seeds, budgets, methods, allow_run=True):
+ADDED = "added"  # a cell's sub-folder for --add-methods
+
+
+def cell_results(cell):
+    """[(method label, {metric: value})] of one cell: its own results.csv and, where there, the
+    methods added later (added/results.csv). A method in both is an error."""
+    out = []
+    for path in [os.path.join(cell, "results.csv"), os.path.join(cell, ADDED, "results.csv")]:
+        if not os.path.exists(path):
+            continue
+        with open(path) as f:
+            for r in csv.DictReader(f):
+                if any(r["method"] == m for m, _ in out):
+                    sys.exit(f"protocol: {path} repeats method {r['method']!r}")
+                out.append((r["method"], {m: float(r[m]) for m in METRICS}))
+    return out
+
+
+def bench_cell(scene, graph, seed, noise, budget, methods, out_dir):
+    os.makedirs(out_dir, exist_ok=True)
+    run([os.path.join(BIN, "plan3d"), "bench", "--scene", scene, "--graph", graph, "--seed", str(seed),
+         "--noise-seed", str(noise), "--budget-m", f"{budget:g}", "--methods", ",".join(methods),
+         "--chart-milp-time", "1", "--budget-fractions", "1", "--out", out_dir],
+        os.path.join(out_dir, "bench.txt"))
+
+
+def bench_runs(scene, out, seeds, noise_seeds, budgets, methods, added=(), allow_run=True):
     rows = []  # (seed, noise, budget, method label, {metric: value})
     for seed in seeds:
         graph = graph_file(scene, out, seed, allow_run)
         for noise in noise_seeds:
             for budget in budgets:
                 cell = os.path.join(out, f"seed{seed}_noise{noise}_{budget:g}m")
-                results = os.path.join(cell, "results.csv")
-                if not os.path.exists(results):
-                    if not allow_run:
-                        sys.exit(f"protocol: --report-only, but {results} is missing")
-                    os.makedirs(cell, exist_ok=True)
-                    run([os.path.join(BIN, "plan3d"), "bench", "--scene", scene, "--graph", graph, "--seed", str(seed),
-                         "--noise-seed", str(noise), "--budget-m", f"{budget:g}", "--methods", ",".join(methods),
-                         "--chart-milp-time", "1", "--budget-fractions", "1", "--out", cell],
-                        os.path.join(cell, "bench.txt"))
-                with open(results) as f:
-                    for r in csv.DictReader(f):
-                        rows.append((seed, noise, budget, r["method"], {m: float(r[m]) for m in METRICS}))
+                for todo, where in [(methods, cell), (added, os.path.join(cell, ADDED))]:
+                    results = os.path.join(where, "results.csv")
+                    if todo and not os.path.exists(results):
+                        if not allow_run:
+                            sys.exit(f"protocol: --report-only, but {results} is missing")
+                        bench_cell(scene, graph, seed, noise, budget, todo, where)
+                rows += [(seed, noise, budget, m, v) for m, v in cell_results(cell)]
     return rows
 
 
@@ -170,6 +196,20 @@ def self_test():
     assert find_budgets(curve)[0] == [50.0, 120.0, 270.0], find_budgets(curve)[0]
     assert compare([2, 3], [1, 1.9]) == "beats" and compare([1, 2], [2, 3]) == "ties"
     assert compare([1, 1.5], [2, 3]) == "loses to"
+    # A cell's added methods are read with its own; a method in both is refused.
+    import tempfile
+    with tempfile.TemporaryDirectory() as cell:
+        os.makedirs(os.path.join(cell, ADDED))
+        head = "method," + ",".join(METRICS) + "\n"
+        open(os.path.join(cell, "results.csv"), "w").write(head + "cost-benefit,90,80,70,100\n")
+        open(os.path.join(cell, ADDED, "results.csv"), "w").write(head + "milp,91,81,71,101\n")
+        assert [m for m, _ in cell_results(cell)] == ["cost-benefit", "milp"], cell_results(cell)
+        open(os.path.join(cell, ADDED, "results.csv"), "w").write(head + "cost-benefit,91,81,71,101\n")
+        try:
+            cell_results(cell)
+            raise AssertionError("a method in both results files was accepted")
+        except SystemExit:
+            pass
     print("protocol: self-test passed")
 
 
@@ -273,6 +313,7 @@ def main():
     ap.add_argument("--noise-seeds", default="1,2")
     ap.add_argument("--budgets", default="")
     ap.add_argument("--methods", default=",".join(DEFAULT_METHODS))
+    ap.add_argument("--add-methods", default="", help="more methods, run into each cell's added/ folder")
     ap.add_argument("--grid", default="50,100,150,200,300,450,600,900,1200,1500,2000,3000")
     ap.add_argument("--report-only", action="store_true")
     ap.add_argument("--budgets-only", action="store_true", help="find the budgets (step 1), print them, stop")
@@ -284,7 +325,8 @@ def main():
         budgets = [float(b) for b in a.budgets.split(",")]
         note = "Budgets as given."
     else:
-        budgets, mean, top = find_budgets(objective_curve(a.scene, a.out, [float(b) for b in a.grid.split(",")]))
+        budgets, mean, top = find_budgets(objective_curve(a.scene, a.out, [float(b) for b in a.grid.split(",")],
+                                                             not a.report_only))
         note = (f"Budgets from the informed methods' mean objective curve on seed 1 (curve/), where it "
                 f"reaches 40%, 75% and 98% of its largest value on the grid ({top:.1f}), interpolated: "
                 f"{', '.join(f'{b:g} m' for b in budgets)}.")
@@ -293,7 +335,8 @@ def main():
     if a.budgets_only:
         print(note)
         return
-    rows = bench_runs(a.scene, a.out, seeds, noise_seeds, budgets, a.methods.split(","), not a.report_only)
+    added = [m for m in a.add_methods.split(",") if m]
+    rows = bench_runs(a.scene, a.out, seeds, noise_seeds, budgets, a.methods.split(","), added, not a.report_only)
     report(a.scene, a.out, rows, budgets, seeds, noise_seeds, note)
 
 

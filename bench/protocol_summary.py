@@ -2,14 +2,14 @@
 """Issue 18's question across scenes: at each scene's protocol budgets, does recursive greedy beat,
 tie or lose to the other graph methods, as published and with equal help (`+improved`)? Reads
 the finished protocol folders (bench/protocol.py: each cell's results.csv, its protocol.txt) and
-applies the protocol's rule (a win only where every run is above every run of the rival). Totals
+applies the protocol's rule (a win only where every run is above every run of the rival); the
+Roberts-style MILP is a rival where a folder ran it (protocol.py --add-methods), else "not run". Totals
 are per scoring rule for unknown voxels (the graphs' logs), never summed across rules.
 
   bench/protocol_summary.py OUT.md DIR [DIR ...]
 
 A folder whose protocol.txt is missing (a run not finished) is listed as not done, not read.
 """
-import csv
 import os
 import re
 import sys
@@ -17,8 +17,10 @@ import sys
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import protocol  # noqa: E402
 
-RIVALS = ["next best view", "cost-benefit", "greedy tour (prototype)"]
-SHORT = {"next best view": "next best view", "cost-benefit": "cost-benefit", "greedy tour (prototype)": "greedy tour"}
+MILP = "Roberts et al. style MILP"  # only in folders that ran it (protocol.py --add-methods)
+RIVALS = ["next best view", "cost-benefit", "greedy tour (prototype)", MILP]
+SHORT = {"next best view": "next best view", "cost-benefit": "cost-benefit", "greedy tour (prototype)": "greedy tour",
+         MILP: "MILP"}
 WORD = {"beats": "win", "ties": "tie", "loses to": "loss"}
 
 
@@ -34,10 +36,8 @@ def read_rows(folder):
             sys.exit(f"protocol_summary: {path} is missing, yet {folder}/protocol.txt exists")
         budget = float(m.group(3))
         budgets.add(budget)
-        with open(path) as f:
-            for r in csv.DictReader(f):
-                rows.append((int(m.group(1)), int(m.group(2)), budget, r["method"],
-                             {k: float(r[k]) for k in protocol.METRICS}))
+        rows += [(int(m.group(1)), int(m.group(2)), budget, method, values)
+                 for method, values in protocol.cell_results(os.path.join(folder, name))]
     return sorted(budgets), rows
 
 
@@ -77,14 +77,17 @@ def main():
                 ours = cells["recursive greedy (ours)" + suffix]
                 beats_both = True
                 for rival in RIVALS:
-                    r = cells[rival + suffix]
+                    r = cells.get(rival + suffix)
+                    if r is None and rival == MILP:
+                        row.append("not run")
+                        continue
                     words = []
                     for metric in ["fscore", "objective"]:
                         w = protocol.compare(ours[metric], r[metric])
                         counts.setdefault((rule, suffix, rival, metric), {}).setdefault(w, 0)
                         counts[(rule, suffix, rival, metric)][w] += 1
                         words.append(WORD[w])
-                        if metric == "fscore" and rival != "greedy tour (prototype)" and w != "beats":
+                        if metric == "fscore" and rival in RIVALS[:2] and w != "beats":
                             beats_both = False
                     row.append(" / ".join(words))
                 c = claim.setdefault((rule, suffix), [0, 0])

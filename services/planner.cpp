@@ -210,7 +210,11 @@ void PlannerService::run(const std::atomic<bool>& stop) {
       // A cancel applies only to requests its own participant sent (discovery says whose
       // writer it is; the guid in it anyone can read off the progress topic).
       dds::ParticipantKey from;
-      if (!dds::publicationParticipant(cancels_.get(), info.publication_handle, &from)) return;
+      if (!dds::publicationParticipant(cancels_.get(), info.publication_handle, &from)) {
+        log("planner", "ignored cancel: client = " + toText(c.client_) + ", seq = " + toText(c.seq_) +
+                           ": its writer is not known here (it left before the cancel was read)");
+        return;
+      }
       std::lock_guard<std::mutex> lock(mutex_);
       bool foreign = false;
       auto match = [&](const std::shared_ptr<Job>& j) {

@@ -329,3 +329,57 @@ TEST_CASE("SIGTERM stops the planner within 2 s: the running request is cancelle
   CHECK(waiting.output().find("the planner is stopping") != std::string::npos);
   CHECK_FALSE(fs::exists(d / "running.json"));
 }
+
+TEST_CASE("a client that gives up on its request (its timeout, Ctrl-C) cancels it: the planner stops that job "
+          "and answers the next request", "[dds][processes]") {
+  const fs::path d = workDir("call_cancel", 67);
+  Process planner({"serve", "planner", "--local-scoring"}, d / "planner.log");
+  // Full-size scoring of 3000 candidates: minutes of work on two cores, unless cancelled.
+  const std::vector<std::string> big = {"call", "plan", "--scene", "builtin:house", "--budget", "150", "--candidates",
+                                        "3000", "--seed", "3", "--wait-service", "60", "--progress"};
+  auto cancelledJobs = [&] {
+    size_t n = 0;
+    for (size_t at = planner.output().find("failed: cancelled during"); at != std::string::npos;
+         at = planner.output().find("failed: cancelled during", at + 1))
+      ++n;
+    return n;
+  };
+  auto waitForCancelled = [&](size_t n) {
+    const auto until = std::chrono::steady_clock::now() + std::chrono::seconds(120);
+    while (cancelledJobs() < n && std::chrono::steady_clock::now() < until && planner.running())
+      std::this_thread::sleep_for(std::chrono::milliseconds(50));
+    return cancelledJobs() >= n;
+  };
+  {  // Its --timeout passes: it cancels, waits for the planner's answer, says so and writes nothing.
+    Process call(with(big, {"--timeout", "5", "--out", (d / "timeout.json").string()}), d / "timeout.log");
+    REQUIRE(call.waitExit(std::chrono::seconds(120)));
+    INFO("client:\n" << call.output() << "\nplanner:\n" << planner.output());
+    CHECK(call.exitCode() != 0);
+    CHECK(call.output().find("no reply within 5 s: cancelled request 1") != std::string::npos);
+    CHECK(call.output().find("(the planner: cancelled during") != std::string::npos);
+    CHECK_FALSE(fs::exists(d / "timeout.json"));
+    CHECK(waitForCancelled(1));
+  }
+  {  // Ctrl-C (SIGINT) once the planner works on it.
+    Process call(with(big, {"--timeout", "600", "--out", (d / "interrupted.json").string()}), d / "interrupted.log");
+    const auto until = std::chrono::steady_clock::now() + std::chrono::seconds(120);
+    while (call.output().find("progress: map and graph") == std::string::npos) {
+      REQUIRE(std::chrono::steady_clock::now() < until);
+      REQUIRE(call.running());
+      std::this_thread::sleep_for(std::chrono::milliseconds(50));
+    }
+    call.sendSignal(SIGINT);
+    REQUIRE(call.waitExit(std::chrono::seconds(30)));
+    INFO("client:\n" << call.output() << "\nplanner:\n" << planner.output());
+    CHECK(call.exitCode() != 0);
+    CHECK(call.output().find("interrupted: cancelled request 1 (the planner: cancelled during") != std::string::npos);
+    CHECK_FALSE(fs::exists(d / "interrupted.json"));
+    CHECK(waitForCancelled(2));
+  }
+  // The planner is free again: a small request is answered.
+  run({"call", "plan", "--scene", "builtin:house", "--budget", "80", "--candidates", "200", "--views", "10", "--seed",
+       "3", "--wait-service", "60", "--timeout", "600", "--out", (d / "after.json").string()},
+      d / "after.log");
+  CHECK(readJson(d / "after.json").at("check").at("ok") == true);
+  CHECK(planner.running());
+}

@@ -189,8 +189,9 @@ void addCallCommand(CLI::App& app) {
   bindRequest(*cmd, a->request, a->flown_end);
   cmd->add_option("--out", a->out, "plan file to write")->capture_default_str();
   cmd->add_option("--timeout", a->timeout_s,
-                  "seconds to wait for the reply (a planner that leaves the DDS domain before it replies, e.g. "
-                  "killed, ends the wait with an error once discovery loses it: within the DDS lease, 10 s by default)")
+                  "seconds to wait for the reply, then cancel the request (a planner that leaves the DDS domain "
+                  "before it replies, e.g. killed, ends the wait with an error once discovery loses it: within the "
+                  "DDS lease, 10 s by default); Ctrl-C cancels it too")
       ->capture_default_str();
   cmd->add_option("--wait-service", a->wait_s, "seconds to wait for the service to appear")->capture_default_str();
   cmd->add_flag("--progress", a->progress, "print the service's progress reports");
@@ -206,6 +207,11 @@ void addCallCommand(CLI::App& app) {
         p, dds::topics::kPlanService);
     const dds::Topic<plan3d_msgs_msg_dds__Progress_> progress_topic(p, dds::topics::kProgress);
     const dds::Reader<plan3d_msgs_msg_dds__Progress_> progress(p, progress_topic, dds::Qos(dds::Profile::kDefault));
+    // A request this call gives up on (timeout, Ctrl-C) is cancelled, so the planner does not
+    // go on computing a plan nobody waits for; it honours cancels from the request's participant.
+    const dds::Topic<plan3d_msgs_msg_dds__Cancel_> cancel_topic(p, dds::topics::kCancel);
+    const dds::Writer<plan3d_msgs_msg_dds__Cancel_> cancels(p, cancel_topic, dds::Qos());
+    installStop();
     if (!client.waitForService(std::chrono::milliseconds(static_cast<int64_t>(a->wait_s * 1000))))
       throw std::runtime_error("no planning service (plan3d/plan) within " + toText(a->wait_s) + " s");
     if (a->progress) progress.waitForMatch(1, 2s);
@@ -235,7 +241,7 @@ void addCallCommand(CLI::App& app) {
         geo_path = {{"published", r.geo_path_published_}, {"note", dds::str(r.geo_path_note_)}};
       }
     };
-    while (!got && std::chrono::steady_clock::now() < deadline) {
+    while (!got && !g_stop && std::chrono::steady_clock::now() < deadline) {
       got = client.waitForReply(seq, 20ms, take);
       // A planner that went away (killed, crashed) never replies: say so at once rather than
       // at the timeout. Once more for a reply that came as it left.
@@ -254,7 +260,23 @@ void addCallCommand(CLI::App& app) {
       throw std::runtime_error("the planner went away before replying (its request reader and reply writer left "
                                "the DDS domain after " + toText(w.seconds()) + " s): it stopped or was killed; "
                                "call again once a planner runs");
-    if (!got) throw std::runtime_error("no reply within " + toText(a->timeout_s) + " s");
+    if (!got) {
+      const std::string why = g_stop ? "interrupted" : "no reply within " + toText(a->timeout_s) + " s";
+      plan3d_msgs_msg_dds__Cancel_ cancel{client.guid(), seq};
+      cancels.write(cancel);
+      // The planner honours a cancel only from the request's participant, which it looks up
+      // when it takes the sample: this one stays until the planner has answered the request.
+      constexpr auto kConfirmWait = 10s;
+      const auto until = std::chrono::steady_clock::now() + kConfirmWait;
+      bool answered = false;
+      while (!answered && std::chrono::steady_clock::now() < until && client.serviceMatched())
+        answered = client.waitForReply(seq, 20ms, take);
+      if (!answered)
+        throw std::runtime_error(why + ": cancelled request " + toText(seq) + "; the planner did not confirm within " +
+                                 toText(std::chrono::duration<double>(kConfirmWait).count()) + " s");
+      throw std::runtime_error(why + ": cancelled request " + toText(seq) + " (the planner: " +
+                               (ok ? std::string("a plan, status ") + toString(plan.status) + ", not written" : error) + ")");
+    }
     if (!ok) throw InputError("request", "refused", error);
     Json pj = planToJson(plan, check_errors);
     if (!options.empty()) pj["options"] = parseJson(options, "reply.plan.options");

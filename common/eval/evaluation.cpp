@@ -128,6 +128,8 @@ void FusionParams::check() const {
   if (min_views < 1 || min_views > 64) throw InputError("fusion.min_views", toText(min_views), "must be within [1, 64]");
   if (pixel_stride < 1 || pixel_stride > 64)
     throw InputError("fusion.pixel_stride", toText(pixel_stride), "must be within [1, 64]");
+  if (batch_images < 1 || batch_images > 100000)
+    throw InputError("fusion.batch_images", toText(batch_images), "must be within [1, 100000]");
 }
 
 void EvalParams::check() const {
@@ -180,74 +182,81 @@ PointCloud fuseViews(const MeshRaycaster& scene, const std::vector<ViewPose>& vi
   // Cells are merged in shards (by a hash of the key), in parallel, each in image order.
   constexpr int kShardBits = 5;
   auto shardOf = [](int64_t key) { return hashSlot(key, kShardBits); };
-  // Per image and shard: its cells (key -> sums), built in parallel over images.
-  std::vector<std::array<std::vector<std::pair<int64_t, ImageCell>>, (1 << kShardBits)>> per_image(views.size());
-  std::atomic<size_t> raw{0};
-  tbb::parallel_for(size_t(0), views.size(), [&](size_t i) {
-    const Eigen::Isometry3d t = views[i].worldFromCamera();
-    const DepthNormalImage img = scene.renderDepthNormal(cam, t, f.max_distance_m * 2);
-    // The image's measurements, sorted by cell and summed per cell (sorting beats a hash map here).
-    struct Measurement {
-      int64_t key;
-      Vec3 p;
-      float sigma_m;
-      uint8_t tier;
-    };
-    std::vector<Measurement> ms;
-    ms.reserve(static_cast<size_t>(cam.width_px) * cam.height_px / (f.pixel_stride * f.pixel_stride) + 1);
-    std::mt19937_64 rng(f.seed * 1000003 + i);
-    std::normal_distribution<double> unit(0.0, 1.0);
-    size_t n = 0;
-    for (int v = 0; v < cam.height_px; v += f.pixel_stride) {
-      for (int u = 0; u < cam.width_px; u += f.pixel_stride) {
-        const float z = img.depth.at(u, v);
-        if (!(z > 0)) continue;
-        const Vec3 ray = t.linear() * cam.rayCamera(u, v);
-        const double dist = z * ray.norm();
-        if (dist > f.max_distance_m) continue;
-        const Eigen::Vector3f& normal = img.normal[static_cast<size_t>(v) * cam.width_px + u];
-        const double cos_incidence = std::abs(normal.cast<double>().dot(ray / ray.norm()));
-        if (cos_incidence < cos_max) continue;  // too grazing
-        // Depth error sigma_z; the point moves by sigma_z * |ray| (the ray has z = 1).
-        const double sigma_z = stereoDepthSigma(f.noise_per_m2, z, cos_incidence);
-        const double sigma_m = sigma_z * ray.norm();
-        const double depth = f.noise_per_m2 > 0 ? z + sigma_z * unit(rng) : z;
-        const Vec3 p = t.translation() + ray * depth;
-        ms.push_back({keyOf(cellOf(p.cast<float>(), inv_cell)), p, static_cast<float>(sigma_m),
-                      static_cast<uint8_t>(sigma_m <= f.precise_sigma_m ? 0 : 1)});
-        ++n;
-      }
-    }
-    raw += n;
-    // Stable: a cell's sums in pixel order, the same on every run. Shards then come out in key
-    // order (the merge's deterministic order).
-    std::stable_sort(ms.begin(), ms.end(), [](const Measurement& a, const Measurement& b) { return a.key < b.key; });
-    for (size_t j = 0; j < ms.size();) {
-      const int64_t key = ms[j].key;
-      ImageCell cell;
-      for (; j < ms.size() && ms[j].key == key; ++j) {
-        Sum& c = cell[ms[j].tier];
-        c.sum += ms[j].p;
-        c.sigma_sum_m += ms[j].sigma_m;
-        ++c.count;
-      }
-      per_image[i][shardOf(key)].emplace_back(key, cell);
-    }
-  });
-  if (raw_points) *raw_points = raw;
   std::vector<std::unordered_map<int64_t, Cell>> shards(1 << kShardBits);
-  tbb::parallel_for(size_t(0), shards.size(), [&](size_t sh) {
-    std::unordered_map<int64_t, Cell>& all = shards[sh];
-    for (size_t i = 0; i < per_image.size(); ++i) {
-      for (const auto& [key, sc] : per_image[i][sh]) {
-        Cell& c = all[key];
-        for (int tier = 0; tier < kTiers; ++tier) c.tier[tier].add(sc[tier]);
-        if (c.distinct < 4) c.views[c.distinct++] = static_cast<uint32_t>(i);
+  std::atomic<size_t> raw{0};
+  // Images go in batches: each batch's per-image cells are merged into the shards (in image
+  // order, so every sum is the same as in one pass) and freed before the next batch. All images'
+  // cells at once took ~15 GB at ~900 captures (street, 2390 m), and two benches were OOM-killed.
+  const size_t batch = static_cast<size_t>(f.batch_images);
+  for (size_t b0 = 0; b0 < views.size(); b0 += batch) {
+    const size_t b1 = std::min(views.size(), b0 + batch);
+    // Per image of the batch and shard: its cells (key -> sums), built in parallel over images.
+    std::vector<std::array<std::vector<std::pair<int64_t, ImageCell>>, (1 << kShardBits)>> per_image(b1 - b0);
+    tbb::parallel_for(b0, b1, [&](size_t i) {
+      const Eigen::Isometry3d t = views[i].worldFromCamera();
+      const DepthNormalImage img = scene.renderDepthNormal(cam, t, f.max_distance_m * 2);
+      // The image's measurements, sorted by cell and summed per cell (sorting beats a hash map here).
+      struct Measurement {
+        int64_t key;
+        Vec3 p;
+        float sigma_m;
+        uint8_t tier;
+      };
+      std::vector<Measurement> ms;
+      ms.reserve(static_cast<size_t>(cam.width_px) * cam.height_px / (f.pixel_stride * f.pixel_stride) + 1);
+      std::mt19937_64 rng(f.seed * 1000003 + i);
+      std::normal_distribution<double> unit(0.0, 1.0);
+      size_t n = 0;
+      for (int v = 0; v < cam.height_px; v += f.pixel_stride) {
+        for (int u = 0; u < cam.width_px; u += f.pixel_stride) {
+          const float z = img.depth.at(u, v);
+          if (!(z > 0)) continue;
+          const Vec3 ray = t.linear() * cam.rayCamera(u, v);
+          const double dist = z * ray.norm();
+          if (dist > f.max_distance_m) continue;
+          const Eigen::Vector3f& normal = img.normal[static_cast<size_t>(v) * cam.width_px + u];
+          const double cos_incidence = std::abs(normal.cast<double>().dot(ray / ray.norm()));
+          if (cos_incidence < cos_max) continue;  // too grazing
+          // Depth error sigma_z; the point moves by sigma_z * |ray| (the ray has z = 1).
+          const double sigma_z = stereoDepthSigma(f.noise_per_m2, z, cos_incidence);
+          const double sigma_m = sigma_z * ray.norm();
+          const double depth = f.noise_per_m2 > 0 ? z + sigma_z * unit(rng) : z;
+          const Vec3 p = t.translation() + ray * depth;
+          ms.push_back({keyOf(cellOf(p.cast<float>(), inv_cell)), p, static_cast<float>(sigma_m),
+                        static_cast<uint8_t>(sigma_m <= f.precise_sigma_m ? 0 : 1)});
+          ++n;
+        }
       }
-      per_image[i][sh].clear();
-      per_image[i][sh].shrink_to_fit();
-    }
-  });
+      raw += n;
+      // Stable: a cell's sums in pixel order, the same on every run. Shards then come out in key
+      // order (the merge's deterministic order).
+      std::stable_sort(ms.begin(), ms.end(), [](const Measurement& a, const Measurement& b) { return a.key < b.key; });
+      for (size_t j = 0; j < ms.size();) {
+        const int64_t key = ms[j].key;
+        ImageCell cell;
+        for (; j < ms.size() && ms[j].key == key; ++j) {
+          Sum& c = cell[ms[j].tier];
+          c.sum += ms[j].p;
+          c.sigma_sum_m += ms[j].sigma_m;
+          ++c.count;
+        }
+        per_image[i - b0][shardOf(key)].emplace_back(key, cell);
+      }
+    });
+    tbb::parallel_for(size_t(0), shards.size(), [&](size_t sh) {
+      std::unordered_map<int64_t, Cell>& all = shards[sh];
+      for (size_t j = 0; j < per_image.size(); ++j) {
+        for (const auto& [key, sc] : per_image[j][sh]) {
+          Cell& c = all[key];
+          for (int tier = 0; tier < kTiers; ++tier) c.tier[tier].add(sc[tier]);
+          if (c.distinct < 4) c.views[c.distinct++] = static_cast<uint32_t>(b0 + j);
+        }
+        per_image[j][sh].clear();
+        per_image[j][sh].shrink_to_fit();
+      }
+    });
+  }
+  if (raw_points) *raw_points = raw;
   // Keep a cell when its neighbourhood holds points of min_views different images.
   std::vector<std::pair<int64_t, const Cell*>> cells;
   size_t cell_count = 0;

@@ -37,6 +37,9 @@ struct FusionParams {
   double precise_sigma_m = 0.05;
   double noisy_reach_m = 0.3;
   uint64_t seed = 1;
+  /// Images rendered and summed before their cells are merged: memory grows with it (all images
+  /// at once took ~15 GB at ~900 captures), the fused cloud does not depend on it.
+  int batch_images = 64;
   void check() const;
   template <class V>
   void fields(V&& v) {
@@ -53,6 +56,8 @@ struct FusionParams {
       precise_sigma_m);
     v(Field{"noisy_reach_m", "", "fusion: reach of a precise point over noisy ones (m)"}, noisy_reach_m);
     v(Field{"seed", "noise-seed", "seed of the depth noise (another seed: another draw of the same noise)"}, seed);
+    v(Field{"batch_images", "", "fusion: images summed before a merge (memory; the result does not depend on it)"},
+      batch_images);
   }
 };
 

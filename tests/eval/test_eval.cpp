@@ -226,6 +226,22 @@ TEST_CASE("precise measurements take over from noisy ones where both see a surfa
   CHECK(one_tier.precision < s_both.precision - 5.0);
 }
 
+TEST_CASE("the fused cloud does not depend on how many images are summed before a merge", "[eval]") {
+  const BoxWorld& w = box();
+  EvalParams p = smallParams();
+  p.fusion.noise_per_m2 = 2e-4;  // noisy depth: both tiers, the seeded draws per image
+  const std::vector<ViewPose> views = ring(20, 12, 8);
+  p.fusion.batch_images = 100;  // one batch
+  const PointCloud whole = fuseViews(*w.rc, views, p);
+  REQUIRE_FALSE(whole.empty());
+  for (int batch : {1, 3, 7}) {  // batches that split the images unevenly
+    p.fusion.batch_images = batch;
+    CHECK(fuseViews(*w.rc, views, p) == whole);
+  }
+  p.fusion.batch_images = 0;
+  CHECK_THROWS_WITH(p.check(), Catch::Contains("fusion.batch_images"));
+}
+
 TEST_CASE("fusion limits: distance and incidence", "[eval]") {
   const BoxWorld& w = box();
   EvalParams p = smallParams();

@@ -128,12 +128,12 @@ def bench_runs(scene, out, seeds, noise_seeds, budgets, methods, added=(), allow
         for noise in noise_seeds:
             for budget in budgets:
                 cell = os.path.join(out, f"seed{seed}_noise{noise}_{budget:g}m")
-                for todo, where in [(methods, cell), (added, os.path.join(cell, ADDED))]:
+                for to_run, where in [(methods, cell), (added, os.path.join(cell, ADDED))]:
                     results = os.path.join(where, "results.csv")
-                    if todo and not os.path.exists(results):
+                    if to_run and not os.path.exists(results):
                         if not allow_run:
                             sys.exit(f"protocol: --report-only, but {results} is missing")
-                        bench_cell(scene, graph, seed, noise, budget, todo, where)
+                        bench_cell(scene, graph, seed, noise, budget, to_run, where)
                 rows += [(seed, noise, budget, m, v) for m, v in cell_results(cell)]
     return rows
 

@@ -186,7 +186,7 @@ PointCloud fuseViews(const MeshRaycaster& scene, const std::vector<ViewPose>& vi
   std::atomic<size_t> raw{0};
   // Images go in batches: each batch's per-image cells are merged into the shards (in image
   // order, so every sum is the same as in one pass) and freed before the next batch. All images'
-  // cells at once took ~15 GB at ~900 captures (street, 2390 m), and two benches were OOM-killed.
+  // cells at once took 13.4 GB at 893 captures (street, 2390 m), and a bench was OOM-killed.
   const size_t batch = static_cast<size_t>(f.batch_images);
   for (size_t b0 = 0; b0 < views.size(); b0 += batch) {
     const size_t b1 = std::min(views.size(), b0 + batch);

@@ -38,7 +38,7 @@ struct FusionParams {
   double noisy_reach_m = 0.3;
   uint64_t seed = 1;
   /// Images rendered and summed before their cells are merged: memory grows with it (all images
-  /// at once took ~15 GB at ~900 captures), the fused cloud does not depend on it.
+  /// at once took 13.4 GB at 893 captures, bench/eval_memory.sh), the fused cloud does not depend on it.
   int batch_images = 64;
   void check() const;
   template <class V>

@@ -303,6 +303,7 @@ TEST_CASE("SIGTERM stops the planner within 2 s: the running request is cancelle
   Process running(with(big, {"--out", (d / "running.json").string()}), d / "running.log");
   const auto until = std::chrono::steady_clock::now() + std::chrono::seconds(120);
   while (running.output().find("progress: map and graph") == std::string::npos) {
+    INFO("running client:\n" << running.output() << "\nplanner:\n" << planner.output());
     REQUIRE(std::chrono::steady_clock::now() < until);
     REQUIRE(running.running());
     std::this_thread::sleep_for(std::chrono::milliseconds(50));
@@ -364,6 +365,7 @@ TEST_CASE("a client that gives up on its request (its timeout, Ctrl-C) cancels i
     Process call(with(big, {"--timeout", "600", "--out", (d / "interrupted.json").string()}), d / "interrupted.log");
     const auto until = std::chrono::steady_clock::now() + std::chrono::seconds(120);
     while (call.output().find("progress: map and graph") == std::string::npos) {
+      INFO("client:\n" << call.output() << "\nplanner:\n" << planner.output());
       REQUIRE(std::chrono::steady_clock::now() < until);
       REQUIRE(call.running());
       std::this_thread::sleep_for(std::chrono::milliseconds(50));

@@ -247,7 +247,7 @@ TEST_CASE("on a secured domain, a viewer cannot request a plan and an operator g
   CHECK(viewer_out.find("DDS Security permissions") != std::string::npos);
   CHECK_FALSE(fs::exists(d / "viewer.json"));
 
-  // A viewer that grants itself the request topic: its own permissions document, signed by a CA
+  // A viewer that grants itself the request and cancel topics: its own permissions document, signed by a CA
   // of its own (another station's). Its participant accepts it; the planner, which checks a
   // peer's permissions against the station's CA, does not, so the viewer finds no service.
   const fs::path rogue = makeStation(d / "other", "st173");
@@ -257,7 +257,7 @@ TEST_CASE("on a secured domain, a viewer cannot request a plan and an operator g
     const size_t at = forged.find("<publish><topics>", forged.find(grant));
     REQUIRE(at != std::string::npos);
     forged.insert(at + std::string("<publish><topics>").size(),
-                  "\n          <topic>rq/plan3d/planRequest</topic>");
+                  "\n          <topic>rq/plan3d/planRequest</topic>\n          <topic>rt/plan3d/cancel</topic>");
     const size_t sub = forged.find("<subscribe><topics>", at);
     REQUIRE(sub != std::string::npos);
     forged.insert(sub + std::string("<subscribe><topics>").size(),

@@ -7,6 +7,7 @@ Roberts-style MILP is a rival where a folder ran it (protocol.py --add-methods),
 are per scoring rule for unknown voxels (the graphs' logs), never summed across rules.
 
   bench/protocol_summary.py OUT.md DIR [DIR ...]
+  bench/protocol_summary.py --self-test   # made-up folders, one with the MILP added, one without
 
 A folder whose protocol.txt is missing (a run not finished) is listed as not done, not read.
 """
@@ -52,10 +53,8 @@ def scene_of(folder):
     return scene, rule.group(1) if rule else "occupied", runs.group(1) if runs else "?"
 
 
-def main():
-    if len(sys.argv) < 3:
-        sys.exit(__doc__)
-    out, folders = sys.argv[1], sys.argv[2:]
+def summarize(folders):
+    """The summary's lines for the folders given."""
     head = ["scene (scoring, runs per cell)", "budget (m)"]
     for suffix in ["", " +improved"]:
         for rival in RIVALS:
@@ -107,6 +106,66 @@ def main():
                     f"wins {c.get('beats', 0)}, ties {c.get('ties', 0)}, losses {c.get('loses to', 0)}")
     if not_done:
         text.append(f"- Not finished, not read: {', '.join(not_done)}.")
+    return text
+
+
+def self_test():
+    """Two made-up scenes with 2 runs per cell: on A recursive greedy is above every rival on F in
+    every run (the MILP, added later, too), on B it overlaps cost-benefit and has no MILP; a third
+    folder has no protocol.txt."""
+    import tempfile
+    head = "method," + ",".join(protocol.METRICS) + "\n"
+
+    def row(method, f, objective):
+        values = {"fscore": f, "objective": objective}
+        return method + "," + ",".join(str(values.get(m, 50.0)) for m in protocol.METRICS) + "\n"
+
+    with tempfile.TemporaryDirectory() as root:
+        for scene, cost_benefit_f, milp in [("A", (80.0, 81.0), True), ("B", (89.0, 95.0), False)]:
+            folder = os.path.join(root, scene)
+            os.makedirs(folder)
+            open(os.path.join(folder, "protocol.txt"), "w").write(
+                f"Scene `{scene}.obj`, unknown-voxel rule crease (2 runs)\n")
+            for noise, i in [(1, 0), (2, 1)]:
+                cell = os.path.join(folder, f"seed1_noise{noise}_100m")
+                os.makedirs(os.path.join(cell, protocol.ADDED))
+                rows = [row("recursive greedy (ours)", 90.0 + i, 1000), row("next best view", 70.0 + i, 900),
+                        row("cost-benefit", cost_benefit_f[i], 1000), row("greedy tour (prototype)", 60.0, 800)]
+                rows += [row("recursive greedy (ours) +improved", 91.0, 1100),
+                         row("next best view +improved", 92.0, 1000), row("cost-benefit +improved", 79.0, 1200),
+                         row("greedy tour (prototype) +improved", 90.0 + i, 1100)]
+                open(os.path.join(cell, "results.csv"), "w").write(head + "".join(rows))
+                if milp:
+                    open(os.path.join(cell, protocol.ADDED, "results.csv"), "w").write(
+                        head + row(MILP, 85.0, 1000) + row(MILP + " +improved", 95.0, 1300))
+        text = "\n".join(summarize([os.path.join(root, s) for s in ["A", "B", "C"]]))
+    table = [line for line in text.splitlines() if line.startswith("| A") or line.startswith("| B")]
+    # Per rival (next best view, cost-benefit, greedy tour, MILP; then the same +improved): F / objective.
+    expect_a = ["win / win", "win / tie", "win / win", "win / tie", "loss / win", "win / loss", "tie / tie",
+                "loss / loss"]
+    expect_b = ["win / win", "tie / tie", "win / win", "not run", "loss / win", "win / loss", "tie / tie", "not run"]
+    assert len(table) == 2, text
+    for line, expect in zip(table, [expect_a, expect_b]):
+        got = [c.strip() for c in line.strip("|").split("|")[2:]]
+        assert got == expect, (line, expect)
+    for want in ["the paper's claim (recursive greedy above next best view and cost-benefit on the F-score) "
+                 "holds in 1 of 2 cells", "recursive greedy +improved above next best view +improved and "
+                 "cost-benefit +improved on the F-score) holds in 0 of 2 cells",
+                 "recursive greedy vs MILP, F-score: wins 1, ties 0, losses 0",
+                 "recursive greedy +improved vs MILP +improved, F-score: wins 0, ties 0, losses 1",
+                 "recursive greedy vs cost-benefit, F-score: wins 1, ties 1, losses 0", "Not finished, not read:",
+                 "from 2 finished protocol folders"]:
+        assert want in text, (want, text)
+    print("protocol_summary: self-test passed")
+
+
+def main():
+    if sys.argv[1:] == ["--self-test"]:
+        return self_test()
+    if len(sys.argv) < 3:
+        sys.exit(__doc__)
+    out, folders = sys.argv[1], sys.argv[2:]
+    text = summarize(folders)
     with open(out + ".tmp", "w") as f:
         f.write("\n".join(text) + "\n")
     os.replace(out + ".tmp", out)

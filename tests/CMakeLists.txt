@@ -123,5 +123,9 @@ if(Python3_Interpreter_FOUND)
   add_test(NAME check_docs_self_test COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/bench/check_docs.py --self-test)
   # The comparison protocol's rule (bold only outside every other method's range, else tie).
   add_test(NAME protocol_rule_self_test COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/bench/protocol.py --self-test)
-  set_tests_properties(check_docs check_docs_self_test protocol_rule_self_test PROPERTIES LABELS docs)
+  # The cross-scene summary's verdicts, with and without the MILP added to a folder.
+  add_test(NAME protocol_summary_self_test
+           COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/bench/protocol_summary.py --self-test)
+  set_tests_properties(check_docs check_docs_self_test protocol_rule_self_test protocol_summary_self_test
+                       PROPERTIES LABELS docs)
 endif()

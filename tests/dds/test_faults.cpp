@@ -57,7 +57,7 @@ TEST_CASE("a planner killed with SIGKILL mid-request: the client says the planne
                     {"--progress", "--timeout", std::to_string(kTimeoutS), "--out", (d / "lost.json").string()}),
                d / "call1.log");
   // The planner works on it: the client has its first progress report (map and graph, 0%).
-  REQUIRE(waitForOutput(call, "progress: map and graph", std::chrono::seconds(120)));
+  REQUIRE(waitForOutput(call, "progress: ", std::chrono::seconds(120)));
   killHard(*planner);
   Stopwatch since_kill;
   // It notices once discovery drops the planner's endpoints (its lease, 10 s by default), not at

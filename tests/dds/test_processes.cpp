@@ -302,7 +302,7 @@ TEST_CASE("SIGTERM stops the planner within 2 s: the running request is cancelle
                                         "3000", "--seed", "3", "--wait-service", "60", "--timeout", "600", "--progress"};
   Process running(with(big, {"--out", (d / "running.json").string()}), d / "running.log");
   const auto until = std::chrono::steady_clock::now() + std::chrono::seconds(120);
-  while (running.output().find("progress: map and graph") == std::string::npos) {
+  while (running.output().find("progress: ") == std::string::npos) {
     INFO("running client:\n" << running.output() << "\nplanner:\n" << planner.output());
     REQUIRE(std::chrono::steady_clock::now() < until);
     REQUIRE(running.running());
@@ -364,7 +364,7 @@ TEST_CASE("a client that gives up on its request (its timeout, Ctrl-C) cancels i
   {  // Ctrl-C (SIGINT) once the planner works on it.
     Process call(with(big, {"--timeout", "600", "--out", (d / "interrupted.json").string()}), d / "interrupted.log");
     const auto until = std::chrono::steady_clock::now() + std::chrono::seconds(120);
-    while (call.output().find("progress: map and graph") == std::string::npos) {
+    while (call.output().find("progress: ") == std::string::npos) {
       INFO("client:\n" << call.output() << "\nplanner:\n" << planner.output());
       REQUIRE(std::chrono::steady_clock::now() < until);
       REQUIRE(call.running());

@@ -214,7 +214,9 @@ void addCallCommand(CLI::App& app) {
     installStop();
     if (!client.waitForService(std::chrono::milliseconds(static_cast<int64_t>(a->wait_s * 1000))))
       throw std::runtime_error("no planning service (plan3d/plan) within " + toText(a->wait_s) + " s");
-    if (a->progress) progress.waitForMatch(1, 2s);
+    // The planner's progress writer is discovered apart from its service endpoints; on a loaded
+    // machine that can take seconds, and a report sent before the match is lost.
+    if (a->progress) progress.waitForMatch(1, 10s);
     dds::Owned<plan3d_msgs_srv_dds__Plan_Request_> req;
     services::toRequest(a->request, req);
     Stopwatch w;

@@ -29,6 +29,7 @@ import tempfile
 
 DOCS = ["README.md"] + [f"docs/{n}.md" for n in ["PLANNER", "RESULTS", "DDS", "ARCHITECTURE", "FORMATS", "FIELD", "PLAN_SCHEMA"]]
 MARKER = re.compile(r"<!--\s*figures:\s*(.*?)\s*-->")
+HEADING = re.compile(r"#{1,6} ")  # a Markdown heading (a wrapped line starting "#18" is not one)
 # A number: optional thousands separators, optional decimals, optional k suffix (thousands), an
 # " M" (millions), an optional x (a speed-up); not a word's part ("2-opt").
 NUMBER = re.compile(r"(?<![\w.])(\d{1,3}(?:,\d{3})+|\d+)(\.\d+)?(k| M(?=\s))?x?(?![\w])(?!-[A-Za-z])")
@@ -59,7 +60,7 @@ def source_blocks(root, files):
     out = []
     for f in files:
         with open(os.path.join(root, f), encoding="utf-8", errors="replace") as fh:
-            for b in fh.read().split("\n\n"):
+            for b in re.split(r"\n[ \t]*\n", fh.read().replace("\r\n", "\n")):
                 lines = [l.strip() for l in b.split("\n") if l.strip()]
                 if lines:
                     out.append(lines)
@@ -118,7 +119,7 @@ def blocks(lines):
             in_code = not in_code
             i += 1
             continue
-        if in_code or not line.strip() or line.startswith("#"):  # a heading ends a block
+        if in_code or not line.strip() or HEADING.match(line):  # a heading ends a block
             i += 1
             continue
         sources = None
@@ -129,7 +130,7 @@ def blocks(lines):
             if i >= n:
                 break
         start = i
-        while (i < n and lines[i].strip() and not lines[i].startswith("```") and not lines[i].startswith("#")
+        while (i < n and lines[i].strip() and not lines[i].startswith("```") and not HEADING.match(lines[i])
                and not MARKER.search(lines[i])):
             i += 1
         yield start, sources, lines[start:i]

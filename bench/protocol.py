@@ -229,7 +229,14 @@ def timing(out, seeds, noise_seeds, budgets):
     """The protocol's own cost on this machine, from its steps' logs: graphs, curve, cells."""
     graphs = [last_seconds(os.path.join(out, f"graph_seed{s}.bin.log"), r"\(([0-9.]+) s total\)") for s in seeds]
     curve = last_seconds(os.path.join(out, "curve", "bench_planner.txt"), r"\(([0-9.]+) s total\)")
-    cells = [last_seconds(os.path.join(out, f"seed{s}_noise{n}_{b:g}m", "bench.txt"), r"\(([0-9.]+) s\)\s*$")
+
+    def cell_seconds(cell):
+        """A cell's bench, plus the bench of methods added to it later (--add-methods) where run."""
+        own, added = (last_seconds(os.path.join(cell, *sub, "bench.txt"), r"\(([0-9.]+) s\)\s*$")
+                      for sub in [(), (ADDED,)])
+        return None if own is None else own + (added or 0)
+
+    cells = [cell_seconds(os.path.join(out, f"seed{s}_noise{n}_{b:g}m"))
              for s in seeds for n in noise_seeds for b in budgets]
     known = [t for t in graphs + [curve] + cells if t is not None]
     missing = len(graphs) + 1 + len(cells) - len(known)
@@ -336,6 +343,9 @@ def main():
         print(note)
         return
     added = [m for m in a.add_methods.split(",") if m]
+    both = sorted(set(added) & set(a.methods.split(",")))
+    if both:  # refused before any bench runs, not after (cell_results would refuse the merge)
+        sys.exit(f"protocol: --add-methods repeats --methods' {', '.join(both)}")
     rows = bench_runs(a.scene, a.out, seeds, noise_seeds, budgets, a.methods.split(","), added, not a.report_only)
     report(a.scene, a.out, rows, budgets, seeds, noise_seeds, note)
 

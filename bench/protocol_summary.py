@@ -80,6 +80,10 @@ def summarize(folders):
                     if r is None and rival == MILP:
                         row.append("not run")
                         continue
+                    if len(r["fscore"]) != len(ours["fscore"]):  # --add-methods still running
+                        row.append(f"incomplete ({len(r['fscore'])} of {len(ours['fscore'])} runs)")
+                        beats_both = beats_both and rival not in RIVALS[:2]
+                        continue
                     words = []
                     for metric in ["fscore", "objective"]:
                         w = protocol.compare(ours[metric], r[metric])
@@ -110,9 +114,9 @@ def summarize(folders):
 
 
 def self_test():
-    """Two made-up scenes with 2 runs per cell: on A recursive greedy is above every rival on F in
-    every run (the MILP, added later, too), on B it overlaps cost-benefit and has no MILP; a third
-    folder has no protocol.txt."""
+    """Made-up scenes with 2 runs per cell: on A recursive greedy is above every rival on F in
+    every run (the MILP, added later, too), on B it overlaps cost-benefit and has no MILP, D is A
+    with the MILP added to one run only (incomplete, not counted); C has no protocol.txt."""
     import tempfile
     head = "method," + ",".join(protocol.METRICS) + "\n"
 
@@ -121,7 +125,8 @@ def self_test():
         return method + "," + ",".join(str(values.get(m, 50.0)) for m in protocol.METRICS) + "\n"
 
     with tempfile.TemporaryDirectory() as root:
-        for scene, cost_benefit_f, milp in [("A", (80.0, 81.0), True), ("B", (89.0, 95.0), False)]:
+        for scene, cost_benefit_f, milp in [("A", (80.0, 81.0), True), ("B", (89.0, 95.0), False),
+                                            ("D", (80.0, 81.0), "first cell only")]:
             folder = os.path.join(root, scene)
             os.makedirs(folder)
             open(os.path.join(folder, "protocol.txt"), "w").write(
@@ -135,26 +140,27 @@ def self_test():
                          row("next best view +improved", 92.0, 1000), row("cost-benefit +improved", 79.0, 1200),
                          row("greedy tour (prototype) +improved", 90.0 + i, 1100)]
                 open(os.path.join(cell, "results.csv"), "w").write(head + "".join(rows))
-                if milp:
+                if milp is True or (milp and noise == 1):
                     open(os.path.join(cell, protocol.ADDED, "results.csv"), "w").write(
                         head + row(MILP, 85.0, 1000) + row(MILP + " +improved", 95.0, 1300))
-        text = "\n".join(summarize([os.path.join(root, s) for s in ["A", "B", "C"]]))
-    table = [line for line in text.splitlines() if line.startswith("| A") or line.startswith("| B")]
+        text = "\n".join(summarize([os.path.join(root, s) for s in ["A", "B", "C", "D"]]))
+    table = [line for line in text.splitlines() if line.startswith(("| A", "| B", "| D"))]
     # Per rival (next best view, cost-benefit, greedy tour, MILP; then the same +improved): F / objective.
     expect_a = ["win / win", "win / tie", "win / win", "win / tie", "loss / win", "win / loss", "tie / tie",
                 "loss / loss"]
     expect_b = ["win / win", "tie / tie", "win / win", "not run", "loss / win", "win / loss", "tie / tie", "not run"]
-    assert len(table) == 2, text
-    for line, expect in zip(table, [expect_a, expect_b]):
+    expect_d = expect_a[:3] + ["incomplete (1 of 2 runs)"] + expect_a[4:7] + ["incomplete (1 of 2 runs)"]
+    assert len(table) == 3, text
+    for line, expect in zip(table, [expect_a, expect_b, expect_d]):
         got = [c.strip() for c in line.strip("|").split("|")[2:]]
         assert got == expect, (line, expect)
     for want in ["the paper's claim (recursive greedy above next best view and cost-benefit on the F-score) "
-                 "holds in 1 of 2 cells", "recursive greedy +improved above next best view +improved and "
-                 "cost-benefit +improved on the F-score) holds in 0 of 2 cells",
+                 "holds in 2 of 3 cells", "recursive greedy +improved above next best view +improved and "
+                 "cost-benefit +improved on the F-score) holds in 0 of 3 cells",
                  "recursive greedy vs MILP, F-score: wins 1, ties 0, losses 0",
                  "recursive greedy +improved vs MILP +improved, F-score: wins 0, ties 0, losses 1",
-                 "recursive greedy vs cost-benefit, F-score: wins 1, ties 1, losses 0", "Not finished, not read:",
-                 "from 2 finished protocol folders"]:
+                 "recursive greedy vs cost-benefit, F-score: wins 2, ties 1, losses 0", "Not finished, not read:",
+                 "from 3 finished protocol folders"]:
         assert want in text, (want, text)
     print("protocol_summary: self-test passed")
 

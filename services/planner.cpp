@@ -211,11 +211,13 @@ void PlannerService::run(const std::atomic<bool>& stop) {
       // writer it is; the guid in it anyone can read off the progress topic).
       dds::ParticipantKey from;
       if (!dds::publicationParticipant(cancels_.get(), info.publication_handle, &from)) {
-        log("planner", "ignored cancel: client = " + toText(c.client_) + ", seq = " + toText(c.seq_) +
-                           ": its writer is not known here (it left before the cancel was read)");
+        if (++ignored_cancels_ % 100 == 1)
+          log("planner", "ignored cancel: client = " + toText(c.client_) + ", seq = " + toText(c.seq_) +
+                             ": its writer is not known here (it left before the cancel was read)");
         return;
       }
-      std::lock_guard<std::mutex> lock(mutex_);
+      std::vector<std::shared_ptr<Job>> unqueued;  // answered below, outside the lock
+      std::unique_lock<std::mutex> lock(mutex_);
       bool foreign = false;
       auto match = [&](const std::shared_ptr<Job>& j) {
         if (j->guid != c.client_ || (c.seq_ >= 0 && j->seq != c.seq_)) return false;
@@ -227,8 +229,17 @@ void PlannerService::run(const std::atomic<bool>& stop) {
       };
       bool matched = false;
       if (running_ && match(running_)) matched = running_->cancel = true;
-      for (auto& j : queue_)
-        if (match(j)) matched = j->cancel = true;
+      // A waiting request leaves the queue now: its client hears at once, not after the job
+      // ahead of it.
+      for (auto it = queue_.begin(); it != queue_.end();) {
+        if (match(*it)) {
+          matched = true;
+          unqueued.push_back(*it);
+          it = queue_.erase(it);
+        } else {
+          ++it;
+        }
+      }
       if (foreign && ++rejected_cancels_ % 100 == 1)
         log("planner", "rejected cancel: client = " + toText(c.client_) + ", seq = " + toText(c.seq_) +
                            ": from another participant than the request's");
@@ -239,6 +250,13 @@ void PlannerService::run(const std::atomic<bool>& stop) {
              (now - early_cancels_.front().received > kKeep || early_cancels_.size() >= kMaxEarly))
         early_cancels_.pop_front();
       if (!matched && !foreign && c.seq_ >= 0) early_cancels_.push_back({c.client_, c.seq_, from, now});
+      lock.unlock();
+      for (const auto& j : unqueued) {
+        const std::string why = "cancelled before planning started (it waited in the queue)";
+        log("planner", "request " + toText(j->seq) + ": " + why);
+        reply(j->guid, j->seq, j->requester, false, why, nullptr, nullptr,
+              std::chrono::duration<double>(now - j->received).count(), ReplyInfo{});
+      }
     });
     server_.waitForRequest(100ms);
   }

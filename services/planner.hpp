@@ -189,6 +189,7 @@ class PlannerService {
   // sent right after its request can be read first. Kept briefly and applied when it arrives
   // (only cancels of one request: a "cancel all" applies to what is already there).
   size_t rejected_cancels_ = 0;  // from another participant than the request's (under mutex_)
+  size_t ignored_cancels_ = 0;   // whose writer discovery no longer knows (the serving thread's)
   size_t abandoned_requests_ = 0;  // under mutex_
   struct EarlyCancel {
     uint64_t guid;

@@ -329,6 +329,15 @@ TEST_CASE("SIGTERM stops the planner within 2 s: the running request is cancelle
   CHECK(waiting.exitCode() != 0);
   CHECK(waiting.output().find("the planner is stopping") != std::string::npos);
   CHECK_FALSE(fs::exists(d / "running.json"));
+  // With no planner left, Ctrl-C ends a call's wait for the service at once, and it sends nothing.
+  Process orphan({"call", "plan", "--scene", "builtin:house", "--wait-service", "60", "--out",
+                  (d / "orphan.json").string()}, d / "orphan.log");
+  std::this_thread::sleep_for(std::chrono::seconds(2));  // past its start, into the wait
+  orphan.sendSignal(SIGINT);
+  REQUIRE(orphan.waitExit(std::chrono::seconds(5)));
+  INFO("client without a planner:\n" << orphan.output());
+  CHECK(orphan.exitCode() != 0);
+  CHECK(orphan.output().find("interrupted before the request was sent") != std::string::npos);
 }
 
 TEST_CASE("a client that gives up on its request (its timeout, Ctrl-C) cancels it: the planner stops that job "
@@ -377,6 +386,30 @@ TEST_CASE("a client that gives up on its request (its timeout, Ctrl-C) cancels i
     CHECK(call.output().find("interrupted: cancelled request 1 (the planner: cancelled during") != std::string::npos);
     CHECK_FALSE(fs::exists(d / "interrupted.json"));
     CHECK(waitForCancelled(2));
+  }
+  {  // Ctrl-C on a request that waits behind another: the planner answers it at once, not after
+     // the job ahead of it.
+    Process ahead(with(big, {"--timeout", "600", "--out", (d / "ahead.json").string()}), d / "ahead.log");
+    auto waitFor = [](Process& p, const std::string& text) {
+      const auto until = std::chrono::steady_clock::now() + std::chrono::seconds(120);
+      while (p.output().find(text) == std::string::npos && p.running() && std::chrono::steady_clock::now() < until)
+        std::this_thread::sleep_for(std::chrono::milliseconds(50));
+      return p.output().find(text) != std::string::npos;
+    };
+    REQUIRE(waitFor(ahead, "progress: "));
+    Process queued(with(big, {"--timeout", "600", "--out", (d / "queued.json").string()}), d / "queued.log");
+    REQUIRE(waitFor(queued, "sent request 1 to the planner"));
+    std::this_thread::sleep_for(std::chrono::seconds(1));  // delivered: well under 1 s on loopback
+    queued.sendSignal(SIGINT);
+    REQUIRE(queued.waitExit(std::chrono::seconds(30)));
+    INFO("queued client:\n" << queued.output() << "\nplanner:\n" << planner.output());
+    CHECK(queued.exitCode() != 0);
+    CHECK(queued.output().find("interrupted: cancelled request 1 (the planner: cancelled before planning started "
+                               "(it waited in the queue))") != std::string::npos);
+    CHECK(ahead.running());  // the job ahead goes on
+    ahead.sendSignal(SIGINT);
+    REQUIRE(ahead.waitExit(std::chrono::seconds(30)));
+    CHECK(waitForCancelled(3));
   }
   // The planner is free again: a small request is answered.
   run({"call", "plan", "--scene", "builtin:house", "--budget", "80", "--candidates", "200", "--views", "10", "--seed",

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <csignal>
 #include <cstdio>
+#include <functional>
 #include <map>
 #include <memory>
 #include <optional>
@@ -28,7 +29,14 @@ namespace {
 
 using namespace std::chrono_literals;
 std::atomic<bool> g_stop{false};
-extern "C" void onSignal(int) { g_stop = true; }
+// The first SIGINT/SIGTERM asks for a clean stop; a second one ends the process at once.
+extern "C" void onSignal(int sig) {
+  if (g_stop.exchange(true)) {
+    std::signal(sig, SIG_DFL);
+    std::raise(sig);
+  }
+}
+static_assert(std::atomic<bool>::is_always_lock_free, "g_stop is set in a signal handler");
 
 void installStop() {
   g_stop = false;
@@ -196,6 +204,7 @@ void addCallCommand(CLI::App& app) {
   cmd->add_option("--wait-service", a->wait_s, "seconds to wait for the service to appear")->capture_default_str();
   cmd->add_flag("--progress", a->progress, "print the service's progress reports");
   cmd->callback([a] {
+    installStop();
     a->request.deadline_s = a->request.plan.time_limit_s;
     if (!a->request.plan.home_m && a->flown_end) a->request.plan.home_m = a->flown_end;
     a->request.prepare.check();
@@ -211,16 +220,27 @@ void addCallCommand(CLI::App& app) {
     // go on computing a plan nobody waits for; it honours cancels from the request's participant.
     const dds::Topic<plan3d_msgs_msg_dds__Cancel_> cancel_topic(p, dds::topics::kCancel);
     const dds::Writer<plan3d_msgs_msg_dds__Cancel_> cancels(p, cancel_topic, dds::Qos());
-    installStop();
-    if (!client.waitForService(std::chrono::milliseconds(static_cast<int64_t>(a->wait_s * 1000))))
-      throw std::runtime_error("no planning service (plan3d/plan) within " + toText(a->wait_s) + " s");
-    // The planner's progress writer is discovered apart from its service endpoints; on a loaded
-    // machine that can take seconds, and a report sent before the match is lost.
-    if (a->progress) progress.waitForMatch(1, 10s);
+    // Waits in short slices, so Ctrl-C ends them at once; nothing is sent once it came.
+    auto waitUntil = [](const std::function<bool()>& done, std::chrono::steady_clock::time_point until) {
+      while (!done() && !g_stop && std::chrono::steady_clock::now() < until) std::this_thread::sleep_for(20ms);
+      return done();
+    };
+    const auto service_until =
+        std::chrono::steady_clock::now() + std::chrono::milliseconds(static_cast<int64_t>(a->wait_s * 1000));
+    const bool found = waitUntil([&] { return client.serviceMatched(); }, service_until);
+    if (g_stop) throw std::runtime_error("interrupted before the request was sent");
+    if (!found) throw std::runtime_error("no planning service (plan3d/plan) within " + toText(a->wait_s) + " s");
+    // The planner's cancel reader and progress writer are discovered apart from its service
+    // endpoints; on a loaded machine that can take seconds, and a sample sent before the match
+    // is lost (a cancel that never arrives, reports the client never sees).
+    const auto match_until = std::chrono::steady_clock::now() + 10s;
+    waitUntil([&] { return cancels.matched() > 0 && (!a->progress || progress.matched() > 0); }, match_until);
+    if (g_stop) throw std::runtime_error("interrupted before the request was sent");
     dds::Owned<plan3d_msgs_srv_dds__Plan_Request_> req;
     services::toRequest(a->request, req);
     Stopwatch w;
     const int64_t seq = client.send(*req);
+    if (a->progress) say("sent request " + toText(seq) + " to the planner");
     bool ok = false;
     std::string error, options;
     Json map_info, geo_path;
@@ -262,6 +282,8 @@ void addCallCommand(CLI::App& app) {
       throw std::runtime_error("the planner went away before replying (its request reader and reply writer left "
                                "the DDS domain after " + toText(w.seconds()) + " s): it stopped or was killed; "
                                "call again once a planner runs");
+    if (!got) got = client.waitForReply(seq, 0ms, take);  // a reply that came with the deadline
+    std::string late_note;
     if (!got) {
       const std::string why = g_stop ? "interrupted" : "no reply within " + toText(a->timeout_s) + " s";
       plan3d_msgs_msg_dds__Cancel_ cancel{client.guid(), seq};
@@ -275,9 +297,13 @@ void addCallCommand(CLI::App& app) {
         answered = client.waitForReply(seq, 20ms, take);
       if (!answered)
         throw std::runtime_error(why + ": cancelled request " + toText(seq) + "; the planner did not confirm within " +
-                                 toText(std::chrono::duration<double>(kConfirmWait).count()) + " s");
-      throw std::runtime_error(why + ": cancelled request " + toText(seq) + " (the planner: " +
-                               (ok ? std::string("a plan, status ") + toString(plan.status) + ", not written" : error) + ")");
+                                 toText(std::chrono::duration<double>(kConfirmWait).count()) + " s" +
+                                 (client.serviceMatched() ? "" : " (it left the domain)"));
+      if (!ok) throw std::runtime_error(why + ": cancelled request " + toText(seq) + " (the planner: " + error + ")");
+      // The plan was done before the cancel arrived, and the planner has published it on its
+      // topics already: it is written too, so what the client says matches what others see.
+      late_note = why + ": cancelled request " + toText(seq) + ", but the plan came first (the planner had "
+                  "published it); written";
     }
     if (!ok) throw InputError("request", "refused", error);
     Json pj = planToJson(plan, check_errors);
@@ -294,6 +320,7 @@ void addCallCommand(CLI::App& app) {
                   map_info["source"].get<std::string>().c_str(), map_info["sequence"].get<unsigned>(),
                   map_info["scans"].get<unsigned>(), a->out.c_str());
     say(line);
+    if (!late_note.empty()) say(late_note);
     say(plan.origin ? "origin " + originText(*plan.origin) + (geo_path["published"].get<bool>()
                                                                     ? "; the plan is also on rt/plan3d/geo_path (WGS84)"
                                                                     : "")

@@ -43,7 +43,8 @@ PlanGraph makePlanGraph(Preparation& prep, const PlanMethod& method, const PlanJ
   if (pattern) {
     const Job& job = prep.job();
     const std::vector<ViewPose> poses =
-        flyablePatternPoses(*method.pattern, job.roi.bounds(), job.scene.ground_z_m, o.pattern, *space.validator);
+        flyablePatternPoses(*method.pattern, job.roi.bounds(), job.scene.ground_z_m, o.pattern, *space.validator,
+                            o.pattern.look_within_m.value_or(graph_options.scoring.max_range_m));
     pg.pattern_nodes =
         addNodes(pg.copy, poses, prep.scoring().scorer->scoreAll(poses), *space.checker, graph_options.graph, true);
   }

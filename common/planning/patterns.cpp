@@ -15,6 +15,17 @@ void PatternOptions::check() const {
   if (altitude_m) requirePositive(*altitude_m, "pattern_altitude");
   if (extent_m) requirePositive(*extent_m, "pattern_extent");
   requireNonNegative(clearance_m, "pattern_clearance");
+  if (look_within_m) requirePositive(*look_within_m, "pattern_look_within");
+}
+
+Vec3 patternTarget(const Vec3& view_m, const Vec3& centre_m, double look_within_m) {
+  if ((centre_m - view_m).norm() <= look_within_m) return centre_m;
+  const Vec3 below(view_m.x(), view_m.y(), centre_m.z());
+  const double height = view_m.z() - centre_m.z();
+  if (height >= look_within_m) return below;
+  // Horizontal from the point below the view towards the centre, so the axis is look_within_m long.
+  const double across = std::sqrt(look_within_m * look_within_m - height * height);
+  return below + across * (centre_m - below).normalized();
 }
 
 std::vector<ViewPose> patternPoses(PatternKind kind, const Box3& roi, double ground, const PatternOptions& o) {
@@ -75,8 +86,9 @@ std::vector<std::pair<std::string, PatternOptions>> benchPatternSizes(PatternKin
 
 std::vector<ViewPose> flyablePatternPoses(PatternKind kind, const Box3& roi, double ground_z_m,
                                           const PatternOptions& o, const PositionValidator& validator,
-                                          double max_walk_m) {
+                                          double look_within_m, double max_walk_m) {
   o.check();
+  requirePositive(look_within_m, "pattern_look_within");
   std::vector<ViewPose> poses = patternPoses(kind, roi, ground_z_m, o);
   if (poses.empty()) return poses;
   const Vec3 centre = roi.center();
@@ -129,7 +141,7 @@ std::vector<ViewPose> flyablePatternPoses(PatternKind kind, const Box3& roi, dou
       for (double down = want.z() - res; down >= lowest_z && !found; down -= res)
         if (validator.valid(Vec3(xy.x(), xy.y(), down))) found = Vec3(xy.x(), xy.y(), down);
     }
-    if (found) flown.push_back(ViewPose::lookingAt(*found, centre));
+    if (found) flown.push_back(ViewPose::lookingAt(*found, patternTarget(*found, centre, look_within_m)));
   }
   return flown;
 }

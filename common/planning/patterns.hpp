@@ -25,6 +25,11 @@ struct PatternOptions {
   /// raised (a pattern is flown over what it looks at, never into it); lower only where the map
   /// knows no free space that high.
   double clearance_m = 5.0;
+  /// A view looks at the ROI centre where that is within this distance; farther (a block larger
+  /// than the camera's useful range, seen from its edge) it looks at the point towards the centre,
+  /// at the centre's height, this far away (straight down if even that is farther). Default: the
+  /// scoring's range (InfoParams::max_range_m), what the planner counts a view as seeing.
+  std::optional<double> look_within_m;
   void check() const;
   template <class V>
   void fields(V&& v) {
@@ -34,6 +39,10 @@ struct PatternOptions {
     v(Field{"extent_m", "pattern-extent", "meander extent (m)"}, extent_m);
     v(Field{"clearance_m", "pattern-clearance", "patterns fly this far above the highest obstacle under them (m)"},
       clearance_m);
+    v(Field{"look_within_m", "pattern-look-within",
+            "a pattern view looks at the ROI centre if this close, else at the point towards it this far (m); "
+            "default: the scoring range"},
+      look_within_m);
   }
 };
 
@@ -51,11 +60,15 @@ std::vector<std::pair<std::string, PatternOptions>> benchPatternSizes(PatternKin
 /// the flight area's ceiling); then each view is moved to the nearest safe position above it,
 /// below it (never lower than the drone's box clear of the ROI's top: the map knows free space only
 /// as far as the initial scan saw it), or towards the ROI centre (each up to max_walk_m; by default
-/// as far as the centre and the ceiling), looking at the ROI centre. Views with no safe position
-/// are dropped.
+/// as far as the centre and the ceiling), looking at patternTarget. Views with no safe position
+/// are dropped. `look_within_m`: options.look_within_m if given (the caller's default otherwise).
 std::vector<ViewPose> flyablePatternPoses(PatternKind kind, const Box3& roi, double ground_z_m,
                                           const PatternOptions& options, const PositionValidator& validator,
-                                          double max_walk_m = 1e9);
+                                          double look_within_m, double max_walk_m = 1e9);
+
+/// Where a pattern view at `view_m` looks: `centre_m` if it is within `look_within_m`, else the
+/// point towards it at its height that far away, or straight down where even that is too far.
+Vec3 patternTarget(const Vec3& view_m, const Vec3& centre_m, double look_within_m);
 
 /// The closed tour through the pattern's nodes in pattern order, rotated to start at the node
 /// nearest `near`; as many views as fit the budget: the whole pattern evenly thinned out if that

@@ -6,28 +6,43 @@
 #include "house_fixture.hpp"
 #include "pipeline/plan_job.hpp"
 #include "planning/patterns.hpp"
+#include "scoring/information.hpp"
 
 using namespace plan3d;
 
 namespace {
 
 // Every size the bench flies of every pattern: inside the flight area, in safe space, above the
-// ROI, and (nearly) all of its views kept.
+// ROI, (nearly) all of its views kept, and each looking towards the ROI centre at a point no
+// farther than `look_within_m` (the centre itself where that is close enough).
 void checkFlyable(const Job& job, const PositionValidator& validator) {
   const Box3 roi = job.roi.bounds();
+  const Vec3 centre = roi.center();
   const Box3& bounds = validator.space().bounds;
+  const double look_within_m = InfoParams().max_range_m;  // what plan3d plan passes by default
   for (PatternKind kind : {PatternKind::kCircle, PatternKind::kMeander, PatternKind::kHemisphere}) {
     for (const auto& [name, options] : benchPatternSizes(kind, "pattern", roi, job.scene.ground_z_m)) {
       INFO(name << " (kind " << static_cast<int>(kind) << ")");
-      const std::vector<ViewPose> poses = flyablePatternPoses(kind, roi, job.scene.ground_z_m, options, validator);
+      const std::vector<ViewPose> poses =
+          flyablePatternPoses(kind, roi, job.scene.ground_z_m, options, validator, look_within_m);
       CHECK(poses.size() >= static_cast<size_t>(0.9 * options.views));
       double lowest = INFINITY;
       for (const ViewPose& p : poses) {
         CHECK(validator.valid(p.position_m));
         CHECK(bounds.contains(p.position_m));
         lowest = std::min(lowest, p.position_m.z());
-        // It looks at the ROI.
-        CHECK(p.forward().dot((roi.center() - p.position_m).normalized()) > 0.99);
+        const Vec3 to_centre = centre - p.position_m;
+        const Vec3 f = p.forward();
+        if (to_centre.norm() <= look_within_m) {
+          CHECK(f.dot(to_centre.normalized()) > 0.99);  // the centre itself
+          continue;
+        }
+        // Farther: down and towards the centre, its axis meeting the centre's height within reach.
+        REQUIRE(f.z() < 0);
+        const double axis_m = (p.position_m.z() - centre.z()) / -f.z();
+        CHECK(axis_m <= look_within_m + 1e-6);
+        const Vec2 horizontal = f.head<2>();
+        if (horizontal.norm() > 1e-6) CHECK(horizontal.normalized().dot(to_centre.head<2>().normalized()) > 0.99);
       }
       // Above everything in the ROI, with the drone's box (the clearance where the map knows it free).
       CHECK(lowest > roi.max_m.z() + validator.halfExtent().z());
@@ -54,6 +69,23 @@ TEST_CASE("patterns fly above the house, inside the flight area, as much as the 
   CHECK(half.plan.length_m <= o.budget.value + 1e-6);
   CHECK(half.plan.captures() >= 6);
   CHECK(half.plan.captures() < all.plan.captures());
+}
+
+TEST_CASE("a pattern view farther from the ROI centre than its reach looks down towards it, within reach",
+          "[planning]") {
+  const Vec3 centre(0, 0, 10);
+  // Within reach: the centre.
+  CHECK((patternTarget(Vec3(30, 0, 30), centre, 60) - centre).norm() < 1e-9);
+  // 120 m out, 20 m above the centre's height: the axis is 60 m long, towards the centre.
+  const Vec3 view(120, 0, 30), t = patternTarget(view, centre, 60);
+  CHECK((t - view).norm() == Approx(60));
+  CHECK(t.z() == Approx(10));
+  CHECK(t.x() < view.x());
+  CHECK(t.y() == Approx(0).margin(1e-9));
+  // Higher than the reach: straight down.
+  const Vec3 high(120, 0, 100), down = patternTarget(high, centre, 60);
+  CHECK(down.x() == Approx(120));
+  CHECK(down.z() == Approx(10));
 }
 
 // Hidden from the plain listing: CTest runs it once per city window, with PLAN3D_SCENE_FILE set.

@@ -5,7 +5,8 @@ cell the mean and min-max over candidate seeds x depth-noise seeds; a method is 
 its minimum beats every other method's maximum, otherwise the leaders are a tie.
 
   bench/protocol.py SCENE OUT_DIR [--seeds 1,2,3] [--noise-seeds 1,2] [--budgets B1,B2,B3]
-                    [--methods m1,m2,...] [--add-methods m1,...] [--grid 50,100,...] [--report-only]
+                    [--methods m1,m2,...] [--add-methods m1,...] [--redo-methods m1,...]
+                    [--grid 50,100,...] [--report-only]
   bench/protocol.py --self-test      # the bold / tie rule on made-up cells
 
 Steps (each skipped when its output is already there, so an interrupted run resumes):
@@ -16,6 +17,9 @@ Steps (each skipped when its output is already there, so an interrupted run resu
      --add-methods runs more methods into each cell's added/ folder afterwards (the same graph,
      seeds and budget; e.g. the MILPs, `milp,milp+improved`, on a finished run), and the report
      reads them with the cell's own rows (every cell must have them, else it stops);
+     --redo-methods re-runs methods of the run into each cell's redo/ folder (e.g. the patterns
+     after a change to them: `circle,meander,hemisphere`), whose rows replace the cell's own rows
+     of the same name (the graph methods' rows, which do not depend on them, stay);
   4. OUT_DIR/protocol.md and protocol.txt: the tables and the verdicts.
 Needs a Release build (build/bin).
 """
@@ -96,11 +100,13 @@ def find_budgets(curve):
 
 
 ADDED = "added"  # a cell's sub-folder for --add-methods
+REDO = "redo"  # a cell's sub-folder for --redo-methods: its rows replace the cell's own
 
 
 def cell_results(cell):
     """[(method label, {metric: value})] of one cell: its own results.csv and, where there, the
-    methods added later (added/results.csv). A method in both is an error."""
+    methods added later (added/results.csv). A method in both is an error. Rows re-run later
+    (redo/results.csv) replace the rows of the same name, which must exist."""
     out = []
     for path in [os.path.join(cell, "results.csv"), os.path.join(cell, ADDED, "results.csv")]:
         if not os.path.exists(path):
@@ -110,6 +116,14 @@ def cell_results(cell):
                 if any(r["method"] == m for m, _ in out):
                     sys.exit(f"protocol: {path} repeats method {r['method']!r}")
                 out.append((r["method"], {m: float(r[m]) for m in METRICS}))
+    redo = os.path.join(cell, REDO, "results.csv")
+    if os.path.exists(redo):
+        with open(redo) as f:
+            for r in csv.DictReader(f):
+                at = [i for i, (m, _) in enumerate(out) if m == r["method"]]
+                if not at:
+                    sys.exit(f"protocol: {redo} re-runs {r['method']!r}, which the cell does not have")
+                out[at[0]] = (r["method"], {m: float(r[m]) for m in METRICS})
     return out
 
 
@@ -121,14 +135,15 @@ def bench_cell(scene, graph, seed, noise, budget, methods, out_dir):
         os.path.join(out_dir, "bench.txt"))
 
 
-def bench_runs(scene, out, seeds, noise_seeds, budgets, methods, added=(), allow_run=True):
+def bench_runs(scene, out, seeds, noise_seeds, budgets, methods, added=(), allow_run=True, redo=()):
     rows = []  # (seed, noise, budget, method label, {metric: value})
     for seed in seeds:
         graph = graph_file(scene, out, seed, allow_run)
         for noise in noise_seeds:
             for budget in budgets:
                 cell = os.path.join(out, f"seed{seed}_noise{noise}_{budget:g}m")
-                for to_run, where in [(methods, cell), (added, os.path.join(cell, ADDED))]:
+                for to_run, where in [(methods, cell), (added, os.path.join(cell, ADDED)),
+                                      (redo, os.path.join(cell, REDO))]:
                     results = os.path.join(where, "results.csv")
                     if to_run and not os.path.exists(results):
                         if not allow_run:
@@ -210,6 +225,17 @@ def self_test():
             raise AssertionError("a method in both results files was accepted")
         except SystemExit:
             pass
+        # A re-run row replaces the cell's own; one the cell does not have is refused.
+        os.remove(os.path.join(cell, ADDED, "results.csv"))
+        os.makedirs(os.path.join(cell, REDO))
+        open(os.path.join(cell, REDO, "results.csv"), "w").write(head + "cost-benefit,50,40,30,20\n")
+        assert cell_results(cell) == [("cost-benefit", dict(zip(METRICS, [50.0, 40.0, 30.0, 20.0])))], cell_results(cell)
+        open(os.path.join(cell, REDO, "results.csv"), "w").write(head + "small circle,50,40,30,20\n")
+        try:
+            cell_results(cell)
+            raise AssertionError("a re-run of a method the cell lacks was accepted")
+        except SystemExit:
+            pass
     print("protocol: self-test passed")
 
 
@@ -231,10 +257,10 @@ def timing(out, seeds, noise_seeds, budgets):
     curve = last_seconds(os.path.join(out, "curve", "bench_planner.txt"), r"\(([0-9.]+) s total\)")
 
     def cell_seconds(cell):
-        """A cell's bench, plus the bench of methods added to it later (--add-methods) where run."""
-        own, added = (last_seconds(os.path.join(cell, *sub, "bench.txt"), r"\(([0-9.]+) s\)\s*$")
-                      for sub in [(), (ADDED,)])
-        return None if own is None else own + (added or 0)
+        """A cell's bench, plus the benches of methods added to it or re-run later, where run."""
+        own, *later = (last_seconds(os.path.join(cell, *sub, "bench.txt"), r"\(([0-9.]+) s\)\s*$")
+                       for sub in [(), (ADDED,), (REDO,)])
+        return None if own is None else own + sum(t or 0 for t in later)
 
     cells = [cell_seconds(os.path.join(out, f"seed{s}_noise{n}_{b:g}m"))
              for s in seeds for n in noise_seeds for b in budgets]
@@ -263,11 +289,33 @@ def scoring_note(out, seeds):
     return f" Graphs scored with unknown-voxel rule {rule}, factor {factor} (`plan3d graph` logs)."
 
 
+def redo_note(out, seeds, noise_seeds, budgets):
+    """What the cells' redo/ folders replaced: in every cell or in none (a mix would compare a
+    method's old rows in some runs with its new ones in others)."""
+    redone = {}
+    for s in seeds:
+        for n in noise_seeds:
+            for b in budgets:
+                path = os.path.join(out, f"seed{s}_noise{n}_{b:g}m", REDO, "results.csv")
+                if os.path.exists(path):
+                    with open(path) as f:
+                        redone[(s, n, b)] = [r["method"] for r in csv.DictReader(f)]
+    total = len(seeds) * len(noise_seeds) * len(budgets)
+    if not redone:
+        return ""
+    if len(redone) != total or len({tuple(m) for m in redone.values()}) != 1:
+        sys.exit(f"protocol: {len(redone)} of {total} cells have re-run rows (redo/), or not the same methods: "
+                 "finish --redo-methods")
+    return (f" The rows of {', '.join(next(iter(redone.values())))} were re-run in every cell (redo/, "
+            f"--redo-methods) after a change to them, replacing the first run's.")
+
+
 def report(scene, out, rows, budgets, seeds, noise_seeds, budget_note):
     md = [f"Scene `{scene}`: every cell the mean (min-max) over candidate seeds {seeds} x depth-noise seeds "
           f"{noise_seeds} ({len(seeds) * len(noise_seeds)} runs). **Bold**: its minimum beats every other "
           f"method's maximum; *tie*: no method is outside the others' spread, and this one's range reaches "
-          f"the best minimum. {budget_note}{scoring_note(out, seeds)}", ""]
+          f"the best minimum. {budget_note}{scoring_note(out, seeds)}{redo_note(out, seeds, noise_seeds, budgets)}",
+          ""]
     claims = []
     for budget in budgets:
         cells = cells_at(rows, budget)
@@ -321,6 +369,8 @@ def main():
     ap.add_argument("--budgets", default="")
     ap.add_argument("--methods", default=",".join(DEFAULT_METHODS))
     ap.add_argument("--add-methods", default="", help="more methods, run into each cell's added/ folder")
+    ap.add_argument("--redo-methods", default="", help="methods re-run into each cell's redo/ folder, replacing "
+                    "the cell's rows of the same name")
     ap.add_argument("--grid", default="50,100,150,200,300,450,600,900,1200,1500,2000,3000")
     ap.add_argument("--report-only", action="store_true")
     ap.add_argument("--budgets-only", action="store_true", help="find the budgets (step 1), print them, stop")
@@ -346,7 +396,9 @@ def main():
     both = sorted(set(added) & set(a.methods.split(",")))
     if both:  # refused before any bench runs, not after (cell_results would refuse the merge)
         sys.exit(f"protocol: --add-methods repeats --methods' {', '.join(both)}")
-    rows = bench_runs(a.scene, a.out, seeds, noise_seeds, budgets, a.methods.split(","), added, not a.report_only)
+    redo = [m for m in a.redo_methods.split(",") if m]
+    rows = bench_runs(a.scene, a.out, seeds, noise_seeds, budgets, a.methods.split(","), added, not a.report_only,
+                      redo)
     report(a.scene, a.out, rows, budgets, seeds, noise_seeds, note)
 
 

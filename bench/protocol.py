@@ -213,6 +213,14 @@ def self_test():
     assert compare([1, 1.5], [2, 3]) == "loses to"
     # A cell's added methods are read with its own; a method in both is refused.
     import tempfile
+
+    def refused(cell, why):
+        try:
+            cell_results(cell)
+        except SystemExit:
+            return
+        raise AssertionError(why)
+
     with tempfile.TemporaryDirectory() as cell:
         os.makedirs(os.path.join(cell, ADDED))
         head = "method," + ",".join(METRICS) + "\n"
@@ -220,22 +228,14 @@ def self_test():
         open(os.path.join(cell, ADDED, "results.csv"), "w").write(head + "milp,91,81,71,101\n")
         assert [m for m, _ in cell_results(cell)] == ["cost-benefit", "milp"], cell_results(cell)
         open(os.path.join(cell, ADDED, "results.csv"), "w").write(head + "cost-benefit,91,81,71,101\n")
-        try:
-            cell_results(cell)
-            raise AssertionError("a method in both results files was accepted")
-        except SystemExit:
-            pass
+        refused(cell, "a method in both results files was accepted")
         # A re-run row replaces the cell's own; one the cell does not have is refused.
         os.remove(os.path.join(cell, ADDED, "results.csv"))
         os.makedirs(os.path.join(cell, REDO))
         open(os.path.join(cell, REDO, "results.csv"), "w").write(head + "cost-benefit,50,40,30,20\n")
         assert cell_results(cell) == [("cost-benefit", dict(zip(METRICS, [50.0, 40.0, 30.0, 20.0])))], cell_results(cell)
         open(os.path.join(cell, REDO, "results.csv"), "w").write(head + "small circle,50,40,30,20\n")
-        try:
-            cell_results(cell)
-            raise AssertionError("a re-run of a method the cell lacks was accepted")
-        except SystemExit:
-            pass
+        refused(cell, "a re-run of a method the cell lacks was accepted")
     print("protocol: self-test passed")
 
 

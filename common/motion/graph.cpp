@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <nanoflann.hpp>
 #include <queue>
+#include <set>
 
 #include "core/error.hpp"
 #include "core/timer.hpp"
@@ -268,6 +269,43 @@ std::vector<uint32_t> addNodes(ViewpointGraph& graph, const std::vector<ViewPose
   std::vector<uint32_t> ids(views.size());
   for (size_t t = 0; t < views.size(); ++t) ids[t] = static_cast<uint32_t>(first + t);
   return ids;
+}
+
+size_t joinNearestStraight(ViewpointGraph& graph, const std::vector<uint32_t>& nodes, int k,
+                           const MotionChecker& checker, double alpha) {
+  if (k < 1) throw InputError("k", toText(k), "must be at least 1");
+  for (uint32_t v : nodes)
+    if (v >= graph.nodeCount()) throw InputError("nodes", toText(v), "is not a node of the graph");
+  auto key = [](uint32_t x, uint32_t y) { return std::make_pair(std::min(x, y), std::max(x, y)); };
+  std::set<std::pair<uint32_t, uint32_t>> pairs;
+  for (const GraphEdge& e : graph.edges) pairs.insert(key(e.a, e.b));
+  // The candidate pairs: each node's k nearest (a few hundred pattern views: all pairs is cheap).
+  std::vector<std::pair<uint32_t, uint32_t>> wanted;
+  for (uint32_t a : nodes) {
+    std::vector<std::pair<double, uint32_t>> by_distance;
+    for (uint32_t b : nodes)
+      if (b != a) by_distance.push_back({(graph.views[a].position_m - graph.views[b].position_m).squaredNorm(), b});
+    const size_t keep = std::min(by_distance.size(), static_cast<size_t>(k));
+    std::partial_sort(by_distance.begin(), by_distance.begin() + static_cast<long>(keep), by_distance.end());
+    for (size_t i = 0; i < keep; ++i)
+      if (pairs.insert(key(a, by_distance[i].second)).second) wanted.push_back(key(a, by_distance[i].second));
+  }
+  std::vector<char> free(wanted.size(), 0);
+  tbb::parallel_for(size_t(0), wanted.size(), [&](size_t i) {
+    const auto [a, b] = wanted[i];
+    free[i] = matchable(graph.observations[a].coarseCells(), graph.observations[b].coarseCells(), alpha) &&
+              checker.segmentValid(graph.views[a].position_m, graph.views[b].position_m);
+  });
+  size_t added = 0;
+  for (size_t i = 0; i < wanted.size(); ++i) {
+    if (!free[i]) continue;
+    const auto [a, b] = wanted[i];
+    graph.edges.push_back(
+        {a, b, static_cast<float>((graph.views[a].position_m - graph.views[b].position_m).norm()), GraphEdge::kStraight});
+    ++added;
+  }
+  graph.finalize();
+  return added;
 }
 
 TravelDistances::TravelDistances(const ViewpointGraph& graph, size_t max_cached_sources)

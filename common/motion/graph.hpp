@@ -114,6 +114,13 @@ std::vector<uint32_t> addNodes(ViewpointGraph& graph, const std::vector<ViewPose
                                std::vector<ViewObservations> observations, const MotionChecker& checker,
                                const GraphParams& params, bool require_matchable);
 
+/// Joins each of `nodes` to its `k` nearest among them by a straight line where the two are
+/// matchable (Eq. 8, `alpha`) and the checker finds the line free: a pattern flown view to view
+/// (the graph's K nearest of a pattern view are its dense candidates, rarely the next pattern
+/// view). Pairs already joined are skipped. Returns the edges added; the graph is finalized.
+size_t joinNearestStraight(ViewpointGraph& graph, const std::vector<uint32_t>& nodes, int k,
+                           const MotionChecker& checker, double alpha);
+
 /// Shortest travel distances along the graph's motions (Dijkstra), from a source to every node,
 /// computed on demand and cached (up to max_cached_sources, least recently used dropped).
 /// Thread safe.

@@ -47,6 +47,8 @@ PlanGraph makePlanGraph(Preparation& prep, const PlanMethod& method, const PlanJ
                             o.pattern.look_within_m.value_or(graph_options.scoring.max_range_m));
     pg.pattern_nodes =
         addNodes(pg.copy, poses, prep.scoring().scorer->scoreAll(poses), *space.checker, graph_options.graph, true);
+    // Flown view to view: each joined to its nearest matchable pattern views where the line is free.
+    joinNearestStraight(pg.copy, pg.pattern_nodes, kPatternNeighbours, *space.checker, graph_options.graph.alpha);
   }
   return pg;
 }

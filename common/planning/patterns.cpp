@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <map>
 
 #include "core/error.hpp"
 #include "planning/optimizers.hpp"
@@ -22,9 +23,12 @@ Vec3 patternTarget(const Vec3& view_m, const Vec3& centre_m, double look_within_
   if ((centre_m - view_m).norm() <= look_within_m) return centre_m;
   const Vec3 below(view_m.x(), view_m.y(), centre_m.z());
   const double height = view_m.z() - centre_m.z();
+  if (height <= 0) return centre_m;  // not above it: nothing nearer to look at
   if (height >= look_within_m) return below;
-  // Horizontal from the point below the view towards the centre, so the axis is look_within_m long.
-  const double across = std::sqrt(look_within_m * look_within_m - height * height);
+  // Oblique at 45 deg (as mapping tools fly an area larger than the camera's range: across = height),
+  // steeper where that axis would be longer than look_within_m. (Never past the centre: that is
+  // farther across than the reach allows.)
+  const double across = std::min(height, std::sqrt(look_within_m * look_within_m - height * height));
   return below + across * (centre_m - below).normalized();
 }
 
@@ -60,26 +64,41 @@ std::vector<ViewPose> patternPoses(PatternKind kind, const Box3& roi, double gro
 }
 
 std::vector<std::pair<std::string, PatternOptions>> benchPatternSizes(PatternKind kind, const std::string& name,
-                                                                      const Box3& roi, double ground) {
+                                                                      const Box3& roi, double ground,
+                                                                      double look_within_m) {
+  requirePositive(look_within_m, "pattern_look_within");
   const double top = roi.max_m.z() - ground;
+  // The large sizes' height above the roof grows with the ROI, up to half the reach: higher, a
+  // block wider than the camera's range is seen from too far to reconstruct.
+  auto above_top = [&](double want_m) { return std::min(want_m, std::max(8.0, 0.5 * look_within_m)); };
   const double diag_xy = roi.size().head<2>().norm(), extent = std::max(roi.size().x(), roi.size().y());
+  // Neighbouring views no farther apart than a quarter of the reach (15 m by default: some 60%
+  // overlap at the 45 deg look over a block wider than the reach), so a large ROI gets more views
+  // than the counts below, up to kMaxBenchPatternViews.
+  const double spacing_m = 0.25 * look_within_m;
+  auto views = [&](int at_least, double needed) {
+    return static_cast<int>(std::clamp(std::ceil(needed), double(at_least), double(std::max(at_least, kMaxBenchPatternViews))));
+  };
   PatternOptions small, large;
   if (kind == PatternKind::kCircle) {
-    small.views = large.views = 48;
     small.radius_m = 0.5 * diag_xy + 4;
     small.altitude_m = top + 4;
     large.radius_m = 0.5 * diag_xy + std::max(8.0, 0.25 * extent);
-    large.altitude_m = top + std::max(8.0, 0.25 * extent);
+    large.altitude_m = top + above_top(std::max(8.0, 0.25 * extent));
+    for (PatternOptions* o : {&small, &large}) o->views = views(48, 2 * kPi * *o->radius_m / spacing_m);
   } else if (kind == PatternKind::kMeander) {
-    small.views = large.views = 48;
     small.altitude_m = top + 5;
     small.extent_m = roi.size().head<2>().maxCoeff() + 4;
-    large.altitude_m = top + std::max(10.0, 0.3 * extent);
+    large.altitude_m = top + above_top(std::max(10.0, 0.3 * extent));
     large.extent_m = extent + 10;
+    for (PatternOptions* o : {&small, &large}) o->views = views(48, std::pow(*o->extent_m / spacing_m + 1, 2));
   } else {
-    small.views = large.views = 60;
     small.radius_m = 0.5 * roi.size().norm() + 4;
     large.radius_m = 0.5 * roi.size().norm() + 12;
+    // The spiral's band (15-75 deg elevation) has area 2 pi r^2 (sin 75 - sin 15).
+    for (PatternOptions* o : {&small, &large})
+      o->views = views(60, 2 * kPi * std::pow(*o->radius_m, 2) * (std::sin(degToRad(75)) - std::sin(degToRad(15))) /
+                               (spacing_m * spacing_m));
   }
   return {{"small " + name, small}, {"large " + name, large}};
 }
@@ -151,39 +170,61 @@ ViewpointPath patternTour(const PlanningProblem& base, const std::vector<uint32_
   ViewpointPath path;
   path.method = "pattern";
   if (nodes.empty()) return path;
+  // Only views joined to each other can be flown in one tour: those of the graph component that
+  // holds the most of them (of equals, the one nearest `near`), from its view nearest `near`.
+  std::map<uint32_t, size_t> in_component;
+  for (uint32_t v : nodes) ++in_component[g.componentOf(v)];
   size_t start_i = 0;
   double best = INFINITY;
   for (size_t i = 0; i < nodes.size(); ++i) {
     const double d = (g.views[nodes[i]].position_m - near).norm();
-    if (d < best) {
+    const size_t count = in_component[g.componentOf(nodes[i])], best_count = in_component[g.componentOf(nodes[start_i])];
+    if (count > best_count || (count == best_count && d < best)) {
       best = d;
       start_i = i;
     }
   }
-  // Only nodes connected to the first one can be flown in one tour.
   std::vector<uint32_t> ring;
   for (size_t k = 0; k < nodes.size(); ++k) {
     const uint32_t v = nodes[(start_i + k) % nodes.size()];
-    if (std::isfinite(base.travel.between(nodes[start_i], v))) ring.push_back(v);
+    if (g.componentOf(v) == g.componentOf(nodes[start_i])) ring.push_back(v);
   }
   PlanningProblem p = base;
   p.start = p.end = ring[0];
   // As many views as fit: the whole pattern thinned out evenly, else the longest stretch of it
   // from the start (a thinned circle is as long as the full one: half the budget flies half of it).
-  auto fits = [&](std::vector<uint32_t> views) {
+  // Each form's count is found by bisection (more of its views cost more travel).
+  auto tour = [&](std::vector<uint32_t> views) -> std::optional<std::vector<uint32_t>> {
     views.push_back(ring[0]);
     ViewpointPath trial;
     trial.views = std::move(views);
     twoOpt(p, &trial);
-    if (pathCost(p, trial.views) > p.budget_m) return false;
-    path.views = trial.views;
-    return true;
+    if (pathCost(p, trial.views) > p.budget_m) return std::nullopt;
+    return trial.views;
   };
-  for (size_t count = ring.size(); count >= 1; --count) {
-    std::vector<uint32_t> thinned, stretch(ring.begin(), ring.begin() + static_cast<long>(count));
-    for (size_t k = 0; k < count; ++k) thinned.push_back(ring[(k * ring.size()) / count]);
-    if (fits(thinned) || fits(stretch)) break;
-  }
+  auto thinned = [&](size_t count) {
+    std::vector<uint32_t> views;
+    for (size_t k = 0; k < count; ++k) views.push_back(ring[(k * ring.size()) / count]);
+    return views;
+  };
+  auto stretch = [&](size_t count) { return std::vector<uint32_t>(ring.begin(), ring.begin() + static_cast<long>(count)); };
+  auto most = [&](auto make) {
+    std::pair<size_t, std::vector<uint32_t>> best{0, {}};
+    size_t lo = 0, hi = ring.size();  // the answer is in [lo, hi]; lo views are known to fit
+    while (lo < hi) {
+      const size_t mid = (lo + hi + 1) / 2;
+      if (auto views = tour(make(mid))) {
+        lo = mid;
+        best = {mid, std::move(*views)};
+      } else {
+        hi = mid - 1;
+      }
+    }
+    return best;
+  };
+  auto by_thinning = most(thinned);
+  auto by_stretch = by_thinning.first == ring.size() ? decltype(by_thinning){} : most(stretch);
+  path.views = by_stretch.first > by_thinning.first ? by_stretch.second : by_thinning.second;
   if (path.views.empty()) path.views = {ring[0], ring[0]};
   finishPath(p, &path);
   return path;

@@ -1,6 +1,7 @@
 #include <catch2/catch.hpp>
 #include <filesystem>
 #include <fstream>
+#include <set>
 #include <sstream>
 
 #include "core/error.hpp"
@@ -76,6 +77,45 @@ TEST_CASE("RRT* finds a way around an obstacle, deterministically for a seed", "
   grid.fill(Eigen::Vector3i(49, 0, 0), Eigen::Vector3i(50, 99, 49), VoxelState::kOccupied);
   const PositionValidator closed(grid, space, DroneModel());
   CHECK_FALSE(planRrtStar(MotionChecker(closed, 0.1), a, b, p, 42).has_value());
+}
+
+TEST_CASE("pattern views are joined to their nearest matchable ones by free straight lines only", "[motion]") {
+  // The free 20 x 20 x 10 m box with a wall across x = 10 m up to 6 m.
+  VoxelGrid grid(Eigen::Vector3i(100, 100, 50), Eigen::Vector3i::Constant(VoxelGrid::kKeyOffset), 0.2, VoxelState::kFree);
+  grid.fill(Eigen::Vector3i(49, 0, 0), Eigen::Vector3i(50, 99, 29), VoxelState::kOccupied);
+  FlightSpace space;
+  space.bounds = Box3(Vec3(0, 0, 0), Vec3(20, 20, 10));
+  space.min_altitude_m = 1;
+  const PositionValidator validator(grid, space, DroneModel());
+  const MotionChecker checker(validator, 0.1);
+  ViewpointGraph g;
+  auto add = [&](const Vec3& p, std::vector<uint32_t> cells) {
+    ViewPose pose;
+    pose.position_m = p;
+    g.views.push_back(pose);
+    g.observations.emplace_back(std::vector<std::pair<uint32_t, float>>{}, cells, 1.0);
+  };
+  add(Vec3(5, 5, 3), {1, 2, 3, 4});    // 0
+  add(Vec3(5, 8, 3), {2, 3, 4, 5});    // 1: matches 0, line free
+  add(Vec3(15, 5, 3), {1, 2, 3, 4});   // 2: matches 0, but the wall is between
+  add(Vec3(5, 11, 3), {7, 8, 9});      // 3: near 1, sees nothing of what it sees
+  add(Vec3(5, 14, 3), {7, 8, 9, 10});  // 4: matches 3
+  g.finalize();
+  CHECK(joinNearestStraight(g, {0, 1, 2, 3, 4}, 2, checker, 0.4) == 2);
+  std::set<std::pair<uint32_t, uint32_t>> joined;
+  for (const GraphEdge& e : g.edges) {
+    joined.insert({std::min(e.a, e.b), std::max(e.a, e.b)});
+    CHECK(e.path == GraphEdge::kStraight);
+    CHECK(e.length_m == Approx((g.views[e.a].position_m - g.views[e.b].position_m).norm()));
+  }
+  CHECK(joined == std::set<std::pair<uint32_t, uint32_t>>{{0, 1}, {3, 4}});
+  CHECK(g.componentOf(0) == g.componentOf(1));
+  CHECK(g.componentOf(0) != g.componentOf(2));
+  // Again: nothing new (pairs already joined are skipped); a node that is not in the graph is an error.
+  CHECK(joinNearestStraight(g, {0, 1, 2, 3, 4}, 2, checker, 0.4) == 0);
+  CHECK(g.edges.size() == 2);
+  CHECK_THROWS_WITH(joinNearestStraight(g, {0, 9}, 2, checker, 0.4), Catch::Contains("nodes"));
+  CHECK_THROWS_WITH(joinNearestStraight(g, {0, 1}, 0, checker, 0.4), Catch::Contains("k"));
 }
 
 TEST_CASE("travel distances are shortest paths over the motions", "[motion]") {

@@ -14,14 +14,15 @@ namespace {
 
 // Every size the bench flies of every pattern: inside the flight area, in safe space, above the
 // ROI, (nearly) all of its views kept, and each looking towards the ROI centre at a point no
-// farther than `look_within_m` (the centre itself where that is close enough).
+// farther than `look_within_m` (the centre itself where that is close enough, else 45 deg down or
+// steeper).
 void checkFlyable(const Job& job, const PositionValidator& validator) {
   const Box3 roi = job.roi.bounds();
   const Vec3 centre = roi.center();
   const Box3& bounds = validator.space().bounds;
   const double look_within_m = InfoParams().max_range_m;  // what plan3d plan passes by default
   for (PatternKind kind : {PatternKind::kCircle, PatternKind::kMeander, PatternKind::kHemisphere}) {
-    for (const auto& [name, options] : benchPatternSizes(kind, "pattern", roi, job.scene.ground_z_m)) {
+    for (const auto& [name, options] : benchPatternSizes(kind, "pattern", roi, job.scene.ground_z_m, look_within_m)) {
       INFO(name << " (kind " << static_cast<int>(kind) << ")");
       const std::vector<ViewPose> poses =
           flyablePatternPoses(kind, roi, job.scene.ground_z_m, options, validator, look_within_m);
@@ -37,8 +38,10 @@ void checkFlyable(const Job& job, const PositionValidator& validator) {
           CHECK(f.dot(to_centre.normalized()) > 0.99);  // the centre itself
           continue;
         }
-        // Farther: down and towards the centre, its axis meeting the centre's height within reach.
+        // Farther: down (45 deg or steeper) and towards the centre, its axis meeting the centre's
+        // height within reach.
         REQUIRE(f.z() < 0);
+        CHECK(-f.z() >= std::sin(degToRad(45)) - 1e-6);
         const double axis_m = (p.position_m.z() - centre.z()) / -f.z();
         CHECK(axis_m <= look_within_m + 1e-6);
         const Vec2 horizontal = f.head<2>();
@@ -71,17 +74,21 @@ TEST_CASE("patterns fly above the house, inside the flight area, as much as the 
   CHECK(half.plan.captures() < all.plan.captures());
 }
 
-TEST_CASE("a pattern view farther from the ROI centre than its reach looks down towards it, within reach",
+TEST_CASE("a pattern view farther from the ROI centre than its reach looks down towards it at 45 deg, within reach",
           "[planning]") {
   const Vec3 centre(0, 0, 10);
   // Within reach: the centre.
   CHECK((patternTarget(Vec3(30, 0, 30), centre, 60) - centre).norm() < 1e-9);
-  // 120 m out, 20 m above the centre's height: the axis is 60 m long, towards the centre.
+  // 120 m out, 20 m above the centre's height: 45 deg down towards the centre.
   const Vec3 view(120, 0, 30), t = patternTarget(view, centre, 60);
-  CHECK((t - view).norm() == Approx(60));
-  CHECK(t.z() == Approx(10));
-  CHECK(t.x() < view.x());
+  CHECK(t.x() == Approx(100));
   CHECK(t.y() == Approx(0).margin(1e-9));
+  CHECK(t.z() == Approx(10));
+  // 50 m above it: 45 deg would reach the centre's height 71 m away; steeper, so the axis is 60 m.
+  const Vec3 mid(120, 0, 60), steep = patternTarget(mid, centre, 60);
+  CHECK((steep - mid).norm() == Approx(60));
+  CHECK(steep.z() == Approx(10));
+  CHECK(steep.x() < mid.x());
   // Higher than the reach: straight down.
   const Vec3 high(120, 0, 100), down = patternTarget(high, centre, 60);
   CHECK(down.x() == Approx(120));
@@ -96,4 +103,27 @@ TEST_CASE("patterns fly above a city window, inside the flight area", "[.][share
   o.site.scene = path;
   Preparation prep(o);
   checkFlyable(prep.job(), *prep.space().validator);
+  // Flown: with budget to spare, each size of each pattern flies a tour of several views (those of
+  // its largest joined group; on a city block at 500 candidates that is still far from all of its
+  // flyable views, as neighbours are often not matchable or have unknown space between them), and
+  // its plan passes the recheck.
+  const Box3 roi = prep.job().roi.bounds();
+  const double look_within_m = InfoParams().max_range_m;
+  for (const char* method : {"circle", "meander", "hemisphere"}) {
+    const PlanMethod& m = findPlanMethod(method);
+    for (const auto& [name, size] : benchPatternSizes(*m.pattern, method, roi, prep.job().scene.ground_z_m, look_within_m)) {
+      INFO(name);
+      const size_t flyable =
+          flyablePatternPoses(*m.pattern, roi, prep.job().scene.ground_z_m, size, *prep.space().validator, look_within_m)
+              .size();
+      PlanJobOptions plan;
+      plan.method = method;
+      plan.pattern = size;
+      plan.budget = {Budget::Kind::kDistance, 100000.0};
+      const PlanJobResult r = planJob(prep, plan);
+      CHECK(r.check_errors.empty());
+      CHECK(flyable >= 0.9 * size.views);
+      CHECK(r.plan.captures() >= 3);
+    }
+  }
 }

@@ -32,8 +32,9 @@ struct Variant {
   PlanJobOptions options;
 };
 
-/// The table's rows, from the method table (those --methods names), for a ROI and its ground height.
-std::vector<Variant> variants(const Box3& roi, double ground, const Args& a) {
+/// The table's rows, from the method table (those --methods names), for a ROI, its ground height
+/// and the scoring's range (m).
+std::vector<Variant> variants(const Box3& roi, double ground, double scoring_range_m, const Args& a) {
   std::vector<std::string> want;
   if (!a.methods.empty()) {
     std::stringstream s(a.methods);
@@ -50,7 +51,8 @@ std::vector<Variant> variants(const Box3& roi, double ground, const Args& a) {
     PlanJobOptions o = a.plan;
     o.method = m.name;
     if (m.pattern) {
-      for (const auto& [name, size] : benchPatternSizes(*m.pattern, m.name, roi, ground)) {
+      for (const auto& [name, size] : benchPatternSizes(*m.pattern, m.name, roi, ground,
+                                                        a.plan.pattern.look_within_m.value_or(scoring_range_m))) {
         o.pattern = size;
         if (wanted(m.name, name)) v.push_back({name, o});
       }
@@ -74,7 +76,7 @@ std::vector<double> checkArgs(const Args& a, EvalParams* eval_params) {
   requirePositive(a.chart_milp_time_s, "--chart-milp-time");
   std::vector<double> fractions = parseNumbers(a.fractions, "--budget-fractions");
   for (double f : fractions) requireInRange(f, 0.01, 10.0, "--budget-fractions");
-  variants(Box3(Vec3::Zero(), Vec3::Ones()), 0.0, a);
+  variants(Box3(Vec3::Zero(), Vec3::Ones()), 0.0, a.prepare.graph.scoring.max_range_m, a);
   *eval_params = a.eval;
   eval_params->camera = a.prepare.scan.camera.intrinsics();
   eval_params->check();
@@ -203,7 +205,7 @@ void run(const Args& a) {
         return false;
     return true;
   };
-  for (const Variant& v : variants(job.roi.bounds(), job.scene.ground_z_m, a)) {
+  for (const Variant& v : variants(job.roi.bounds(), job.scene.ground_z_m, p.graphOptions().scoring.max_range_m, a)) {
     const PlanJobResult r = planJob(p, v.options);
     const Plan& plan = r.plan;
     writeJsonFile(a.out + "/plan_" + slug(v.name) + ".json", planToJson(plan, r.check_errors));

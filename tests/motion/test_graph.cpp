@@ -11,6 +11,24 @@
 
 using namespace plan3d;
 
+namespace {
+
+// A free 20 x 20 x 10 m box (0.2 m voxels) with a wall across x = 10 m, open above 6 m.
+VoxelGrid wallGrid() {
+  VoxelGrid grid(Eigen::Vector3i(100, 100, 50), Eigen::Vector3i::Constant(VoxelGrid::kKeyOffset), 0.2, VoxelState::kFree);
+  grid.fill(Eigen::Vector3i(49, 0, 0), Eigen::Vector3i(50, 99, 29), VoxelState::kOccupied);
+  return grid;
+}
+
+FlightSpace boxSpace() {
+  FlightSpace space;
+  space.bounds = Box3(Vec3(0, 0, 0), Vec3(20, 20, 10));
+  space.min_altitude_m = 1;
+  return space;
+}
+
+}  // namespace
+
 TEST_CASE("matchability is Eq. 8 on the coarse sets, and symmetric", "[motion]") {
   const std::vector<uint32_t> a = {1, 2, 3, 4, 5, 6, 7, 8, 9, 10};
   const std::vector<uint32_t> b = {7, 8, 9, 10, 11, 12};  // 4 shared, mean size 8: 4 >= 0.4 * 8
@@ -48,12 +66,8 @@ TEST_CASE("every edge's motion is collision-free when rechecked at a finer step"
 }
 
 TEST_CASE("RRT* finds a way around an obstacle, deterministically for a seed", "[motion]") {
-  // A free 20 x 20 x 10 m box with a wall across the middle, open above 6 m.
-  VoxelGrid grid(Eigen::Vector3i(100, 100, 50), Eigen::Vector3i::Constant(VoxelGrid::kKeyOffset), 0.2, VoxelState::kFree);
-  grid.fill(Eigen::Vector3i(49, 0, 0), Eigen::Vector3i(50, 99, 29), VoxelState::kOccupied);
-  FlightSpace space;
-  space.bounds = Box3(Vec3(0, 0, 0), Vec3(20, 20, 10));
-  space.min_altitude_m = 1;
+  VoxelGrid grid = wallGrid();
+  const FlightSpace space = boxSpace();
   const PositionValidator validator(grid, space, DroneModel());
   const MotionChecker checker(validator, 0.1);
   const Vec3 a(5, 10, 3), b(15, 10, 3);
@@ -80,12 +94,8 @@ TEST_CASE("RRT* finds a way around an obstacle, deterministically for a seed", "
 }
 
 TEST_CASE("pattern views are joined to their nearest matchable ones by free straight lines only", "[motion]") {
-  // The free 20 x 20 x 10 m box with a wall across x = 10 m up to 6 m.
-  VoxelGrid grid(Eigen::Vector3i(100, 100, 50), Eigen::Vector3i::Constant(VoxelGrid::kKeyOffset), 0.2, VoxelState::kFree);
-  grid.fill(Eigen::Vector3i(49, 0, 0), Eigen::Vector3i(50, 99, 29), VoxelState::kOccupied);
-  FlightSpace space;
-  space.bounds = Box3(Vec3(0, 0, 0), Vec3(20, 20, 10));
-  space.min_altitude_m = 1;
+  const VoxelGrid grid = wallGrid();
+  const FlightSpace space = boxSpace();
   const PositionValidator validator(grid, space, DroneModel());
   const MotionChecker checker(validator, 0.1);
   ViewpointGraph g;

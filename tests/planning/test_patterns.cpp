@@ -2,6 +2,7 @@
 // ../shared/scenes (PLAN3D_SCENE_FILE names one; registered only when they are there).
 #include <catch2/catch.hpp>
 #include <cstdlib>
+#include <set>
 
 #include "house_fixture.hpp"
 #include "pipeline/plan_job.hpp"
@@ -93,6 +94,28 @@ TEST_CASE("a pattern view farther from the ROI centre than its reach looks down 
   const Vec3 high(120, 0, 100), down = patternTarget(high, centre, 60);
   CHECK(down.x() == Approx(120));
   CHECK(down.z() == Approx(10));
+}
+
+TEST_CASE("a pattern's tour flies its largest joined group, not the lone view nearest the start", "[planning]") {
+  const ViewpointGraph& g = test::house().graph();
+  const uint32_t largest = g.componentOf([&] {
+    uint32_t v = 0;
+    while (g.componentSize(g.componentOf(v)) != g.largestComponentSize()) ++v;
+    return v;
+  }());
+  std::vector<uint32_t> nodes;
+  for (uint32_t v = 0; v < g.nodeCount() && nodes.empty(); ++v)
+    if (g.componentOf(v) != largest) nodes.push_back(v);  // a view joined to none of the others
+  REQUIRE(nodes.size() == 1);
+  for (uint32_t v = 0; v < g.nodeCount() && nodes.size() < 9; ++v)
+    if (g.componentOf(v) == largest) nodes.push_back(v);
+  const Objective objective(g, ObjectiveParams{});
+  const TravelDistances travel(g, 64);
+  const PlanningProblem problem{objective, travel, nodes[0], nodes[0], 1e6, 0, {}};
+  const ViewpointPath path = patternTour(problem, nodes, g.views[nodes[0]].position_m, g);
+  std::set<uint32_t> flown(path.views.begin(), path.views.end());
+  CHECK(flown == std::set<uint32_t>(nodes.begin() + 1, nodes.end()));
+  CHECK(path.views.front() == path.views.back());
 }
 
 // Hidden from the plain listing: CTest runs it once per city window, with PLAN3D_SCENE_FILE set.

@@ -23,6 +23,24 @@ void GraphSettings::check() const {
 
 std::string GraphSettings::key() const { return optionsToJson(*this).dump(); }
 
+void GraphSettings::checkFilesAgainst(const GraphSettings& own, const std::string& field) const {
+  auto same = [&](const std::string& asked, const std::string& ours, const std::string& name, bool names_no_file) {
+    if (asked == ours || names_no_file) return;
+    throw InputError(field + "." + name, asked.substr(0, 200),
+                     "names a file on the graph service's machine other than its own (" +
+                         (ours.empty() ? std::string("none") : ours.substr(0, 200)) +
+                         "): start the graph service with it, or send the service's own setting");
+  };
+  const bool builtin = site.scene.rfind("builtin:", 0) == 0;
+  same(site.scene, own.site.scene, "site.scene", builtin);
+  same(site.site_file, own.site.site_file, "site.site_file", site.site_file.empty());
+  const bool epsg = site.scene_crs.size() > 5 && site.scene_crs.rfind("EPSG:", 0) == 0 &&
+                    site.scene_crs.find_first_not_of("0123456789", 5) == std::string::npos;
+  same(site.scene_crs, own.site.scene_crs, "site.scene_crs", site.scene_crs.empty() || epsg);
+  const bool keyword = graph.normals == "initial-scan" || graph.normals == "scene" || graph.normals == "map";
+  same(graph.normals, own.graph.normals, "graph.normals", keyword);
+}
+
 GraphSettings GraphSettings::fromKey(const std::string& json, const std::string& field) {
   const Json j = Json::parse(json, nullptr, false);
   if (j.is_discarded()) throw InputError(field, json.substr(0, 80), "is not JSON");
@@ -88,6 +106,10 @@ GraphService::GraphService(const dds::Participant& p, StatusPublisher& status, c
       graphs_(p, graph_topic_, dds::Qos(dds::Profile::kLatched)),
       markers_(p, markers_topic_, dds::Qos(dds::Profile::kLatched)) {
   options_.check();
+  own_.site = options_.site;
+  own_.graph = options_.graph;
+  own_.camera = options_.camera;
+  own_.forLiveMap();
 }
 
 bool GraphService::changedEnough(const OccupancyMap& map) {
@@ -159,6 +181,7 @@ void GraphService::answer(const Request& req, dds_instance_handle_t requester) {
   try {
     const std::string key = dds::str(req.params_);
     const GraphSettings settings = GraphSettings::fromKey(key, "request.params");
+    settings.checkFilesAgainst(own_, "request.params");
     loadSiteJob(settings.site, "live map");  // the request's site, checked before any wait
     // The requester's map may be ahead of ours by the updates in flight.
     if (!sync_.waitForSequence(req.map_sequence_, 10s))
@@ -199,11 +222,7 @@ void GraphService::answer(const Request& req, dds_instance_handle_t requester) {
 void GraphService::run(const std::atomic<bool>& stop) {
   log("graph", "waiting for maps on " + std::string(dds::topics::kOctomap) + " and requests on " +
                    dds::topics::kGraphService);
-  GraphSettings own;
-  own.site = options_.site;
-  own.graph = options_.graph;
-  own.camera = options_.camera;
-  own.forLiveMap();
+  GraphSettings own = own_;
   while (!stop) {
     server_.takeRequests([&](const Request& req, dds_instance_handle_t requester) { answer(req, requester); });
     // A new map update, and none since for rebuild_quiet_s: rebuild with our own settings if the

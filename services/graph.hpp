@@ -44,6 +44,11 @@ struct GraphSettings {
   /// second round trip through JSON may move a converted number by an ulp).
   std::string key() const;
   static GraphSettings fromKey(const std::string& json, const std::string& field);
+  /// A request's settings come from anyone on the domain, and some name a file the loaders would
+  /// open on this machine (a scene mesh, a site or any OGR source, a CRS definition, a normals
+  /// mesh): each may only repeat what this service was started with (`own`). Built-in scenes,
+  /// EPSG codes and the normals keywords name no file. Throws InputError naming field.path.
+  void checkFilesAgainst(const GraphSettings& own, const std::string& field) const;
   /// Where two keys differ (JSON paths, at most `max`), to say why a graph was not reused.
   static std::string differences(const std::string& a, const std::string& b, size_t max = 4);
   /// The stages that build this graph on `map` (a live map: no scene, no scan images).
@@ -103,6 +108,7 @@ class GraphService {
 
   StatusPublisher& status_;
   GraphServiceOptions options_;
+  GraphSettings own_;  // what a graph on change is built with; a request's files must repeat its
   Job job_;
   OccupancyMapSync sync_;
   dds::ServiceServer<Request, Response> server_;

@@ -23,6 +23,7 @@
 #include "pipeline/job.hpp"
 #include "planning/methods.hpp"
 #include "scoring/scorer.hpp"
+#include "services/graph.hpp"
 #include "services/mapping.hpp"
 #include "services/planner.hpp"
 #include "services/requests.hpp"
@@ -762,6 +763,79 @@ TEST_CASE("the mapping service's incremental updates rebuild its map exactly", "
   }
   CHECK(wrong == 0);
   CHECK(occupied > 100);
+}
+
+TEST_CASE("a graph request may name no file of the graph service's machine but its own: refused, naming the field, "
+          "and the service keeps serving",
+          "[dds][services]") {
+  constexpr dds_domainid_t kDomain = 74;  // distinct from the other DDS tests
+  const dds::Participant server_side(kDomain);
+  services::StatusPublisher status(server_side, "graph");
+  services::GraphServiceOptions options;
+  options.site.roi = Region::fromBox(Box3(Vec3(-7.5, -8, 0.2), Vec3(14, 5.5, 10.3)));  // a live map: no scene's
+  options.graph.normals = "map";
+  services::GraphService graph(server_side, status, options);
+  const Running running(graph);
+
+  using GraphRequest = plan3d_msgs_srv_dds__Graph_Request_;
+  using GraphResponse = plan3d_msgs_srv_dds__Graph_Response_;
+  const dds::Participant client_side(kDomain);
+  dds::ServiceClient<GraphRequest, GraphResponse> client(client_side, dds::topics::kGraphService);
+  REQUIRE(client.waitForService(10s));
+  auto ask = [&](const services::GraphSettings& s) {
+    dds::Owned<GraphRequest> req;
+    req->params_ = dds::dupString(s.key());
+    req->map_sequence_ = 0;
+    const int64_t seq = client.send(*req);
+    std::string error = "(no reply)";
+    bool ok = true;
+    REQUIRE(client.waitForReply(seq, 60s, [&](const GraphResponse& r) {
+      ok = r.ok_;
+      error = dds::str(r.error_);
+    }));
+    CHECK_FALSE(ok);
+    return error;
+  };
+  services::GraphSettings own;
+  own.site = options.site;
+  own.graph = options.graph;
+  own.camera = options.camera;
+  struct Forged {
+    const char* what;
+    std::function<void(services::GraphSettings&)> change;
+    const char* field;
+  };
+  const std::vector<Forged> forged = {
+      {"a scene mesh", [](auto& s) { s.site.scene = "/etc/passwd"; }, "request.params.site.scene = /etc/passwd"},
+      {"a site file", [](auto& s) { s.site.site_file = "/etc/hostname"; },
+       "request.params.site.site_file = /etc/hostname"},
+      {"an OGR source over the network", [](auto& s) { s.site.site_file = "/vsicurl/http://127.0.0.1:9/site.geojson"; },
+       "request.params.site.site_file = /vsicurl/"},
+      {"a CRS definition file", [](auto& s) { s.site.scene_crs = "/etc/passwd"; },
+       "request.params.site.scene_crs = /etc/passwd"},
+      {"a normals mesh", [](auto& s) { s.graph.normals = "/etc/passwd"; }, "request.params.graph.normals = /etc/passwd"},
+  };
+  for (const Forged& f : forged) {
+    INFO(f.what);
+    services::GraphSettings s = own;
+    f.change(s);
+    const std::string error = ask(s);
+    CHECK_THAT(error, Catch::Contains(f.field));
+    CHECK_THAT(error, Catch::Contains("other than its own"));
+  }
+  // What names no file passes that check; here it then waits for a map that never comes, and
+  // the reply says so (the service is still serving after the forged requests).
+  services::GraphSettings builtin = own;
+  builtin.site.scene = "builtin:street";
+  builtin.graph.normals = "initial-scan";
+  services::GraphSettings epsg = own;
+  epsg.site.scene_crs = "EPSG:28992";
+  CHECK_NOTHROW(epsg.checkFilesAgainst(own, "request.params"));
+  epsg.site.scene_crs = "EPSG:28992/../../etc/passwd";
+  CHECK_THROWS_WITH(epsg.checkFilesAgainst(own, "request.params"), Catch::Contains("request.params.site.scene_crs"));
+  const std::string error = ask(builtin);
+  CHECK_THAT(error, !Catch::Contains("other than its own"));
+  CHECK_THAT(error, Catch::Contains("request.map_sequence"));
 }
 
 TEST_CASE("a scoring worker refuses a task of more views than a planner sends, naming the field and the count",

@@ -4,6 +4,7 @@
 #include "core/error.hpp"
 #include "mapping/voxel_changes.hpp"
 #include "services/dds/convert.hpp"
+#include "services/graph.hpp"
 #include "services/map_snapshot.hpp"
 #include "services/mapping.hpp"
 #include "services/requests.hpp"
@@ -104,6 +105,17 @@ void planRequestMsg(const uint8_t* d, size_t n) {
   withSample<plan3d_msgs_srv_dds__Plan_Request_>(d, n, [](const auto& r) { (void)services::fromRequest(r); });
 }
 
+// plan3d/graph's request: its settings (JSON), then the check of the files they name against a
+// graph service with the default settings, as GraphService::answer does before any wait.
+void graphRequestMsg(const uint8_t* d, size_t n) {
+  withSample<plan3d_msgs_srv_dds__Graph_Request_>(d, n, [](const auto& r) {
+    const services::GraphSettings s = services::GraphSettings::fromKey(dds::str(r.params_), "request.params");
+    services::GraphSettings own;
+    own.forLiveMap();
+    s.checkFilesAgainst(own, "request.params");
+  });
+}
+
 // rt/plan3d/occupancy_updates: the runs, bounded by the voxel count the update claims.
 void occupancyUpdateMsg(const uint8_t* d, size_t n) {
   withSample<plan3d_msgs_msg_dds__OccupancyUpdate_>(d, n, [](const auto& u) {
@@ -144,6 +156,7 @@ void addDdsTargets(std::vector<Target>& out) {
       {"dds_plan", "plan3d_msgs/Plan -> dds::fromMsg (Plan)", planMsg},
       {"dds_plan_response", "plan3d_msgs/srv/Plan reply -> Plan + recheck errors", planResponseMsg},
       {"dds_plan_request", "plan3d_msgs/srv/Plan request -> services::fromRequest", planRequestMsg},
+      {"dds_graph_request", "plan3d_msgs/srv/Graph request -> GraphSettings::fromKey, its files", graphRequestMsg},
       {"dds_occupancy_update", "plan3d_msgs/OccupancyUpdate -> VoxelChangeSet::decode", occupancyUpdateMsg},
       {"mapping_snapshot", "mapping service snapshot file -> services::decodeMapSnapshot", mappingSnapshot},
   };

@@ -16,6 +16,7 @@
 #ifdef PLAN3D_FUZZ_DDS
 #include "cdr.hpp"
 #include "services/dds/convert.hpp"
+#include "services/graph.hpp"
 #include "services/map_snapshot.hpp"
 #include "services/requests.hpp"
 #endif
@@ -214,6 +215,19 @@ void writeSeeds(const std::string& dir) {
     dds::Owned<plan3d_msgs_srv_dds__Plan_Request_> geo_rq;
     services::toRequest(geo, geo_rq);
     put(dir, "dds_plan_request", "house_wgs84", toCdr(*geo_rq));
+  }
+  {
+    // What a planner asks the graph service for: its settings for the house's live map.
+    services::GraphSettings settings;
+    settings.site.roi = prep.job().roi;
+    settings.graph = o.graph;
+    settings.camera = o.scan.camera;
+    settings.seeds = {graph.views.at(0)};
+    settings.forLiveMap();
+    dds::Owned<plan3d_msgs_srv_dds__Graph_Request_> rq;
+    rq->params_ = dds::dupString(settings.key());
+    rq->map_sequence_ = 3;
+    put(dir, "dds_graph_request", "house", toCdr(*rq));
   }
   {
     dds::Owned<plan3d_msgs_msg_dds__OccupancyUpdate_> update;

@@ -8,13 +8,27 @@
 #include "io/graph_file.hpp"
 #include "io/options_json.hpp"
 #include "services/dds/convert.hpp"
+#include "services/requests.hpp"
 
 namespace plan3d::services {
 
 using namespace std::chrono_literals;
 
+namespace {
+// Runs `check`, its errors' fields named under `field` (the part of the settings they are in).
+template <typename F>
+void checkUnder(const std::string& field, F&& check) {
+  try {
+    check();
+  } catch (const InputError& e) {
+    const std::string what = e.what(), head = e.field() + " = " + e.value() + ": ";
+    throw InputError(field + "." + e.field(), e.value(), what.rfind(head, 0) == 0 ? what.substr(head.size()) : what);
+  }
+}
+}  // namespace
+
 void GraphSettings::check() const {
-  graph.check();
+  checkUnder("graph", [&] { graph.check(); });
   camera.intrinsics().check("camera");
   if (seeds.size() > OccupancyMapSync::kMaxPoses)
     throw InputError("seeds", toText(seeds.size()) + " views", "at most " + toText(OccupancyMapSync::kMaxPoses));
@@ -46,7 +60,7 @@ GraphSettings GraphSettings::fromKey(const std::string& json, const std::string&
   if (j.is_discarded()) throw InputError(field, json.substr(0, 80), "is not JSON");
   GraphSettings s;
   optionsFromJson(j, s, field);
-  s.check();
+  checkUnder(field, [&] { s.check(); });
   return s;
 }
 
@@ -180,8 +194,12 @@ void GraphService::answer(const Request& req, dds_instance_handle_t requester) {
   r->seq_ = req.seq_;
   try {
     const std::string key = dds::str(req.params_);
+    if (key.size() > 1 << 20) throw InputError("request.params", toText(key.size()) + " bytes", "at most 1 MiB");
     const GraphSettings settings = GraphSettings::fromKey(key, "request.params");
+    // The service is shared and the request anyone's: no file of ours but our own, bounded work.
     settings.checkFilesAgainst(own_, "request.params");
+    checkGraphWork(settings.graph, settings.camera, "request.params.graph", "request.params.camera");
+    checkSiteSize(settings.site.inline_site, "request.params.site.inline_site");
     loadSiteJob(settings.site, "live map");  // the request's site, checked before any wait
     // The requester's map may be ahead of ours by the updates in flight.
     if (!sync_.waitForSequence(req.map_sequence_, 10s))

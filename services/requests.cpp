@@ -55,17 +55,22 @@ void refuseKeys(const Json& options) {
 // The work a request may ask for (the service is shared).
 void checkLimits(const PlanRequestOptions& o) {
   const GraphOptions& g = o.prepare.graph;
-  if (g.candidates.max_count > 100000)
-    throw InputError("request.options.prepare.graph.candidates.max_count", toText(g.candidates.max_count),
-                     "at most 100000");
+  checkGraphWork(g, o.prepare.scan.camera, "request.options.prepare.graph", "request.options.prepare.scan.camera");
   if (g.normals != "initial-scan" && g.normals != "scene" && g.normals != "map")
     throw InputError("request.options.prepare.graph.normals", g.normals,
                      "must be initial-scan, scene or map (mesh files are the service's own)");
   if (o.prepare.scan.views > 10000)
     throw InputError("request.options.prepare.scan.views", toText(o.prepare.scan.views), "at most 10000");
-  const CameraSettings& c = o.prepare.scan.camera;
-  if (c.width_px > 4096 || c.height_px > 4096)
-    throw InputError("request.options.prepare.scan.camera", toText(c.width_px) + "x" + toText(c.height_px),
+}
+
+}  // namespace
+
+void checkGraphWork(const GraphOptions& graph, const CameraSettings& camera, const std::string& graph_field,
+                    const std::string& camera_field) {
+  if (graph.candidates.max_count > 100000)
+    throw InputError(graph_field + ".candidates.max_count", toText(graph.candidates.max_count), "at most 100000");
+  if (camera.width_px > 4096 || camera.height_px > 4096)
+    throw InputError(camera_field, toText(camera.width_px) + "x" + toText(camera.height_px),
                      "width and height must both be at most 4096");
 }
 
@@ -73,26 +78,24 @@ void checkLimits(const PlanRequestOptions& o) {
 // self-intersection check), before it is parsed further.
 constexpr size_t kMaxSiteVertices = 10000, kMaxSiteZones = 1000;
 
-void checkSiteSize(const Json& site) {
-  auto region = [](const Json& r, const std::string& field) {
+void checkSiteSize(const Json& site, const std::string& field) {
+  auto region = [](const Json& r, const std::string& at) {
     if (!r.is_object()) return;  // the site's reader names it
     for (const char* key : {"polygon_lonlat", "polygon"})
       if (r.contains(key) && r[key].is_array() && r[key].size() > kMaxSiteVertices)
-        throw InputError(field + "." + key, toText(r[key].size()) + " vertices", "at most " + toText(kMaxSiteVertices));
+        throw InputError(at + "." + key, toText(r[key].size()) + " vertices", "at most " + toText(kMaxSiteVertices));
   };
   if (!site.is_object()) return;
-  if (site.contains("roi")) region(site["roi"], "request.site.roi");
+  if (site.contains("roi")) region(site["roi"], field + ".roi");
   if (site.contains("no_fly") && site["no_fly"].is_array()) {
     const Json& zones = site["no_fly"];
     if (zones.size() > kMaxSiteZones)
-      throw InputError("request.site.no_fly", toText(zones.size()) + " zones", "at most " + toText(kMaxSiteZones) + " zones");
-    for (size_t i = 0; i < zones.size(); ++i) region(zones[i], "request.site.no_fly[" + toText(i) + "]");
+      throw InputError(field + ".no_fly", toText(zones.size()) + " zones", "at most " + toText(kMaxSiteZones) + " zones");
+    for (size_t i = 0; i < zones.size(); ++i) region(zones[i], field + ".no_fly[" + toText(i) + "]");
   }
   if (site.contains("flight_space") && site["flight_space"].is_object() && site["flight_space"].contains("area"))
-    region(site["flight_space"]["area"], "request.site.flight_space.area");
+    region(site["flight_space"]["area"], field + ".flight_space.area");
 }
-
-}  // namespace
 
 PlanRequestOptions fromRequest(const plan3d_msgs_srv_dds__Plan_Request_& r) {
   PlanRequestOptions o;
@@ -158,7 +161,7 @@ PlanRequestOptions fromRequest(const plan3d_msgs_srv_dds__Plan_Request_& r) {
   if (!site_text.empty()) {
     if (site_text.size() > 1 << 20) throw InputError("request.site", toText(site_text.size()) + " bytes", "at most 1 MiB");
     Json given = parseJson(site_text, "request.site");
-    checkSiteSize(given);
+    checkSiteSize(given, "request.site");
     // Placed here, at the boundary, when it can be: with its own origin, or on a scene (whose frame
     // is the site's). A live or saved map's site without one is placed in the planner's frame
     // when the request is prepared (PlannerService::prepare).

@@ -40,6 +40,14 @@ struct plan3d::EnumNames<plan3d::services::MapSource> {
 };
 namespace plan3d::services {
 
+/// The work a graph may ask of a shared service (plan or graph request): candidates and the
+/// scoring camera's size. Throws InputError naming graph_field.candidates.max_count or camera_field.
+void checkGraphWork(const GraphOptions& graph, const CameraSettings& camera, const std::string& graph_field,
+                    const std::string& camera_field);
+/// The size of a site given in a request (placing it is quadratic in a polygon's vertices),
+/// before it is parsed further. Throws InputError naming field.roi, field.no_fly ...
+void checkSiteSize(const Json& site, const std::string& field);
+
 /// Throws InputError naming the request field ("request.budget", "request.roi.max.x",
 /// "request.options.prepare.graph.candidates.max_count" ...).
 PlanRequestOptions fromRequest(const plan3d_msgs_srv_dds__Plan_Request_& r);

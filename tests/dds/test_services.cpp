@@ -823,6 +823,37 @@ TEST_CASE("a graph request may name no file of the graph service's machine but i
     CHECK_THAT(error, Catch::Contains(f.field));
     CHECK_THAT(error, Catch::Contains("other than its own"));
   }
+  // Work beyond what a planner may ask for is refused before any is done.
+  const std::vector<Forged> costly = {
+      {"huge candidate count", [](auto& s) { s.graph.candidates.max_count = 500000; },
+       "request.params.graph.candidates.max_count = 500000: at most 100000"},
+      {"beyond any graph's", [](auto& s) { s.graph.candidates.max_count = 2000000; },
+       "request.params.graph.candidates.max_count = 2000000: must be within"},
+      {"huge camera", [](auto& s) { s.camera = CameraSettings{5000, 5000, 2500}; },
+       "request.params.camera = 5000x5000"},
+      {"NaN focal length", [](auto& s) { s.camera.focal_px = std::numeric_limits<double>::quiet_NaN(); },
+       "request.params.camera.focal"},
+      {"a site of many vertices", [](auto& s) {
+         Json ring = Json::array();
+         for (int i = 0; i < 20000; ++i) ring.push_back({4.37 + 1e-6 * i, 52.0 + 1e-6 * (i % 7)});
+         s.site.inline_site = {{"roi", {{"polygon_lonlat", ring}, {"floor_m", 0}, {"ceiling_m", 10}}}};
+       },
+       "request.params.site.inline_site.roi.polygon_lonlat = 20000 vertices"},
+  };
+  for (const Forged& f : costly) {
+    INFO(f.what);
+    services::GraphSettings s = own;
+    f.change(s);
+    CHECK_THAT(ask(s), Catch::Contains(f.field));
+  }
+  {
+    dds::Owned<GraphRequest> req;
+    req->params_ = dds::dupString(std::string(2 << 20, ' '));
+    const int64_t seq = client.send(*req);
+    std::string error;
+    REQUIRE(client.waitForReply(seq, 60s, [&](const GraphResponse& r) { error = dds::str(r.error_); }));
+    CHECK_THAT(error, Catch::Contains("request.params = 2097152 bytes: at most 1 MiB"));
+  }
   // What names no file passes that check; here it then waits for a map that never comes, and
   // the reply says so (the service is still serving after the forged requests).
   services::GraphSettings builtin = own;

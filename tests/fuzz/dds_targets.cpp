@@ -113,6 +113,8 @@ void graphRequestMsg(const uint8_t* d, size_t n) {
     services::GraphSettings own;
     own.forLiveMap();
     s.checkFilesAgainst(own, "request.params");
+    services::checkGraphWork(s.graph, s.camera, "request.params.graph", "request.params.camera");
+    services::checkSiteSize(s.site.inline_site, "request.params.site.inline_site");
   });
 }
 

@@ -2,6 +2,7 @@
 
 #include "core/error.hpp"
 #include "core/timer.hpp"
+#include "planning/patterns.hpp"
 #include "scene/depth_mesh.hpp"
 
 namespace plan3d {
@@ -68,10 +69,24 @@ ViewpointGraph buildCandidateGraph(const Job& job, const std::vector<ViewPose>& 
   stats.from_growth = candidates.from_growth;
   stats.from_random = candidates.from_random;
 
+  // The meander's views, where the option asks for them: the bench's small meander, flyable.
+  std::vector<ViewPose> views = candidates.views;
+  size_t meander_views = 0;
+  if (options.meander_candidates) {
+    const double reach_m = options.scoring.max_range_m;
+    const Box3 roi = job.roi.bounds();
+    const PatternOptions small =
+        benchPatternSizes(PatternKind::kMeander, "meander", roi, job.scene.ground_z_m, reach_m).front().second;
+    const std::vector<ViewPose> meander =
+        flyablePatternPoses(PatternKind::kMeander, roi, job.scene.ground_z_m, small, *space.validator, reach_m);
+    views.insert(views.end(), meander.begin(), meander.end());
+    meander_views = meander.size();
+  }
+
   std::vector<ViewObservations> observations =
-      scoring.remote ? scoring.remote(candidates.views, &stats.scoring)
+      scoring.remote ? scoring.remote(views, &stats.scoring)
                      : scoring.scorer->scoreAll(
-                           candidates.views, &stats.scoring,
+                           views, &stats.scoring,
                            [&](size_t d, size_t t) {
                              if (progress) progress("scoring", d, t);
                            },
@@ -80,8 +95,14 @@ ViewpointGraph buildCandidateGraph(const Job& job, const std::vector<ViewPose>& 
 
   w.reset();
   if (progress) progress("motions", 0, 0);
-  ViewpointGraph graph =
-      buildGraph(candidates.views, std::move(observations), *space.checker, options.graph, &stats.motions, stop);
+  ViewpointGraph graph = buildGraph(views, std::move(observations), *space.checker, options.graph, &stats.motions, stop);
+  if (meander_views > 0) {
+    // Flown view to view too, as the pattern is (their K nearest are mostly dense candidates).
+    std::vector<uint32_t> nodes(meander_views);
+    for (size_t i = 0; i < meander_views; ++i) nodes[i] = static_cast<uint32_t>(candidates.views.size() + i);
+    stats.motions.straight += joinNearestStraight(graph, nodes, kPatternNeighbours, *space.checker, options.graph.alpha);
+  }
+  stats.from_meander = meander_views;
   stats.motions_s = w.seconds();
   if (progress) progress("motions", graph.edges.size(), graph.edges.size());
 

@@ -24,6 +24,12 @@ struct GraphOptions {
   std::string normals = "initial-scan";
   MeshLoadOptions normals_mesh_options;
   std::vector<ViewPose> seeds;  ///< user seeds; empty: the initial scan's views
+  /// Also offer the small meander's views as candidates (planning/patterns: a lawnmower over the
+  /// ROI at 15 m spacing, 45 deg obliques beyond the scoring range), joined view to view. Off by
+  /// default (the paper's candidates are Alg. 2's alone): on city blocks Alg. 2, grown from the
+  /// initial scan's known free space, lacks views over a block's middle, where this meander
+  /// out-scores every graph method (docs/RESULTS.md, the protocol on Den Haag and Munich).
+  bool meander_candidates = false;
   void check() const;
   template <class V>
   void fields(V&& v) {
@@ -32,6 +38,9 @@ struct GraphOptions {
     v(Field{"graph", "", "motions"}, graph);
     v(Field{"normals", "normals", "initial-scan | scene | map | MESH_FILE (incidence normals)"}, normals);
     v(Field{"seeds", "seeds", "seed viewpoints; default: the initial scan's views"}, seeds);
+    v(Field{"meander_candidates", "meander-candidates",
+            "also offer the small meander's views (lawnmower over the ROI, 45 deg obliques) as candidates"},
+      meander_candidates);
   }
 };
 
@@ -39,6 +48,7 @@ struct GraphBuildStats {
   double grid_s = 0, surface_s = 0, candidates_s = 0, motions_s = 0;
   size_t surface_voxels = 0, surface_rects = 0, surface_faces = 0;
   size_t seeds_used = 0, seeds_dropped = 0, from_growth = 0, from_random = 0;
+  size_t from_meander = 0;  ///< GraphOptions::meander_candidates' views in the graph
   std::string normals;  ///< what the incidence factors came from, for the output
   ScoringStats scoring;
   GraphStats motions;

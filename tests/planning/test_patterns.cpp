@@ -118,6 +118,44 @@ TEST_CASE("a pattern's tour flies its largest joined group, not the lone view ne
   CHECK(path.views.front() == path.views.back());
 }
 
+TEST_CASE("the small meander's views offered as candidates: scored, joined view to view, and planned on",
+          "[planning]") {
+  PrepareOptions o = test::smallHouseOptions(200);
+  o.graph.meander_candidates = true;
+  Preparation prep(o);
+  const ViewpointGraph& g = prep.graph();
+  const GraphBuildStats& stats = prep.stats();
+  // Exactly the bench's small meander as flown, after Alg. 2's candidates.
+  const Job& job = prep.job();
+  const double reach_m = o.graph.scoring.max_range_m;
+  const PatternOptions small =
+      benchPatternSizes(PatternKind::kMeander, "meander", job.roi.bounds(), job.scene.ground_z_m, reach_m).front().second;
+  const std::vector<ViewPose> meander = flyablePatternPoses(PatternKind::kMeander, job.roi.bounds(), job.scene.ground_z_m,
+                                                            small, *prep.space().validator, reach_m);
+  REQUIRE(meander.size() >= 40);
+  REQUIRE(stats.from_meander == meander.size());
+  REQUIRE(g.nodeCount() == stats.from_growth + stats.from_random + meander.size());
+  const uint32_t first = static_cast<uint32_t>(g.nodeCount() - meander.size());
+  size_t seeing = 0, joined = 0;
+  for (uint32_t i = 0; i < meander.size(); ++i) {
+    const uint32_t v = first + i;
+    CHECK((g.views[v].position_m - meander[i].position_m).norm() < 1e-9);
+    if (g.observations[v].voxelCount() > 0) ++seeing;
+    bool to_meander = false;
+    for (const auto* n = g.neighborsBegin(v); n != g.neighborsEnd(v); ++n) to_meander = to_meander || n->node >= first;
+    if (to_meander) ++joined;
+  }
+  CHECK(seeing >= meander.size() * 9 / 10);  // above the house, nearly every view sees some of it
+  CHECK(joined >= meander.size() * 9 / 10);  // flown view to view, not only through the dense ones
+  // The planner may take them: a plan on this graph passes its recheck.
+  PlanJobOptions plan;
+  plan.method = "portfolio";
+  plan.budget = {Budget::Kind::kDistance, 300.0};
+  const PlanJobResult r = planJob(prep, plan);
+  CHECK(r.check_errors.empty());
+  CHECK(r.plan.captures() > 10);
+}
+
 // Hidden from the plain listing: CTest runs it once per city window, with PLAN3D_SCENE_FILE set.
 TEST_CASE("patterns fly above a city window, inside the flight area", "[.][shared]") {
   const char* path = std::getenv("PLAN3D_SCENE_FILE");

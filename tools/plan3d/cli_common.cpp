@@ -50,8 +50,8 @@ Json graphSummary(Preparation& p, bool list) {
   j["integration_s"] = p.integrationSeconds();
   j["timings_s"] = {{"grid", s.grid_s}, {"surface", s.surface_s}, {"candidates", s.candidates_s},
                     {"scoring", s.scoring.seconds}, {"motions", s.motions_s}};
-  j["candidate_sources"] = {{"grown", s.from_growth}, {"random", s.from_random}, {"seeds_used", s.seeds_used},
-                            {"seeds_dropped", s.seeds_dropped}};
+  j["candidate_sources"] = {{"grown", s.from_growth}, {"random", s.from_random}, {"meander", s.from_meander},
+                            {"seeds_used", s.seeds_used}, {"seeds_dropped", s.seeds_dropped}};
   j["motion_pairs"] = {{"pairs", s.motions.pairs}, {"unmatchable", s.motions.unmatchable},
                        {"straight", s.motions.straight}, {"rrt", s.motions.rrt}, {"rrt_failed", s.motions.rrt_failed}};
   if (list) {

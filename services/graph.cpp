@@ -51,8 +51,7 @@ void GraphSettings::checkFilesAgainst(const GraphSettings& own, const std::strin
   const bool epsg = site.scene_crs.size() > 5 && site.scene_crs.rfind("EPSG:", 0) == 0 &&
                     site.scene_crs.find_first_not_of("0123456789", 5) == std::string::npos;
   same(site.scene_crs, own.site.scene_crs, "site.scene_crs", site.scene_crs.empty() || epsg);
-  const bool keyword = graph.normals == "initial-scan" || graph.normals == "scene" || graph.normals == "map";
-  same(graph.normals, own.graph.normals, "graph.normals", keyword);
+  same(graph.normals, own.graph.normals, "graph.normals", isNormalsKeyword(graph.normals));
 }
 
 GraphSettings GraphSettings::fromKey(const std::string& json, const std::string& field) {

@@ -56,7 +56,7 @@ void refuseKeys(const Json& options) {
 void checkLimits(const PlanRequestOptions& o) {
   const GraphOptions& g = o.prepare.graph;
   checkGraphWork(g, o.prepare.scan.camera, "request.options.prepare.graph", "request.options.prepare.scan.camera");
-  if (g.normals != "initial-scan" && g.normals != "scene" && g.normals != "map")
+  if (!isNormalsKeyword(g.normals))
     throw InputError("request.options.prepare.graph.normals", g.normals,
                      "must be initial-scan, scene or map (mesh files are the service's own)");
   if (o.prepare.scan.views > 10000)

@@ -20,6 +20,10 @@ FreeSpace::FreeSpace(const OccupancyMap& map, const Job& job, const DroneModel& 
   checker = std::make_unique<MotionChecker>(*validator, check_step_m);
 }
 
+bool isNormalsKeyword(const std::string& normals) {
+  return normals == "initial-scan" || normals == "scene" || normals == "map";
+}
+
 NormalsMesh makeNormalsMesh(const GraphOptions& options, const Scene& scene,
                             const std::function<const InitialScan&()>& scan) {
   NormalsMesh n;

@@ -69,6 +69,9 @@ struct NormalsMesh {
   std::unique_ptr<MeshRaycaster> mesh;  ///< null: normals from the occupancy map
   std::string source;
 };
+/// Whether GraphOptions::normals names a source (initial-scan, scene, map) rather than a mesh
+/// file: what a request from the network may give (a file would be opened on the service's machine).
+bool isNormalsKeyword(const std::string& normals);
 /// The normals of GraphOptions::normals; `scan` is asked for only with "initial-scan".
 NormalsMesh makeNormalsMesh(const GraphOptions& options, const Scene& scene,
                             const std::function<const InitialScan&()>& scan);

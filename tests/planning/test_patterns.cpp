@@ -1,6 +1,7 @@
 // The patterns as flown (planning/patterns.hpp) on the built-in house, and on the city windows in
 // ../shared/scenes (PLAN3D_SCENE_FILE names one; registered only when they are there).
 #include <catch2/catch.hpp>
+#include <algorithm>
 #include <cstdlib>
 #include <set>
 
@@ -136,17 +137,35 @@ TEST_CASE("the small meander's views offered as candidates: scored, joined view 
   REQUIRE(stats.from_meander == meander.size());
   REQUIRE(g.nodeCount() == stats.from_growth + stats.from_random + meander.size());
   const uint32_t first = static_cast<uint32_t>(g.nodeCount() - meander.size());
-  size_t seeing = 0, joined = 0;
+  // Flown view to view: each is joined to every one of its kPatternNeighbours nearest meander
+  // views that it can match (Eq. 8) by a free straight line (whatever Alg. 3's K nearest were).
+  const MotionChecker& checker = *prep.space().checker;
+  size_t seeing = 0, required = 0;
   for (uint32_t i = 0; i < meander.size(); ++i) {
     const uint32_t v = first + i;
     CHECK((g.views[v].position_m - meander[i].position_m).norm() < 1e-9);
     if (g.observations[v].voxelCount() > 0) ++seeing;
-    bool to_meander = false;
-    for (const auto* n = g.neighborsBegin(v); n != g.neighborsEnd(v); ++n) to_meander = to_meander || n->node >= first;
-    if (to_meander) ++joined;
+    std::vector<uint32_t> nearest;
+    for (uint32_t j = first; j < g.nodeCount(); ++j)
+      if (j != v) nearest.push_back(j);
+    std::sort(nearest.begin(), nearest.end(), [&](uint32_t a, uint32_t b) {
+      return (g.views[a].position_m - g.views[v].position_m).squaredNorm() <
+             (g.views[b].position_m - g.views[v].position_m).squaredNorm();
+    });
+    nearest.resize(std::min<size_t>(nearest.size(), kPatternNeighbours));
+    for (uint32_t j : nearest) {
+      if (!matchable(g.observations[v], g.observations[j], o.graph.graph.alpha) ||
+          !checker.segmentValid(g.views[v].position_m, g.views[j].position_m))
+        continue;
+      ++required;
+      bool edge = false;
+      for (const auto* n = g.neighborsBegin(v); n != g.neighborsEnd(v); ++n) edge = edge || n->node == j;
+      INFO("meander view " << i << " and " << j - first);
+      CHECK(edge);
+    }
   }
   CHECK(seeing >= meander.size() * 9 / 10);  // above the house, nearly every view sees some of it
-  CHECK(joined >= meander.size() * 9 / 10);  // flown view to view, not only through the dense ones
+  CHECK(required >= meander.size());         // the check above is not empty
   // The planner may take them: a plan on this graph passes its recheck.
   PlanJobOptions plan;
   plan.method = "portfolio";

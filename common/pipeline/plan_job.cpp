@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <stdexcept>
 
 #include "core/error.hpp"
 #include "core/timer.hpp"
@@ -91,7 +92,8 @@ void PlanJobOptions::check() const {
   pattern.check();
 }
 
-PlanJobResult planJob(Preparation& prep, const PlanJobOptions& o, const PlannerControl& control) {
+PlanJobResult planJob(Preparation& prep, const PlanJobOptions& o, const PlannerControl& control,
+                      const ViewpointPath* published) {
   o.check();
   const PlanMethod& method = findPlanMethod(o.method);
   Stopwatch watch;
@@ -114,19 +116,37 @@ PlanJobResult planJob(Preparation& prep, const PlanJobOptions& o, const PlannerC
   problem.start = problem.end = pg.home ? *pg.home : bestStartView(objective);
 
   const PlannerControl ctl = withTimeLimit(control, o.time_limit_s);
-  ViewpointPath path = method.kind == PlanMethod::Kind::kPattern ? planPattern(problem, pg, o)
-                                                                 : method.run(problem, o.optimiser, ctl);
+  PlanJobResult result;
+  double published_s = 0;  // planning time of a path handed over: part of this method's
+  ViewpointPath path;
+  if (method.kind == PlanMethod::Kind::kPattern) {
+    path = planPattern(problem, pg, o);
+  } else {
+    if (published) {
+      if (method.improves.empty() || published->method != method.improves)
+        throw std::logic_error("planJob: " + o.method + " does not improve " + published->method + "'s path");
+      for (uint32_t v : published->views)
+        if (v >= base_nodes || !problem.allowed[v]) throw std::logic_error("planJob: published path from another graph");
+      path = *published;
+      published_s = published->seconds;
+    } else {
+      Stopwatch run_watch;
+      path = method.run(problem, o.optimiser, ctl);
+      path.method = method.improves.empty() ? o.method : method.improves;
+      path.seconds = run_watch.seconds();
+    }
+    result.published = path;
+  }
   std::string seed = o.method;
   if (method.improve && path.views.size() >= 2)
     method.improve(problem, o.optimiser, ctl, &path, &seed);
   path.method = o.method;
-  path.seconds = watch.seconds();
+  path.seconds = watch.seconds() + published_s;
 
-  PlanJobResult result;
   PlanOptions assembly = o.assembly;
   assembly.alpha = prep.graphOptions().graph.alpha;
   result.plan = assemblePlan(problem, path, o.budget, assembly);
-  result.plan.planning_s = watch.seconds();
+  result.plan.planning_s = watch.seconds() + published_s;
   result.plan.objective_model = o.objective.model;
   result.graph_nodes = graph.nodeCount();
   result.plan.seed = seed;

@@ -45,10 +45,17 @@ struct PlanJobResult {
   Plan plan;
   std::vector<std::string> check_errors;  ///< the recheck's findings; empty: the plan is good
   size_t graph_nodes = 0;
+  /// An optimiser method's path before its improvement (the method as published; `method` names
+  /// it, `seconds` is its planning time). Empty for the patterns.
+  ViewpointPath published;
 };
 
 /// Plans on the prepared job (on a copy of its graph when it must add nodes: a home position,
 /// pattern views). Throws InputError for bad options; planning outcomes are the plan's status.
-PlanJobResult planJob(Preparation& prepared, const PlanJobOptions& options, const PlannerControl& control = {});
+/// `published`: the `published` path of an earlier planJob on the same preparation and options
+/// whose method is this method's `improves`; it is improved instead of planning that method again
+/// (its seconds count in the plan's planning time). Without it the method plans from scratch.
+PlanJobResult planJob(Preparation& prepared, const PlanJobOptions& options, const PlannerControl& control = {},
+                      const ViewpointPath* published = nullptr);
 
 }  // namespace plan3d

@@ -106,10 +106,10 @@ std::vector<PlanMethod> makeTable() {
   for (const Graph& g : graph_methods) {
     table.push_back({g.name, g.label, Kind::kOptimiser, true, g.uses, g.run, nullptr, std::nullopt});
     table.push_back({std::string(g.name) + "+improved", std::string(g.label) + " +improved", Kind::kOptimiser, true,
-                     std::string(g.uses) + ", local search", g.run, improveOne, std::nullopt});
+                     std::string(g.uses) + ", local search", g.run, improveOne, std::nullopt, g.name});
   }
   table.push_back({"portfolio", "portfolio (best improved path)", Kind::kOptimiser, true, "lazy, local search",
-                   runRecursive, improvePortfolio, std::nullopt});
+                   runRecursive, improvePortfolio, std::nullopt, "recursive"});
   table.push_back({"best-greedy", "best of greedy and cost-benefit", Kind::kOptimiser, false, "",
                    [](const PlanningProblem& p, const OptimiserOptions&, const PlannerControl& c) {
                      return bestOfGreedyAndCostBenefit(p, c);

@@ -69,6 +69,10 @@ struct PlanMethod {
                      std::string* seed)>
       improve;
   std::optional<PatternKind> pattern;
+  /// The method as published whose path `improve` starts from (the portfolio: its first seed's,
+  /// the recursion's); empty if none. A caller that planned that method on the same problem
+  /// (`plan3d bench`) hands its path over instead of planning it again.
+  std::string improves;
 };
 
 /// The help every `+improved` method and each of the portfolio's seeds gets, the same for all:

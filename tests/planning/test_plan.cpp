@@ -293,3 +293,51 @@ TEST_CASE("a re-plan with the flown views counts what they saw as gained", "[pla
   INFO(again_flown << " of " << captures << " captures again at a first-plan view");
   CHECK(2 * again_flown < captures);
 }
+
+TEST_CASE("an improved method given its published path plans what it plans from scratch", "[planning]") {
+  const test::House& h = test::house();
+  PlanJobOptions o;
+  o.budget = {Budget::Kind::kDistance, 150.0};
+  o.optimiser.local_search_moves = 50;
+  auto nodes = [](const Plan& p) {
+    std::vector<uint32_t> n;
+    for (const PlanViewpoint& v : p.viewpoints) n.push_back(v.node);
+    return n;
+  };
+  for (const auto& [published_method, improved_method] :
+       std::vector<std::pair<std::string, std::string>>{{"cost-benefit", "cost-benefit+improved"},
+                                                        {"recursive", "portfolio"}}) {
+    INFO(improved_method);
+    o.method = published_method;
+    const PlanJobResult published = planJob(h.prep, o);
+    REQUIRE(published.published.method == published_method);
+    CHECK(published.published.views.size() >= 2);
+    o.method = improved_method;
+    const PlanJobResult from_scratch = planJob(h.prep, o);
+    const PlanJobResult handed = planJob(h.prep, o, {}, &published.published);
+    CHECK(from_scratch.published.views == published.published.views);
+    CHECK(nodes(handed.plan) == nodes(from_scratch.plan));
+    CHECK(handed.plan.objective == from_scratch.plan.objective);
+    CHECK(handed.plan.seed == from_scratch.plan.seed);
+    CHECK(handed.check_errors.empty());
+    // The published path's planning time is part of the improved method's.
+    CHECK(handed.plan.planning_s >= published.published.seconds);
+    // The improvement added something, so the test does not compare a path with itself.
+    CHECK(handed.plan.objective > published.published.objective);
+  }
+  // Another method's path is refused: the improvement would be credited to the wrong method.
+  o.method = "greedy";
+  const PlanJobResult greedy = planJob(h.prep, o);
+  o.method = "cost-benefit+improved";
+  CHECK_THROWS_AS(planJob(h.prep, o, {}, &greedy.published), std::logic_error);
+  // The handed path is what gets improved (not planned again): greedy's path under
+  // cost-benefit's name, improved, is greedy+improved's plan.
+  ViewpointPath relabelled = greedy.published;
+  relabelled.method = "cost-benefit";
+  const PlanJobResult improved_greedy = planJob(h.prep, o, {}, &relabelled);
+  o.method = "greedy+improved";
+  const PlanJobResult greedy_improved = planJob(h.prep, o);
+  CHECK(nodes(improved_greedy.plan) == nodes(greedy_improved.plan));
+  o.method = "cost-benefit+improved";
+  CHECK(nodes(planJob(h.prep, o).plan) != nodes(greedy_improved.plan));
+}

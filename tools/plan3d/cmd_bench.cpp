@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cstdio>
 #include <cctype>
+#include <map>
 #include <memory>
 #include <sstream>
 
@@ -205,8 +206,17 @@ void run(const Args& a) {
         return false;
     return true;
   };
+  // Every variant plans on the same preparation and options but its method, so a method's path
+  // as published is planned once: its +improved row (and the portfolio, from the recursion's)
+  // improves that path. It saves the MILP's second CBC run, and the rows then show exactly what
+  // the help adds to the published path.
+  std::map<std::string, ViewpointPath> published;
   for (const Variant& v : variants(job.roi.bounds(), job.scene.ground_z_m, p.graphOptions().scoring.max_range_m, a)) {
-    const PlanJobResult r = planJob(p, v.options);
+    const PlanMethod& method = findPlanMethod(v.options.method);
+    const auto given = published.find(method.improves);
+    const PlanJobResult r =
+        planJob(p, v.options, {}, method.improves.empty() || given == published.end() ? nullptr : &given->second);
+    if (!r.published.method.empty()) published.emplace(r.published.method, r.published);
     const Plan& plan = r.plan;
     writeJsonFile(a.out + "/plan_" + slug(v.name) + ".json", planToJson(plan, r.check_errors));
     const std::vector<ViewPose> captures = captureViews(plan);

@@ -15,7 +15,8 @@ Steps (each skipped when its output is already there, so an interrupted run resu
   2. per candidate seed, one graph (plan3d graph --seed S);
   3. per seed, noise seed and budget, plan3d bench on that graph (P / R / F, objective);
      --add-methods runs more methods into each cell's added/ folder afterwards (the same graph,
-     seeds and budget; e.g. the MILPs, `milp,milp+improved`, on a finished run), and the report
+     seeds and budget; e.g. the MILPs, `milp,milp+improved`, on a finished run; CBC's 60 s limit
+     is wall-clock time, so run them alone on the cores, or the MILP gets less help), and the report
      reads them with the cell's own rows (every cell must have them, else it stops);
      --redo-methods re-runs methods of the run into each cell's redo/ folder (e.g. the patterns
      after a change to them: `circle,meander,hemisphere`), whose rows replace the cell's own rows

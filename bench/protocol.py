@@ -13,7 +13,9 @@ Steps (each skipped when its output is already there, so an interrupted run resu
   1. the objective curve of the informed methods on seed 1 over --grid (bench_planner), from
      which the budgets are found (unless --budgets gives them; --budgets-only stops there);
   2. per candidate seed, one graph (plan3d graph --seed S);
-  3. per seed, noise seed and budget, plan3d bench on that graph (P / R / F, objective);
+  3. per seed, noise seed and budget, plan3d bench on that graph (P / R / F, objective); one bench
+     per seed and budget plans each method once and evaluates it under every noise seed still
+     missing (--more-noise-seeds: the plans do not depend on it);
      --add-methods runs more methods into each cell's added/ folder afterwards (the same graph,
      seeds and budget; e.g. the MILPs, `milp,milp+improved`, on a finished run; CBC's 60 s limit
      is wall-clock time, so run them alone on the cores, or the MILP gets less help), and the report
@@ -128,29 +130,41 @@ def cell_results(cell):
     return out
 
 
-def bench_cell(scene, graph, seed, noise, budget, methods, out_dir):
-    os.makedirs(out_dir, exist_ok=True)
+def bench_cell(scene, graph, seed, noises, budget, methods, out_dirs):
+    """One bench: plans each method once and evaluates it under every noise seed, into that
+    seed's folder (the plans do not depend on the noise seed; the first folder's bench.txt is
+    the run's log and counts its time)."""
+    for d in out_dirs:
+        os.makedirs(d, exist_ok=True)
+    more = ["--more-noise-seeds", ",".join(str(n) for n in noises[1:]), "--more-out", ",".join(out_dirs[1:])]
     run([os.path.join(BIN, "plan3d"), "bench", "--scene", scene, "--graph", graph, "--seed", str(seed),
-         "--noise-seed", str(noise), "--budget-m", f"{budget:g}", "--methods", ",".join(methods),
-         "--chart-milp-time", "1", "--budget-fractions", "1", "--out", out_dir],
-        os.path.join(out_dir, "bench.txt"))
+         "--noise-seed", str(noises[0]), "--budget-m", f"{budget:g}", "--methods", ",".join(methods),
+         "--chart-milp-time", "1", "--budget-fractions", "1", "--out", out_dirs[0]] + (more if noises[1:] else []),
+        os.path.join(out_dirs[0], "bench.txt"))
+
+
+def cell_dir(out, seed, noise, budget):
+    return os.path.join(out, f"seed{seed}_noise{noise}_{budget:g}m")
 
 
 def bench_runs(scene, out, seeds, noise_seeds, budgets, methods, added=(), allow_run=True, redo=()):
-    rows = []  # (seed, noise, budget, method label, {metric: value})
     for seed in seeds:
         graph = graph_file(scene, out, seed, allow_run)
+        for budget in budgets:
+            for to_run, sub in [(methods, ()), (added, (ADDED,)), (redo, (REDO,))]:
+                missing = [n for n in noise_seeds
+                           if not os.path.exists(os.path.join(cell_dir(out, seed, n, budget), *sub, "results.csv"))]
+                if to_run and missing:
+                    if not allow_run:
+                        sys.exit(f"protocol: --report-only, but {cell_dir(out, seed, missing[0], budget)} lacks "
+                                 f"{os.path.join(*sub, 'results.csv')}")
+                    bench_cell(scene, graph, seed, missing, budget, to_run,
+                               [os.path.join(cell_dir(out, seed, n, budget), *sub) for n in missing])
+    rows = []  # (seed, noise, budget, method label, {metric: value})
+    for seed in seeds:
         for noise in noise_seeds:
             for budget in budgets:
-                cell = os.path.join(out, f"seed{seed}_noise{noise}_{budget:g}m")
-                for to_run, where in [(methods, cell), (added, os.path.join(cell, ADDED)),
-                                      (redo, os.path.join(cell, REDO))]:
-                    results = os.path.join(where, "results.csv")
-                    if to_run and not os.path.exists(results):
-                        if not allow_run:
-                            sys.exit(f"protocol: --report-only, but {results} is missing")
-                        bench_cell(scene, graph, seed, noise, budget, to_run, where)
-                rows += [(seed, noise, budget, m, v) for m, v in cell_results(cell)]
+                rows += [(seed, noise, budget, m, v) for m, v in cell_results(cell_dir(out, seed, noise, budget))]
     return rows
 
 

@@ -92,6 +92,19 @@ plan3d_cli_test(bench_small "wrote .*results.md" bench ${SMALL_JOB} --budget-m 1
 plan3d_cli_test(bench_reuses_evaluation "portfolio .*\\(the plan of .*: its evaluation\\)" bench ${SMALL_JOB}
   --budget-m 120 --methods "greedy+improved,cost-benefit+improved,greedy-tour+improved,recursive+improved,portfolio"
   --budget-fractions 1 --local-search 20 --gt-spacing 0.02 --out ${CLI_OUT}/bench_reuse)
+# The plans do not depend on the noise seed: --more-noise-seeds evaluates them under more seeds,
+# each into its folder, with the tables separate runs give.
+find_package(Python3 COMPONENTS Interpreter)
+if(Python3_Interpreter_FOUND)
+  add_test(NAME cli.bench_more_noise_seeds
+           COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/bench_noise_seeds.py ${PLAN3D_CLI}
+                   ${CLI_OUT}/bench_noise_seeds)
+  set_tests_properties(cli.bench_more_noise_seeds PROPERTIES LABELS cli)
+endif()
+plan3d_cli_error_test(bench_more_out_missing "--more-out = 0 folders: must name one folder per --more-noise-seeds"
+  bench --more-noise-seeds 2 --out ${CLI_OUT}/bench_more_bad)
+plan3d_cli_error_test(bench_more_seed_repeated "--more-noise-seeds = 1: repeats a noise seed"
+  bench --more-noise-seeds 1 --more-out ${CLI_OUT}/bench_more_b --out ${CLI_OUT}/bench_more_a)
 plan3d_cli_error_test(plan_bad_distance_cache "distance_cache_mb = 0: must be within"
   plan --distance-cache-mb 0 --out ${CLI_OUT}/plan_bad_cache.json)
 plan3d_cli_error_test(bench_bad_fraction "--budget-fractions = 0.5,x: \"x\" is not a number"

@@ -26,6 +26,9 @@ struct Args {
   std::string fractions = "0.25,0.5,0.75,1";
   /// The chart's MILP runs get less time: three more full-time runs were most of a bench's time.
   double chart_milp_time_s = 30;
+  /// More evaluations of the same plans: each noise seed's tables go to the folder at its index.
+  std::vector<uint64_t> more_noise_seeds;
+  std::vector<std::string> more_out;
 };
 
 struct Variant {
@@ -77,6 +80,17 @@ std::vector<double> checkArgs(const Args& a, EvalParams* eval_params) {
   requirePositive(a.chart_milp_time_s, "--chart-milp-time");
   std::vector<double> fractions = parseNumbers(a.fractions, "--budget-fractions");
   for (double f : fractions) requireInRange(f, 0.01, 10.0, "--budget-fractions");
+  if (a.more_noise_seeds.size() != a.more_out.size())
+    throw InputError("--more-out", toText(a.more_out.size()) + " folders",
+                     "must name one folder per --more-noise-seeds seed (" + toText(a.more_noise_seeds.size()) + ")");
+  for (size_t i = 0; i < a.more_out.size(); ++i) {
+    if (a.more_noise_seeds[i] == a.eval.fusion.seed ||
+        std::count(a.more_noise_seeds.begin(), a.more_noise_seeds.begin() + static_cast<long>(i), a.more_noise_seeds[i]))
+      throw InputError("--more-noise-seeds", toText(a.more_noise_seeds[i]), "repeats a noise seed of this run");
+    if (a.more_out[i].empty() || a.more_out[i] == a.out ||
+        std::count(a.more_out.begin(), a.more_out.begin() + static_cast<long>(i), a.more_out[i]))
+      throw InputError("--more-out", a.more_out[i], "must be a folder of its own (not --out, not repeated)");
+  }
   variants(Box3(Vec3::Zero(), Vec3::Ones()), 0.0, a.prepare.graph.scoring.max_range_m, a);
   *eval_params = a.eval;
   eval_params->camera = a.prepare.scan.camera.intrinsics();
@@ -170,42 +184,65 @@ std::string resultsTable(const std::vector<Row>& rows, const std::string& headin
   return md;
 }
 
-void run(const Args& a) {
-  Stopwatch total;
-  EvalParams eval_params;
-  const std::vector<double> fractions = checkArgs(a, &eval_params);
-  Preparation p(a.prepare, scoringProgress());
-  const ViewpointGraph& graph = p.graph();
-  const Job& job = p.job();
-  const double prepare_s = total.seconds();
-  const std::string budget = toText(a.plan.budget.value) + " " + a.plan.budget.unit();
-  say("bench: " + job.scene.name + ", " + toText(graph.nodeCount()) + " candidates, budget " + budget +
-      "; ground truth ...");
-  const GroundTruth gt = makeGroundTruth(job, eval_params, false);
-  say("  map and graph " + toText(std::round(prepare_s)) + " s, ground truth " + toText(gt.resampled.size()) +
-      " points from " + toText(gt.raw_points) + " samples " + toText(std::round(gt.seconds)) + " s");
-  const MeshRaycaster scene(job.scene.mesh);
-  const TopDownInput top = topDownScene(job);
-
-  std::string csv = "method,precision,recall,fscore,objective,captures,matching,length_m,total_time_s,planning_s,recheck\n";
+// One evaluation of every plan: a noise seed, the folder its tables go to and what it has so far.
+// The evaluation is deterministic in the captures (in order) and the noise seed, so a plan
+// another method already gave (the portfolio's is always one of its seeds') is not rendered,
+// fused and scored again: its result is reused, named in the log.
+struct Output {
+  EvalParams params;
+  std::string dir;
+  std::string log;  // the lines printed for it (the extra outputs' bench.txt)
+  std::string csv =
+      "method,precision,recall,fscore,objective,captures,matching,length_m,total_time_s,planning_s,recheck\n";
   std::vector<Row> rows;
   std::vector<Series> curves;
-  // The evaluation is deterministic in the captures (in order) and the noise seed, so a plan
-  // another method already gave (the portfolio's is always one of its seeds') is not rendered,
-  // fused and scored again: its result is reused, named in the log.
   struct Evaluated {
     std::vector<ViewPose> captures;
     EvalResult result;
     std::string method;
   };
   std::vector<Evaluated> evaluated;
-  auto samePoses = [](const std::vector<ViewPose>& x, const std::vector<ViewPose>& y) {
-    if (x.size() != y.size()) return false;
-    for (size_t i = 0; i < x.size(); ++i)
-      if (x[i].position_m != y[i].position_m || x[i].yaw_rad != y[i].yaw_rad || x[i].pitch_rad != y[i].pitch_rad)
-        return false;
-    return true;
+};
+
+bool samePoses(const std::vector<ViewPose>& x, const std::vector<ViewPose>& y) {
+  if (x.size() != y.size()) return false;
+  for (size_t i = 0; i < x.size(); ++i)
+    if (x[i].position_m != y[i].position_m || x[i].yaw_rad != y[i].yaw_rad || x[i].pitch_rad != y[i].pitch_rad)
+      return false;
+  return true;
+}
+
+void run(const Args& a) {
+  Stopwatch total;
+  EvalParams eval_params;
+  const std::vector<double> fractions = checkArgs(a, &eval_params);
+  // The plans do not depend on the noise seed: with --more-noise-seeds each is planned once and
+  // evaluated under every seed, into its own folder (the protocol's noise cells of a graph seed).
+  std::vector<Output> outputs(1 + a.more_noise_seeds.size());
+  for (size_t i = 0; i < outputs.size(); ++i) {
+    outputs[i].params = eval_params;
+    if (i > 0) outputs[i].params.fusion.seed = a.more_noise_seeds[i - 1];
+    outputs[i].dir = i == 0 ? a.out : a.more_out[i - 1];
+  }
+  auto tell = [&](Output& out, const std::string& line) {
+    if (&out == &outputs[0]) say(line);
+    out.log += line + "\n";
   };
+  Preparation p(a.prepare, scoringProgress());
+  const ViewpointGraph& graph = p.graph();
+  const Job& job = p.job();
+  const double prepare_s = total.seconds();
+  const std::string budget = toText(a.plan.budget.value) + " " + a.plan.budget.unit();
+  for (Output& out : outputs)
+    tell(out, "bench: " + job.scene.name + ", " + toText(graph.nodeCount()) + " candidates, budget " + budget +
+                  ", noise seed " + toText(out.params.fusion.seed) + "; ground truth ...");
+  const GroundTruth gt = makeGroundTruth(job, eval_params, false);  // the same for every noise seed
+  for (Output& out : outputs)
+    tell(out, "  map and graph " + toText(std::round(prepare_s)) + " s, ground truth " + toText(gt.resampled.size()) +
+                  " points from " + toText(gt.raw_points) + " samples " + toText(std::round(gt.seconds)) + " s");
+  const MeshRaycaster scene(job.scene.mesh);
+  const TopDownInput top = topDownScene(job);
+
   // Every variant plans on the same preparation and options but its method, so a method's path
   // as published is planned once: its +improved row (and the portfolio, from the recursion's)
   // improves that path. It saves the MILP's second CBC run, and the rows then show exactly what
@@ -218,45 +255,57 @@ void run(const Args& a) {
         planJob(p, v.options, {}, method.improves.empty() || given == published.end() ? nullptr : &given->second);
     if (!r.published.method.empty()) published.emplace(r.published.method, r.published);
     const Plan& plan = r.plan;
-    writeJsonFile(a.out + "/plan_" + slug(v.name) + ".json", planToJson(plan, r.check_errors));
     const std::vector<ViewPose> captures = captureViews(plan);
-    std::string reused;
-    EvalResult e;
-    for (const Evaluated& done : evaluated)
-      if (samePoses(done.captures, captures)) {
-        e = done.result;
-        e.total_s = 0;
-        reused = done.method;
-        break;
-      }
-    if (reused.empty()) {
-      e = evaluateViews(job, scene, captures, gt, eval_params, false);
-      evaluated.push_back({captures, e, v.name});
-    }
-    const size_t caps = plan.captures();
-    const Row row{v.name,           e.scores,          plan.objective,   caps, plan.viewpoints.size() - caps,
-                  plan.length_m,    plan.total_time_s, plan.planning_s, r.check_errors.empty()};
-    rows.push_back(row);
-    csv += csvLine(row);
     Stopwatch chart_watch;
-    curves.push_back(objectiveCurve(p, v, a, fractions, plan.objective));
+    Series curve = objectiveCurve(p, v, a, fractions, plan.objective);
     const double chart_s = chart_watch.seconds();
-    writePicture(a.out + "/plan_" + slug(v.name) + ".png", top, row, plan);
-    char line[512];
-    std::snprintf(line, sizeof(line),
-                  "  %-26s P %5.1f  R %5.1f  F %5.1f | objective %9.1f, %3zu views, %6.0f m, planned %5.1f s, "
-                  "evaluated %5.1f s, chart %5.1f s%s%s",
-                  v.name.c_str(), e.scores.precision, e.scores.recall, e.scores.fscore, plan.objective, caps, plan.length_m,
-                  plan.planning_s, e.total_s, chart_s, row.recheck_ok ? "" : "  RECHECK FAILED",
-                  reused.empty() ? "" : ("  (the plan of " + reused + ": its evaluation)").c_str());
-    say(line);
+    for (Output& out : outputs) {
+      writeJsonFile(out.dir + "/plan_" + slug(v.name) + ".json", planToJson(plan, r.check_errors));
+      std::string reused;
+      EvalResult e;
+      for (const Output::Evaluated& done : out.evaluated)
+        if (samePoses(done.captures, captures)) {
+          e = done.result;
+          e.total_s = 0;
+          reused = done.method;
+          break;
+        }
+      if (reused.empty()) {
+        e = evaluateViews(job, scene, captures, gt, out.params, false);
+        out.evaluated.push_back({captures, e, v.name});
+      }
+      const size_t caps = plan.captures();
+      const Row row{v.name,           e.scores,          plan.objective,   caps, plan.viewpoints.size() - caps,
+                    plan.length_m,    plan.total_time_s, plan.planning_s, r.check_errors.empty()};
+      out.rows.push_back(row);
+      out.csv += csvLine(row);
+      out.curves.push_back(curve);
+      writePicture(out.dir + "/plan_" + slug(v.name) + ".png", top, row, plan);
+      char line[512];
+      std::snprintf(line, sizeof(line),
+                    "  %-26s P %5.1f  R %5.1f  F %5.1f | objective %9.1f, %3zu views, %6.0f m, planned %5.1f s, "
+                    "evaluated %5.1f s, chart %5.1f s%s%s",
+                    v.name.c_str(), e.scores.precision, e.scores.recall, e.scores.fscore, plan.objective, caps,
+                    plan.length_m, plan.planning_s, e.total_s, chart_s, row.recheck_ok ? "" : "  RECHECK FAILED",
+                    reused.empty() ? "" : ("  (the plan of " + reused + ": its evaluation)").c_str());
+      tell(out, line);
+    }
   }
-  const std::string md = resultsTable(
-      rows, "Scene `" + job.scene.name + "`, budget " + budget + ", " + toText(graph.nodeCount()) + " candidates.");
-  writeFileAtomic(a.out + "/results.md", [&](std::ostream& o) { o << md; });
-  writeFileAtomic(a.out + "/results.csv", [&](std::ostream& o) { o << csv; });
-  lineChart(a.out + "/objective.png", "objective vs budget", "budget (m)", "objective", curves);
-  say("\n" + md + "\nwrote " + a.out + "/{results.md,results.csv,objective.png,plan_*.png,plan_*.json} (" +
+  for (Output& out : outputs) {
+    const std::string md = resultsTable(out.rows, "Scene `" + job.scene.name + "`, budget " + budget + ", " +
+                                                      toText(graph.nodeCount()) + " candidates.");
+    writeFileAtomic(out.dir + "/results.md", [&](std::ostream& o) { o << md; });
+    writeFileAtomic(out.dir + "/results.csv", [&](std::ostream& o) { o << out.csv; });
+    lineChart(out.dir + "/objective.png", "objective vs budget", "budget (m)", "objective", out.curves);
+    const std::string wrote = "\n" + md + "\nwrote " + out.dir + "/{results.md,results.csv,objective.png,plan_*.png,plan_*.json}";
+    if (&out == &outputs[0]) continue;
+    // Its time is in the run's (the first output's) total, not counted twice.
+    tell(out, wrote + "; planned in the run writing " + a.out + ", whose time includes this one's (0 s)");
+    writeFileAtomic(out.dir + "/bench.txt", [&](std::ostream& o) { o << out.log; });
+  }
+  say("\n" + resultsTable(outputs[0].rows, "Scene `" + job.scene.name + "`, budget " + budget + ", " +
+                                               toText(graph.nodeCount()) + " candidates.") +
+      "\nwrote " + a.out + "/{results.md,results.csv,objective.png,plan_*.png,plan_*.json} (" +
       toText(std::round(total.seconds())) + " s)");
 }
 
@@ -277,6 +326,11 @@ void addBenchCommand(CLI::App& app) {
                   "MILP time limit of the chart's smaller budgets (s; the table's run has --milp-time)")
       ->capture_default_str();
   cmd->add_option("--out", args->out, "output folder")->capture_default_str();
+  cmd->add_option("--more-noise-seeds", args->more_noise_seeds,
+                  "evaluate the same plans under these noise seeds too (comma separated; plans do not depend on it)")
+      ->delimiter(',');
+  cmd->add_option("--more-out", args->more_out, "the output folder of each --more-noise-seeds seed (comma separated)")
+      ->delimiter(',');
   cmd->callback([args] { run(*args); });
 }
 

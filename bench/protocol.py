@@ -325,11 +325,28 @@ def redo_note(out, seeds, noise_seeds, budgets):
             f"--redo-methods) after a change to them, replacing the first run's.")
 
 
+def added_note(out, seeds, noise_seeds, budgets):
+    """Which rows were added later (added/, --add-methods), and how they were planned."""
+    added = set()
+    for s in seeds:
+        for n in noise_seeds:
+            for b in budgets:
+                path = os.path.join(cell_dir(out, s, n, b), ADDED, "results.csv")
+                if os.path.exists(path):
+                    with open(path) as f:
+                        added.update(r["method"] for r in csv.DictReader(f))
+    if not added:
+        return ""
+    return (f" The rows of {', '.join(sorted(added))} were added later (added/, --add-methods), each plan made once "
+            f"per candidate seed and budget and evaluated under every noise seed.")
+
+
 def report(scene, out, rows, budgets, seeds, noise_seeds, budget_note):
     md = [f"Scene `{scene}`: every cell the mean (min-max) over candidate seeds {seeds} x depth-noise seeds "
           f"{noise_seeds} ({len(seeds) * len(noise_seeds)} runs). **Bold**: its minimum beats every other "
           f"method's maximum; *tie*: no method is outside the others' spread, and this one's range reaches "
-          f"the best minimum. {budget_note}{scoring_note(out, seeds)}{redo_note(out, seeds, noise_seeds, budgets)}",
+          f"the best minimum. {budget_note}{scoring_note(out, seeds)}{redo_note(out, seeds, noise_seeds, budgets)}"
+          f"{added_note(out, seeds, noise_seeds, budgets)}",
           ""]
     claims = []
     for budget in budgets:

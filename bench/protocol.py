@@ -327,18 +327,23 @@ def redo_note(out, seeds, noise_seeds, budgets):
 
 def added_note(out, seeds, noise_seeds, budgets):
     """Which rows were added later (added/, --add-methods), and how they were planned."""
-    added = set()
+    added, shared = set(), True
     for s in seeds:
         for n in noise_seeds:
             for b in budgets:
-                path = os.path.join(cell_dir(out, s, n, b), ADDED, "results.csv")
-                if os.path.exists(path):
-                    with open(path) as f:
+                folder = os.path.join(cell_dir(out, s, n, b), ADDED)
+                if os.path.exists(os.path.join(folder, "results.csv")):
+                    with open(os.path.join(folder, "results.csv")) as f:
                         added.update(r["method"] for r in csv.DictReader(f))
+                    # The later noise seeds' folders say when the first one's run planned them.
+                    log = os.path.join(folder, "bench.txt")
+                    if n != noise_seeds[0] and not (os.path.exists(log) and "planned in the run writing" in open(log).read()):
+                        shared = False
     if not added:
         return ""
-    return (f" The rows of {', '.join(sorted(added))} were added later (added/, --add-methods), each plan made once "
-            f"per candidate seed and budget and evaluated under every noise seed.")
+    how = ("each plan made once per candidate seed and budget and evaluated under every noise seed" if shared
+           else "planned in each cell")
+    return f" The rows of {', '.join(sorted(added))} were added later (added/, --add-methods), {how}."
 
 
 def report(scene, out, rows, budgets, seeds, noise_seeds, budget_note):
@@ -410,6 +415,9 @@ def main():
     os.makedirs(a.out, exist_ok=True)
     seeds = [int(s) for s in a.seeds.split(",")]
     noise_seeds = [int(s) for s in a.noise_seeds.split(",")]
+    for name, given in [("--seeds", seeds), ("--noise-seeds", noise_seeds)]:
+        if len(set(given)) != len(given):
+            sys.exit(f"protocol: {name} = {','.join(map(str, given))}: repeats a seed")
     if a.budgets:
         budgets = [float(b) for b in a.budgets.split(",")]
         note = "Budgets as given."

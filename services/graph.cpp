@@ -187,36 +187,90 @@ GraphService::Built GraphService::build(OccupancyMapSync::Snapshot snapshot, con
   return b;
 }
 
-void GraphService::answer(const Request& req, dds_instance_handle_t requester) {
+void GraphService::refuse(const Asked& a, const std::string& error) {
+  status_.error(error);
+  log("graph", "request " + toText(a.seq) + " refused: " + error);
   dds::Owned<Response> r;
-  r->guid_ = req.guid_;
-  r->seq_ = req.seq_;
+  r->guid_ = a.guid;
+  r->seq_ = a.seq;
+  r->ok_ = false;
+  r->error_ = dds::dupString(error);
+  r->file_ = dds::dupString("");
+  server_.reply(*r, a.requester);
+}
+
+void GraphService::take(const Request& req, dds_instance_handle_t requester) {
+  Asked a;
+  a.guid = req.guid_;
+  a.seq = req.seq_;
+  a.map_sequence = req.map_sequence_;
+  a.requester = requester;
   try {
-    const std::string key = dds::str(req.params_);
-    if (key.size() > 1 << 20) throw InputError("request.params", toText(key.size()) + " bytes", "at most 1 MiB");
-    const GraphSettings settings = GraphSettings::fromKey(key, "request.params");
+    a.key = dds::str(req.params_);
+    if (a.key.size() > 1 << 20) throw InputError("request.params", toText(a.key.size()) + " bytes", "at most 1 MiB");
+    const GraphSettings settings = GraphSettings::fromKey(a.key, "request.params");
     // The service is shared and the request anyone's: no file of ours but our own, bounded work.
     settings.checkFilesAgainst(own_, "request.params");
     checkGraphWork(settings.graph, settings.camera, "request.params.graph", "request.params.camera");
     checkSiteSize(settings.site.inline_site, "request.params.site.inline_site");
     loadSiteJob(settings.site, "live map");  // the request's site, checked before any wait
-    // The requester's map may be ahead of ours by the updates in flight.
-    if (!sync_.waitForSequence(req.map_sequence_, 10s))
-      throw InputError("request.map_sequence", toText(req.map_sequence_),
-                       "the graph service's map has not reached this update within 10 s");
+  } catch (const std::exception& e) {
+    refuse(a, e.what());
+    return;
+  }
+  if (sync_.waitForSequence(a.map_sequence, std::chrono::milliseconds(0))) {
+    answer(a);
+    return;
+  }
+  // The requester's map may be ahead of ours by the updates in flight: it waits for them, but
+  // not in the loop (any client could stall the service with a sequence that never comes).
+  if (waiting_.size() >= kMaxWaiting) {
+    refuse(a, InputError("request.map_sequence", toText(a.map_sequence),
+                         "our map has not reached it, and " + toText(waiting_.size()) +
+                             " requests already wait for their map updates")
+                  .what());
+    return;
+  }
+  a.deadline = std::chrono::steady_clock::now() + 10s;
+  waiting_.push_back(std::move(a));
+}
+
+void GraphService::serveWaiting() {
+  const auto now = std::chrono::steady_clock::now();
+  for (auto it = waiting_.begin(); it != waiting_.end();) {
+    if (sync_.waitForSequence(it->map_sequence, std::chrono::milliseconds(0))) {
+      const Asked a = std::move(*it);
+      it = waiting_.erase(it);
+      answer(a);
+    } else if (now >= it->deadline) {
+      refuse(*it, InputError("request.map_sequence", toText(it->map_sequence),
+                             "the graph service's map has not reached this update within 10 s")
+                      .what());
+      it = waiting_.erase(it);
+    } else {
+      ++it;
+    }
+  }
+}
+
+void GraphService::answer(const Asked& a) {
+  try {
     OccupancyMapSync::Snapshot snap = sync_.snapshot();
     Built b;
-    if (last_ && last_->sequence == snap.sequence && last_->key == key) {
+    dds::Owned<Response> r;
+    if (last_ && last_->sequence == snap.sequence && last_->key == a.key) {
       b = *last_;
       r->reused_ = true;
     } else {
       if (last_ && last_->sequence == snap.sequence)
-        log("graph", "request " + toText(req.seq_) + ": other settings than the latest graph's: " +
-                         GraphSettings::differences(key, last_->key));
+        log("graph", "request " + toText(a.seq) + ": other settings than the latest graph's: " +
+                         GraphSettings::differences(a.key, last_->key));
       status_.setLoad(1.0);
-      b = build(std::move(snap), key);
+      b = build(std::move(snap), a.key);
       status_.setLoad(0.0);
     }
+    r->guid_ = a.guid;
+    r->seq_ = a.seq;
     r->ok_ = true;
     r->map_sequence_ = b.sequence;
     r->map_scans_ = b.scans;
@@ -225,15 +279,11 @@ void GraphService::answer(const Request& req, dds_instance_handle_t requester) {
     r->edges_ = static_cast<uint32_t>(b.edges);
     r->build_s_ = b.build_s;
     r->error_ = dds::dupString("");
+    server_.reply(*r, a.requester);
   } catch (const std::exception& e) {
     status_.setLoad(0.0);
-    status_.error(e.what());
-    log("graph", "request " + toText(req.seq_) + " refused: " + e.what());
-    r->ok_ = false;
-    r->error_ = dds::dupString(e.what());
-    r->file_ = dds::dupString("");
+    refuse(a, e.what());
   }
-  server_.reply(*r, requester);
 }
 
 void GraphService::run(const std::atomic<bool>& stop) {
@@ -241,7 +291,8 @@ void GraphService::run(const std::atomic<bool>& stop) {
                    dds::topics::kGraphService);
   GraphSettings own = own_;
   while (!stop) {
-    server_.takeRequests([&](const Request& req, dds_instance_handle_t requester) { answer(req, requester); });
+    server_.takeRequests([&](const Request& req, dds_instance_handle_t requester) { take(req, requester); });
+    serveWaiting();
     // A new map update, and none since for rebuild_quiet_s: rebuild with our own settings if the
     // ROI changed enough.
     bool due = false;

@@ -104,7 +104,25 @@ class GraphService {
   Built build(OccupancyMapSync::Snapshot snapshot, const std::string& key);
   /// Whether enough of the ROI changed since the last build on change (and notes the states).
   bool changedEnough(const OccupancyMap& map);
-  void answer(const Request& request, dds_instance_handle_t requester);
+  /// A request, copied out of its sample and checked, that may wait for its map update.
+  struct Asked {
+    uint64_t guid = 0;
+    int64_t seq = 0;
+    std::string key;  // its settings' JSON
+    uint32_t map_sequence = 0;
+    dds_instance_handle_t requester = 0;
+    std::chrono::steady_clock::time_point deadline;
+  };
+  /// Checks a request: refused at once if bad, answered if our map has its update, else it
+  /// waits (while the loop serves others) until the update comes or for 10 s.
+  void take(const Request& request, dds_instance_handle_t requester);
+  /// Answers the waiting requests whose update came, refuses those out of time.
+  void serveWaiting();
+  void answer(const Asked& asked);
+  void refuse(const Asked& asked, const std::string& error);
+  /// Requests waiting for their map update, oldest first; at most kMaxWaiting (more are refused).
+  std::deque<Asked> waiting_;
+  static constexpr size_t kMaxWaiting = 16;
 
   StatusPublisher& status_;
   GraphServiceOptions options_;

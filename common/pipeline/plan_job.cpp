@@ -115,7 +115,9 @@ PlanJobResult planJob(Preparation& prep, const PlanJobOptions& o, const PlannerC
   }
   problem.start = problem.end = pg.home ? *pg.home : bestStartView(objective);
 
-  const PlannerControl ctl = withTimeLimit(control, o.time_limit_s);
+  // A path handed over spent part of the time limit already.
+  const PlannerControl ctl = withTimeLimit(
+      control, published && o.time_limit_s > 0 ? std::max(1e-3, o.time_limit_s - published->seconds) : o.time_limit_s);
   PlanJobResult result;
   double published_s = 0;  // planning time of a path handed over: part of this method's
   ViewpointPath path;
@@ -125,8 +127,15 @@ PlanJobResult planJob(Preparation& prep, const PlanJobOptions& o, const PlannerC
     if (published) {
       if (method.improves.empty() || published->method != method.improves)
         throw std::logic_error("planJob: " + o.method + " does not improve " + published->method + "'s path");
+      // Of this problem: its nodes, start and end, within its budget.
       for (uint32_t v : published->views)
-        if (v >= base_nodes || !problem.allowed[v]) throw std::logic_error("planJob: published path from another graph");
+        if (v >= graph.nodeCount())
+          throw std::logic_error("planJob: published path's node " + toText(v) + " is not in the graph (" +
+                                 toText(graph.nodeCount()) + " nodes)");
+      if (published->views.empty() || published->views.front() != problem.start ||
+          published->views.back() != problem.end || pathCost(problem, published->views) > problem.budget_m + 1e-6)
+        throw std::logic_error("planJob: published path does not start and end at this problem's start, or is over "
+                               "its budget");
       path = *published;
       published_s = published->seconds;
     } else {

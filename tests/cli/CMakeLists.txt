@@ -101,8 +101,14 @@ if(Python3_Interpreter_FOUND)
                    ${CLI_OUT}/bench_noise_seeds)
   set_tests_properties(cli.bench_more_noise_seeds PROPERTIES LABELS cli)
 endif()
+# A method's +improved row improves the path its published row planned (not planned again).
+plan3d_cli_test(bench_hands_published_path "cost-benefit \\+improved .*\\(improved cost-benefit's planned path\\)"
+  bench ${SMALL_JOB} --budget-m 120 --methods "cost-benefit,cost-benefit+improved" --budget-fractions 1
+  --local-search 20 --gt-spacing 0.02 --out ${CLI_OUT}/bench_hand)
 plan3d_cli_error_test(bench_more_out_missing "--more-out = 0 folders: must name one folder per --more-noise-seeds"
   bench --more-noise-seeds 2 --out ${CLI_OUT}/bench_more_bad)
+plan3d_cli_error_test(bench_more_out_same "--more-out = .*/bench_more_c/: must be a folder of its own"
+  bench --more-noise-seeds 2 --more-out ${CLI_OUT}/bench_more_c/ --out ${CLI_OUT}/bench_more_c)
 plan3d_cli_error_test(bench_more_seed_repeated "--more-noise-seeds = 1: repeats a noise seed"
   bench --more-noise-seeds 1 --more-out ${CLI_OUT}/bench_more_b --out ${CLI_OUT}/bench_more_a)
 plan3d_cli_error_test(plan_bad_distance_cache "distance_cache_mb = 0: must be within"

@@ -869,6 +869,64 @@ TEST_CASE("a graph request may name no file of the graph service's machine but i
   CHECK_THAT(error, Catch::Contains("request.map_sequence"));
 }
 
+TEST_CASE("a graph request waiting for its map update does not stall the graph service: others are answered "
+          "meanwhile, and the waiting ones are bounded",
+          "[dds][services]") {
+  constexpr dds_domainid_t kDomain = 75;  // distinct from the other DDS tests
+  const dds::Participant server_side(kDomain);
+  services::StatusPublisher status(server_side, "graph");
+  services::GraphServiceOptions options;
+  options.site.roi = Region::fromBox(Box3(Vec3(-7.5, -8, 0.2), Vec3(14, 5.5, 10.3)));  // a live map: no scene's
+  options.graph.normals = "map";
+  services::GraphService graph(server_side, status, options);
+  const Running running(graph);
+
+  using GraphRequest = plan3d_msgs_srv_dds__Graph_Request_;
+  using GraphResponse = plan3d_msgs_srv_dds__Graph_Response_;
+  const dds::Participant client_side(kDomain);
+  dds::ServiceClient<GraphRequest, GraphResponse> waiter(client_side, dds::topics::kGraphService);
+  dds::ServiceClient<GraphRequest, GraphResponse> other(client_side, dds::topics::kGraphService);
+  REQUIRE(waiter.waitForService(10s));
+  REQUIRE(other.waitForService(10s));
+  services::GraphSettings own;
+  own.site = options.site;
+  own.graph = options.graph;
+  own.camera = options.camera;
+  auto send = [](dds::ServiceClient<GraphRequest, GraphResponse>& c, const std::string& params, uint32_t sequence) {
+    dds::Owned<GraphRequest> req;
+    req->params_ = dds::dupString(params);
+    req->map_sequence_ = sequence;
+    return c.send(*req);
+  };
+  // Valid, for a map update that never comes (no mapping service here): it waits.
+  const int64_t waiting = send(waiter, own.key(), 5);
+  // Sent after it, answered before it: a bad request is refused while the first still waits.
+  services::GraphSettings bad = own;
+  bad.site.scene = "/etc/passwd";
+  std::string bad_error;
+  const int64_t refused = send(other, bad.key(), 0);
+  REQUIRE(other.waitForReply(refused, 60s, [&](const GraphResponse& r) { bad_error = dds::str(r.error_); }));
+  CHECK_THAT(bad_error, Catch::Contains("request.params.site.scene = /etc/passwd"));
+  bool answered_early = false;
+  waiter.waitForReply(waiting, 0ms, [&](const GraphResponse&) { answered_early = true; });
+  CHECK_FALSE(answered_early);
+  // At most 16 wait: with the first, 15 more fit, the next is refused at once, naming the count.
+  for (int i = 0; i < 15; ++i) send(other, own.key(), 5);
+  std::string full_error;
+  const int64_t one_too_many = send(other, own.key(), 5);
+  REQUIRE(other.waitForReply(one_too_many, 60s, [&](const GraphResponse& r) { full_error = dds::str(r.error_); }));
+  CHECK_THAT(full_error, Catch::Contains("request.map_sequence = 5") && Catch::Contains("16 requests already wait"));
+  // The first is refused when its wait is over, naming the field.
+  std::string late_error;
+  bool ok = true;
+  REQUIRE(waiter.waitForReply(waiting, 60s, [&](const GraphResponse& r) {
+    ok = r.ok_;
+    late_error = dds::str(r.error_);
+  }));
+  CHECK_FALSE(ok);
+  CHECK_THAT(late_error, Catch::Contains("request.map_sequence = 5: the graph service's map has not reached this update"));
+}
+
 TEST_CASE("a scoring worker refuses a task of more views than a planner sends, naming the field and the count",
           "[dds][services][security]") {
   // A planner sends at most ScoringCoordinator::kTaskViews views per task; a bigger task in a

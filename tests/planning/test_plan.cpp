@@ -320,8 +320,6 @@ TEST_CASE("an improved method given its published path plans what it plans from 
     CHECK(handed.plan.objective == from_scratch.plan.objective);
     CHECK(handed.plan.seed == from_scratch.plan.seed);
     CHECK(handed.check_errors.empty());
-    // The published path's planning time is part of the improved method's.
-    CHECK(handed.plan.planning_s >= published.published.seconds);
     // The improvement added something, so the test does not compare a path with itself.
     CHECK(handed.plan.objective > published.published.objective);
   }
@@ -340,4 +338,18 @@ TEST_CASE("an improved method given its published path plans what it plans from 
   CHECK(nodes(improved_greedy.plan) == nodes(greedy_improved.plan));
   o.method = "cost-benefit+improved";
   CHECK(nodes(planJob(h.prep, o).plan) != nodes(greedy_improved.plan));
+  // The handed path's planning time is part of the improved method's.
+  relabelled.seconds = 1e6;
+  o.method = "cost-benefit+improved";
+  CHECK(planJob(h.prep, o, {}, &relabelled).plan.planning_s >= 1e6);
+  // With a home position (a node added to the graph), the published path is handed over too.
+  o.home_m = h.graph().views[3].position_m + Vec3(0.05, 0.05, 0.0);
+  o.method = "cost-benefit";
+  const PlanJobResult from_home = planJob(h.prep, o);
+  o.method = "cost-benefit+improved";
+  const PlanJobResult home_handed = planJob(h.prep, o, {}, &from_home.published);
+  CHECK(nodes(home_handed.plan) == nodes(planJob(h.prep, o).plan));
+  CHECK(home_handed.check_errors.empty());
+  // A path of another problem (from the best view, not the home) is refused.
+  CHECK_THROWS_AS(planJob(h.prep, o, {}, &relabelled), std::logic_error);
 }

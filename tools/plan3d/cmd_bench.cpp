@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cstdio>
 #include <cctype>
+#include <filesystem>
 #include <map>
 #include <memory>
 #include <sstream>
@@ -87,8 +88,13 @@ std::vector<double> checkArgs(const Args& a, EvalParams* eval_params) {
     if (a.more_noise_seeds[i] == a.eval.fusion.seed ||
         std::count(a.more_noise_seeds.begin(), a.more_noise_seeds.begin() + static_cast<long>(i), a.more_noise_seeds[i]))
       throw InputError("--more-noise-seeds", toText(a.more_noise_seeds[i]), "repeats a noise seed of this run");
-    if (a.more_out[i].empty() || a.more_out[i] == a.out ||
-        std::count(a.more_out.begin(), a.more_out.begin() + static_cast<long>(i), a.more_out[i]))
+    const auto folder = [](const std::string& x) {  // "a/b/", "a//b" and "./a/b" are one folder
+      std::filesystem::path p = std::filesystem::weakly_canonical(std::filesystem::absolute(x));
+      return p.filename().empty() ? p.parent_path() : p;
+    };
+    const auto same = [&](const std::string& x) { return folder(x) == folder(a.more_out[i]); };
+    if (a.more_out[i].empty() || same(a.out) ||
+        std::any_of(a.more_out.begin(), a.more_out.begin() + static_cast<long>(i), same))
       throw InputError("--more-out", a.more_out[i], "must be a folder of its own (not --out, not repeated)");
   }
   variants(Box3(Vec3::Zero(), Vec3::Ones()), 0.0, a.prepare.graph.scoring.max_range_m, a);
@@ -251,8 +257,8 @@ void run(const Args& a) {
   for (const Variant& v : variants(job.roi.bounds(), job.scene.ground_z_m, p.graphOptions().scoring.max_range_m, a)) {
     const PlanMethod& method = findPlanMethod(v.options.method);
     const auto given = published.find(method.improves);
-    const PlanJobResult r =
-        planJob(p, v.options, {}, method.improves.empty() || given == published.end() ? nullptr : &given->second);
+    const bool handed = !method.improves.empty() && given != published.end();
+    const PlanJobResult r = planJob(p, v.options, {}, handed ? &given->second : nullptr);
     if (!r.published.method.empty()) published.emplace(r.published.method, r.published);
     const Plan& plan = r.plan;
     const std::vector<ViewPose> captures = captureViews(plan);
@@ -284,28 +290,36 @@ void run(const Args& a) {
       char line[512];
       std::snprintf(line, sizeof(line),
                     "  %-26s P %5.1f  R %5.1f  F %5.1f | objective %9.1f, %3zu views, %6.0f m, planned %5.1f s, "
-                    "evaluated %5.1f s, chart %5.1f s%s%s",
+                    "evaluated %5.1f s, chart %5.1f s%s%s%s",
                     v.name.c_str(), e.scores.precision, e.scores.recall, e.scores.fscore, plan.objective, caps,
                     plan.length_m, plan.planning_s, e.total_s, chart_s, row.recheck_ok ? "" : "  RECHECK FAILED",
-                    reused.empty() ? "" : ("  (the plan of " + reused + ": its evaluation)").c_str());
+                    handed ? ("  (improved " + method.improves + "'s planned path)").c_str() : "",
+                    (reused.empty() ? "" : "  (the plan of " + reused + ": its evaluation)").c_str());
       tell(out, line);
     }
   }
-  for (Output& out : outputs) {
+  // The extra folders first: the first one's results.csv says the whole run is done (the protocol
+  // resumes on it).
+  for (size_t i = outputs.size(); i-- > 1;) {
+    Output& out = outputs[i];
     const std::string md = resultsTable(out.rows, "Scene `" + job.scene.name + "`, budget " + budget + ", " +
                                                       toText(graph.nodeCount()) + " candidates.");
-    writeFileAtomic(out.dir + "/results.md", [&](std::ostream& o) { o << md; });
-    writeFileAtomic(out.dir + "/results.csv", [&](std::ostream& o) { o << out.csv; });
-    lineChart(out.dir + "/objective.png", "objective vs budget", "budget (m)", "objective", out.curves);
-    const std::string wrote = "\n" + md + "\nwrote " + out.dir + "/{results.md,results.csv,objective.png,plan_*.png,plan_*.json}";
-    if (&out == &outputs[0]) continue;
-    // Its time is in the run's (the first output's) total, not counted twice.
-    tell(out, wrote + "; planned in the run writing " + a.out + ", whose time includes this one's (0 s)");
+    // Its time is in the run's (the first output's) total, not counted twice. Its log before its
+    // results.csv: a folder with results has its log.
+    tell(out, "\n" + md + "\nwrote " + out.dir + "/{results.md,results.csv,objective.png,plan_*.png,plan_*.json}" +
+                  "; planned in the run writing " + a.out + ", whose time includes this one's (0 s)");
     writeFileAtomic(out.dir + "/bench.txt", [&](std::ostream& o) { o << out.log; });
+    writeFileAtomic(out.dir + "/results.md", [&](std::ostream& o) { o << md; });
+    lineChart(out.dir + "/objective.png", "objective vs budget", "budget (m)", "objective", out.curves);
+    writeFileAtomic(out.dir + "/results.csv", [&](std::ostream& o) { o << out.csv; });
   }
-  say("\n" + resultsTable(outputs[0].rows, "Scene `" + job.scene.name + "`, budget " + budget + ", " +
-                                               toText(graph.nodeCount()) + " candidates.") +
-      "\nwrote " + a.out + "/{results.md,results.csv,objective.png,plan_*.png,plan_*.json} (" +
+  const Output& first = outputs[0];
+  const std::string md = resultsTable(first.rows, "Scene `" + job.scene.name + "`, budget " + budget + ", " +
+                                                      toText(graph.nodeCount()) + " candidates.");
+  writeFileAtomic(a.out + "/results.md", [&](std::ostream& o) { o << md; });
+  writeFileAtomic(a.out + "/results.csv", [&](std::ostream& o) { o << first.csv; });
+  lineChart(a.out + "/objective.png", "objective vs budget", "budget (m)", "objective", first.curves);
+  say("\n" + md + "\nwrote " + a.out + "/{results.md,results.csv,objective.png,plan_*.png,plan_*.json} (" +
       toText(std::round(total.seconds())) + " s)");
 }
 

@@ -251,6 +251,35 @@ def self_test():
         assert cell_results(cell) == [("cost-benefit", dict(zip(METRICS, [50.0, 40.0, 30.0, 20.0])))], cell_results(cell)
         open(os.path.join(cell, REDO, "results.csv"), "w").write(head + "small circle,50,40,30,20\n")
         refused(cell, "a re-run of a method the cell lacks was accepted")
+    # One bench per candidate seed and budget covers the noise cells still missing; a resumed run
+    # benches only those (here: noise 2 of seed 1 at 100 m was already done).
+    global bench_cell, graph_file
+    calls = []
+
+    def fake_bench(scene, graph, seed, noises, budget, methods, out_dirs):
+        calls.append((seed, tuple(noises), budget, tuple(methods)))
+        for d in out_dirs:
+            os.makedirs(d, exist_ok=True)
+            open(os.path.join(d, "results.csv"), "w").write(head + f"{methods[0]},1,2,3,4\n")
+
+    real = bench_cell, graph_file
+    bench_cell, graph_file = fake_bench, lambda scene, out, seed, allow_run=True: f"g{seed}"
+    try:
+        with tempfile.TemporaryDirectory() as out:
+            fake_bench("s", "g1", 1, [2], 100.0, ["cost-benefit"], [cell_dir(out, 1, 2, 100.0)])
+            calls.clear()
+            rows = bench_runs("s", out, [1, 2], [1, 2], [100.0, 200.0], ["cost-benefit"], added=["milp"])
+            expect = [(1, (1,), 100.0, ("cost-benefit",)), (1, (1, 2), 100.0, ("milp",)),
+                      (1, (1, 2), 200.0, ("cost-benefit",)), (1, (1, 2), 200.0, ("milp",)),
+                      (2, (1, 2), 100.0, ("cost-benefit",)), (2, (1, 2), 100.0, ("milp",)),
+                      (2, (1, 2), 200.0, ("cost-benefit",)), (2, (1, 2), 200.0, ("milp",))]
+            assert calls == expect, calls
+            assert len(rows) == 2 * 2 * 2 * 2, len(rows)  # every cell: its own row and the added one
+            calls.clear()
+            bench_runs("s", out, [1, 2], [1, 2], [100.0, 200.0], ["cost-benefit"], added=["milp"])
+            assert calls == [], calls  # all done: nothing runs again
+    finally:
+        bench_cell, graph_file = real
     print("protocol: self-test passed")
 
 

@@ -75,6 +75,35 @@ struct PlannerOn {
   services::PlannerService planner;
 };
 
+/// A graph service for a live map (a site's ROI, no scene) on a participant of its own, running
+/// for the scope's lifetime, with clients on another participant; `own` is its settings as a
+/// request would give them.
+struct GraphServiceOn {
+  using GraphRequest = plan3d_msgs_srv_dds__Graph_Request_;
+  using GraphResponse = plan3d_msgs_srv_dds__Graph_Response_;
+  using Client = dds::ServiceClient<GraphRequest, GraphResponse>;
+  static services::GraphServiceOptions liveMap() {
+    services::GraphServiceOptions o;
+    o.site.roi = Region::fromBox(Box3(Vec3(-7.5, -8, 0.2), Vec3(14, 5.5, 10.3)));
+    o.graph.normals = "map";
+    return o;
+  }
+  explicit GraphServiceOn(dds_domainid_t domain)
+      : options(liveMap()), server_side(domain), status(server_side, "graph"), graph(server_side, status, options),
+        running(graph), client_side(domain) {
+    own.site = options.site;
+    own.graph = options.graph;
+    own.camera = options.camera;
+  }
+  const services::GraphServiceOptions options;
+  const dds::Participant server_side;
+  services::StatusPublisher status;
+  services::GraphService graph;
+  const Running running;
+  const dds::Participant client_side;
+  services::GraphSettings own;
+};
+
 }  // namespace
 
 TEST_CASE("a plan request carries every setting: defaults and changed ones round-trip exactly", "[dds][services]") {
@@ -768,19 +797,10 @@ TEST_CASE("the mapping service's incremental updates rebuild its map exactly", "
 TEST_CASE("a graph request may name no file of the graph service's machine but its own: refused, naming the field, "
           "and the service keeps serving",
           "[dds][services]") {
-  constexpr dds_domainid_t kDomain = 74;  // distinct from the other DDS tests
-  const dds::Participant server_side(kDomain);
-  services::StatusPublisher status(server_side, "graph");
-  services::GraphServiceOptions options;
-  options.site.roi = Region::fromBox(Box3(Vec3(-7.5, -8, 0.2), Vec3(14, 5.5, 10.3)));  // a live map: no scene's
-  options.graph.normals = "map";
-  services::GraphService graph(server_side, status, options);
-  const Running running(graph);
-
-  using GraphRequest = plan3d_msgs_srv_dds__Graph_Request_;
-  using GraphResponse = plan3d_msgs_srv_dds__Graph_Response_;
-  const dds::Participant client_side(kDomain);
-  dds::ServiceClient<GraphRequest, GraphResponse> client(client_side, dds::topics::kGraphService);
+  GraphServiceOn service(74);  // a domain distinct from the other DDS tests'
+  using GraphRequest = GraphServiceOn::GraphRequest;
+  using GraphResponse = GraphServiceOn::GraphResponse;
+  GraphServiceOn::Client client(service.client_side, dds::topics::kGraphService);
   REQUIRE(client.waitForService(10s));
   auto ask = [&](const services::GraphSettings& s) {
     dds::Owned<GraphRequest> req;
@@ -796,10 +816,7 @@ TEST_CASE("a graph request may name no file of the graph service's machine but i
     CHECK_FALSE(ok);
     return error;
   };
-  services::GraphSettings own;
-  own.site = options.site;
-  own.graph = options.graph;
-  own.camera = options.camera;
+  const services::GraphSettings& own = service.own;
   struct Forged {
     const char* what;
     std::function<void(services::GraphSettings&)> change;
@@ -872,27 +889,15 @@ TEST_CASE("a graph request may name no file of the graph service's machine but i
 TEST_CASE("a graph request waiting for its map update does not stall the graph service: others are answered "
           "meanwhile, and the waiting ones are bounded",
           "[dds][services]") {
-  constexpr dds_domainid_t kDomain = 75;  // distinct from the other DDS tests
-  const dds::Participant server_side(kDomain);
-  services::StatusPublisher status(server_side, "graph");
-  services::GraphServiceOptions options;
-  options.site.roi = Region::fromBox(Box3(Vec3(-7.5, -8, 0.2), Vec3(14, 5.5, 10.3)));  // a live map: no scene's
-  options.graph.normals = "map";
-  services::GraphService graph(server_side, status, options);
-  const Running running(graph);
-
-  using GraphRequest = plan3d_msgs_srv_dds__Graph_Request_;
-  using GraphResponse = plan3d_msgs_srv_dds__Graph_Response_;
-  const dds::Participant client_side(kDomain);
-  dds::ServiceClient<GraphRequest, GraphResponse> waiter(client_side, dds::topics::kGraphService);
-  dds::ServiceClient<GraphRequest, GraphResponse> other(client_side, dds::topics::kGraphService);
+  GraphServiceOn service(75);  // a domain distinct from the other DDS tests'
+  using GraphRequest = GraphServiceOn::GraphRequest;
+  using GraphResponse = GraphServiceOn::GraphResponse;
+  GraphServiceOn::Client waiter(service.client_side, dds::topics::kGraphService);
+  GraphServiceOn::Client other(service.client_side, dds::topics::kGraphService);
   REQUIRE(waiter.waitForService(10s));
   REQUIRE(other.waitForService(10s));
-  services::GraphSettings own;
-  own.site = options.site;
-  own.graph = options.graph;
-  own.camera = options.camera;
-  auto send = [](dds::ServiceClient<GraphRequest, GraphResponse>& c, const std::string& params, uint32_t sequence) {
+  const services::GraphSettings& own = service.own;
+  auto send = [](GraphServiceOn::Client& c, const std::string& params, uint32_t sequence) {
     dds::Owned<GraphRequest> req;
     req->params_ = dds::dupString(params);
     req->map_sequence_ = sequence;

@@ -103,6 +103,8 @@ struct GraphServiceOn {
   const dds::Participant client_side;
   services::GraphSettings own;
 };
+using GraphRequest = GraphServiceOn::GraphRequest;
+using GraphResponse = GraphServiceOn::GraphResponse;
 
 }  // namespace
 
@@ -798,8 +800,6 @@ TEST_CASE("a graph request may name no file of the graph service's machine but i
           "and the service keeps serving",
           "[dds][services]") {
   GraphServiceOn service(74);  // a domain distinct from the other DDS tests'
-  using GraphRequest = GraphServiceOn::GraphRequest;
-  using GraphResponse = GraphServiceOn::GraphResponse;
   GraphServiceOn::Client client(service.client_side, dds::topics::kGraphService);
   REQUIRE(client.waitForService(10s));
   auto ask = [&](const services::GraphSettings& s) {
@@ -890,8 +890,6 @@ TEST_CASE("a graph request waiting for its map update does not stall the graph s
           "meanwhile, and the waiting ones are bounded",
           "[dds][services]") {
   GraphServiceOn service(75);  // a domain distinct from the other DDS tests'
-  using GraphRequest = GraphServiceOn::GraphRequest;
-  using GraphResponse = GraphServiceOn::GraphResponse;
   GraphServiceOn::Client waiter(service.client_side, dds::topics::kGraphService);
   GraphServiceOn::Client other(service.client_side, dds::topics::kGraphService);
   REQUIRE(waiter.waitForService(10s));

@@ -298,29 +298,24 @@ void run(const Args& a) {
       tell(out, line);
     }
   }
-  // The extra folders first: the first one's results.csv says the whole run is done (the protocol
-  // resumes on it).
-  for (size_t i = outputs.size(); i-- > 1;) {
+  // Written last folder first: the first one's results.csv says the whole run is done (the
+  // protocol resumes on it); in each folder its log comes before its results.csv. An extra
+  // folder's time is in the first one's total, not counted twice.
+  const std::string heading =
+      "Scene `" + job.scene.name + "`, budget " + budget + ", " + toText(graph.nodeCount()) + " candidates.";
+  for (size_t i = outputs.size(); i-- > 0;) {
     Output& out = outputs[i];
-    const std::string md = resultsTable(out.rows, "Scene `" + job.scene.name + "`, budget " + budget + ", " +
-                                                      toText(graph.nodeCount()) + " candidates.");
-    // Its time is in the run's (the first output's) total, not counted twice. Its log before its
-    // results.csv: a folder with results has its log.
-    tell(out, "\n" + md + "\nwrote " + out.dir + "/{results.md,results.csv,objective.png,plan_*.png,plan_*.json}" +
-                  "; planned in the run writing " + a.out + ", whose time includes this one's (0 s)");
-    writeFileAtomic(out.dir + "/bench.txt", [&](std::ostream& o) { o << out.log; });
+    const std::string md = resultsTable(out.rows, heading);
+    const std::string wrote = "\n" + md + "\nwrote " + out.dir + "/{results.md,results.csv,objective.png,plan_*.png,plan_*.json}";
+    if (i > 0) {
+      tell(out, wrote + "; planned in the run writing " + a.out + ", whose time includes this one's (0 s)");
+      writeFileAtomic(out.dir + "/bench.txt", [&](std::ostream& o) { o << out.log; });
+    }
     writeFileAtomic(out.dir + "/results.md", [&](std::ostream& o) { o << md; });
     lineChart(out.dir + "/objective.png", "objective vs budget", "budget (m)", "objective", out.curves);
     writeFileAtomic(out.dir + "/results.csv", [&](std::ostream& o) { o << out.csv; });
+    if (i == 0) say(wrote + " (" + toText(std::round(total.seconds())) + " s)");
   }
-  const Output& first = outputs[0];
-  const std::string md = resultsTable(first.rows, "Scene `" + job.scene.name + "`, budget " + budget + ", " +
-                                                      toText(graph.nodeCount()) + " candidates.");
-  writeFileAtomic(a.out + "/results.md", [&](std::ostream& o) { o << md; });
-  writeFileAtomic(a.out + "/results.csv", [&](std::ostream& o) { o << first.csv; });
-  lineChart(a.out + "/objective.png", "objective vs budget", "budget (m)", "objective", first.curves);
-  say("\n" + md + "\nwrote " + a.out + "/{results.md,results.csv,objective.png,plan_*.png,plan_*.json} (" +
-      toText(std::round(total.seconds())) + " s)");
 }
 
 }  // namespace

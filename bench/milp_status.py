@@ -4,6 +4,7 @@ folder, the plans' status (plan.json `status`: complete = proven, timeout = the 
 incumbent) and planning time, from each cell's added/ folder (bench/protocol.py --add-methods).
 
   bench/milp_status.py OUT.txt DIR [DIR ...]
+  bench/milp_status.py --self-test
 """
 import json
 import os
@@ -30,12 +31,10 @@ def scene_status(folder):
     return out
 
 
-def main():
-    if len(sys.argv) < 3:
-        sys.exit(__doc__)
+def status_lines(folders):
     lines = ["The Roberts-style MILP's plans in the protocol's cells (written by bench/milp_status.py): "
              "per scene and budget, how many of the cells' plans CBC proved optimal, and their planning times."]
-    for folder in sys.argv[2:]:
+    for folder in folders:
         cells = scene_status(folder)
         if not cells:
             lines.append(f"- {os.path.basename(folder)}: no MILP rows (not run)")
@@ -46,6 +45,37 @@ def main():
             times = [c[4] for c in at]
             lines.append(f"- {os.path.basename(folder)}, {budget:g} m: {proven} of {len(at)} plans proven optimal, "
                          f"planned in {min(times):.1f} to {max(times):.1f} s")
+    return lines
+
+
+def self_test():
+    """Made-up cells: a proven plan and a time-limit one count per budget; a cell that only
+    evaluated another cell's plan is not counted twice; a folder without MILP rows says so."""
+    import tempfile
+    with tempfile.TemporaryDirectory() as root:
+        scene, empty = os.path.join(root, "scene"), os.path.join(root, "other")
+        os.makedirs(empty)
+        for cell, status, seconds, log in [("seed1_noise1_100m", "complete", 0.4, "wrote (70 s)"),
+                                           ("seed1_noise2_100m", "complete", 0.4, "planned in the run writing x"),
+                                           ("seed2_noise1_100m", "timeout", 60.3, "wrote (90 s)")]:
+            added = os.path.join(scene, cell, "added")
+            os.makedirs(added)
+            with open(os.path.join(added, PLAN), "w") as f:
+                json.dump({"status": status, "planning_s": seconds}, f)
+            with open(os.path.join(added, "bench.txt"), "w") as f:
+                f.write(log + "\n")
+        lines = status_lines([scene, empty])
+    expect = ["- scene, 100 m: 1 of 2 plans proven optimal, planned in 0.4 to 60.3 s", "- other: no MILP rows (not run)"]
+    assert lines[1:] == expect, lines
+    print("milp_status: self-test passed")
+
+
+def main():
+    if sys.argv[1:] == ["--self-test"]:
+        return self_test()
+    if len(sys.argv) < 3:
+        sys.exit(__doc__)
+    lines = status_lines(sys.argv[2:])
     with open(sys.argv[1] + ".tmp", "w") as f:
         f.write("\n".join(lines) + "\n")
     os.replace(sys.argv[1] + ".tmp", sys.argv[1])

@@ -280,6 +280,16 @@ def self_test():
             assert calls == [], calls  # all done: nothing runs again
     finally:
         bench_cell, graph_file = real
+    # The cost line: cells sum their benches; the slowest is a single bench (here the added one,
+    # which planned for both noise cells and logged 0 s in the second).
+    with tempfile.TemporaryDirectory() as out:
+        for noise, added in [(1, 300), (2, 0)]:
+            cell = cell_dir(out, 1, noise, 100.0)
+            os.makedirs(os.path.join(cell, ADDED))
+            open(os.path.join(cell, "bench.txt"), "w").write("wrote results (200 s)\n")
+            open(os.path.join(cell, ADDED, "bench.txt"), "w").write(f"wrote results ({added} s)\n")
+        line = timing(out, [1], [1, 2], [100.0])
+        assert "2 cells 700 s (slowest bench 300 s)" in line, line
     print("protocol: self-test passed")
 
 
@@ -300,19 +310,23 @@ def timing(out, seeds, noise_seeds, budgets):
     graphs = [last_seconds(os.path.join(out, f"graph_seed{s}.bin.log"), r"\(([0-9.]+) s total\)") for s in seeds]
     curve = last_seconds(os.path.join(out, "curve", "bench_planner.txt"), r"\(([0-9.]+) s total\)")
 
-    def cell_seconds(cell):
-        """A cell's bench, plus the benches of methods added to it or re-run later, where run."""
-        own, *later = (last_seconds(os.path.join(cell, *sub, "bench.txt"), r"\(([0-9.]+) s\)\s*$")
-                       for sub in [(), (ADDED,), (REDO,)])
-        return None if own is None else own + sum(t or 0 for t in later)
+    def cell_benches(cell):
+        """A cell's bench, then the benches of methods added to it or re-run later (None where
+        not run). A bench that wrote several noise seeds' folders logs its whole time in the
+        first folder and 0 s in the others."""
+        return [last_seconds(os.path.join(cell, *sub, "bench.txt"), r"\(([0-9.]+) s\)\s*$")
+                for sub in [(), (ADDED,), (REDO,)]]
 
-    cells = [cell_seconds(os.path.join(out, f"seed{s}_noise{n}_{b:g}m"))
-             for s in seeds for n in noise_seeds for b in budgets]
+    benches = [cell_benches(os.path.join(out, f"seed{s}_noise{n}_{b:g}m"))
+               for s in seeds for n in noise_seeds for b in budgets]
+    cells = [None if own is None else own + sum(t or 0 for t in later) for own, *later in benches]
+    slowest = max((t for b in benches for t in b if t), default=0)
     known = [t for t in graphs + [curve] + cells if t is not None]
     missing = len(graphs) + 1 + len(cells) - len(known)
+    # The slowest single bench, not cell: a bench of added methods may plan for two cells.
     line = (f"Its cost on this machine (from the steps' logs): graphs {sum(t for t in graphs if t):.0f} s, "
             f"objective curve {curve or 0:.0f} s, {len(cells)} cells {sum(t for t in cells if t):.0f} s "
-            f"(slowest {max((t for t in cells if t), default=0):.0f} s); total {sum(known) / 60:.1f} min")
+            f"(slowest bench {slowest:.0f} s); total {sum(known) / 60:.1f} min")
     return line + (f" ({missing} steps without a time in their log)." if missing else ".")
 
 

@@ -126,6 +126,8 @@ if(Python3_Interpreter_FOUND)
   # The cross-scene summary's verdicts, with and without the MILP added to a folder.
   add_test(NAME protocol_summary_self_test
            COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/bench/protocol_summary.py --self-test)
+  # The MILP status list: proven and time-limit plans counted once per plan made.
+  add_test(NAME milp_status_self_test COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/bench/milp_status.py --self-test)
   set_tests_properties(check_docs check_docs_self_test protocol_rule_self_test protocol_summary_self_test
-                       PROPERTIES LABELS docs)
+                       milp_status_self_test PROPERTIES LABELS docs)
 endif()

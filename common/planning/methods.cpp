@@ -158,6 +158,17 @@ std::string planMethodNames() {
   return s;
 }
 
+std::string planMethodHelp() {
+  std::string seeds;
+  for (const std::string& s : portfolioSeeds()) seeds += (seeds.empty() ? "" : ", ") + s;
+  // The MILP as published is weak (docs/RESULTS.md): its reduced set and additive rewards, and
+  // CBC's time limit, not the greedy methods' help.
+  return "planning method: NAME is the method as published, NAME+improved the same with 2-opt, budget filling "
+         "and local search, portfolio the best improved path of " + seeds +
+         "; milp: CBC on a reduced candidate set within the MILP time limit (compare it as milp+improved). One of " +
+         planMethodNames();
+}
+
 const PlanMethod& findPlanMethod(const std::string& name, const std::string& field) {
   for (const PlanMethod& m : planMethods())
     if (name == m.name) return m;

@@ -90,5 +90,7 @@ const std::vector<PlanMethod>& planMethods();
 const PlanMethod& findPlanMethod(const std::string& name, const std::string& field = "method");
 /// "a|b|c": the names, for --help.
 std::string planMethodNames();
+/// --method's help: the names and what "as published", "+improved" and "portfolio" mean.
+std::string planMethodHelp();
 
 }  // namespace plan3d

@@ -185,7 +185,7 @@ void bindRequest(CLI::App& cmd, services::PlanRequestOptions& r, std::optional<V
   bindFields(cmd, r.prepare, {"resolution_m", "max_range_m", "bounded_map", "graph"});
   bindFields(cmd, r.plan);
   addBudgetAliases(cmd, r.plan.budget);
-  cmd.get_option("--method")->description("planning method: " + planMethodNames());
+  cmd.get_option("--method")->description(planMethodHelp());
   cmd.get_option("--time-limit")->description("planning deadline (s, 0: none); the service's reply deadline too");
 }
 

@@ -89,7 +89,7 @@ void addPlanCommand(CLI::App& app) {
   CLI::App* cmd = app.add_subcommand("plan", "Plan a flight within a budget (map, graph, optimiser, plan.json)");
   bindFields(*cmd, args->prepare);
   bindFields(*cmd, args->plan);
-  cmd->get_option("--method")->description("planning method: " + planMethodNames());
+  cmd->get_option("--method")->description(planMethodHelp());
   addBudgetAliases(*cmd, args->plan.budget);
   cmd->add_option("--out", args->out, "plan file to write")->capture_default_str();
   cmd->add_option("--json", args->json, "JSON summary to write");

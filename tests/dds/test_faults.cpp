@@ -64,7 +64,7 @@ TEST_CASE("a planner killed with SIGKILL mid-request: the client says the planne
   // its timeout.
   REQUIRE(call.waitExit(std::chrono::seconds(kTimeoutS / 4)));
   INFO(call.output());
-  CHECK(call.exitCode() != 0);
+  CHECK(call.exitCode() == 3);  // no answer: the planner left
   CHECK(call.output().find("the planner went away before replying") != std::string::npos);
   CHECK(!fs::exists(d / "lost.json"));
   WARN("the client gave up " << since_kill.seconds() << " s after the kill (timeout " << kTimeoutS << " s)");

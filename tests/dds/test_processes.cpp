@@ -336,7 +336,7 @@ TEST_CASE("SIGTERM stops the planner within 2 s: the running request is cancelle
   orphan.sendSignal(SIGINT);
   REQUIRE(orphan.waitExit(std::chrono::seconds(5)));
   INFO("client without a planner:\n" << orphan.output());
-  CHECK(orphan.exitCode() != 0);
+  CHECK(orphan.exitCode() == 130);  // interrupted: 128 + SIGINT, as shells report it
   CHECK(orphan.output().find("interrupted before the request was sent") != std::string::npos);
 }
 
@@ -364,7 +364,7 @@ TEST_CASE("a client that gives up on its request (its timeout, Ctrl-C) cancels i
     Process call(with(big, {"--timeout", "5", "--out", (d / "timeout.json").string()}), d / "timeout.log");
     REQUIRE(call.waitExit(std::chrono::seconds(120)));
     INFO("client:\n" << call.output() << "\nplanner:\n" << planner.output());
-    CHECK(call.exitCode() != 0);
+    CHECK(call.exitCode() == 3);  // no answer in time: a script may call again
     CHECK(call.output().find("no reply within 5 s: cancelled request 1") != std::string::npos);
     CHECK(call.output().find("(the planner: cancelled during") != std::string::npos);
     CHECK_FALSE(fs::exists(d / "timeout.json"));
@@ -382,7 +382,7 @@ TEST_CASE("a client that gives up on its request (its timeout, Ctrl-C) cancels i
     call.sendSignal(SIGINT);
     REQUIRE(call.waitExit(std::chrono::seconds(30)));
     INFO("client:\n" << call.output() << "\nplanner:\n" << planner.output());
-    CHECK(call.exitCode() != 0);
+    CHECK(call.exitCode() == 130);
     CHECK(call.output().find("interrupted: cancelled request 1 (the planner: cancelled during") != std::string::npos);
     CHECK_FALSE(fs::exists(d / "interrupted.json"));
     CHECK(waitForCancelled(2));
@@ -403,7 +403,7 @@ TEST_CASE("a client that gives up on its request (its timeout, Ctrl-C) cancels i
     queued.sendSignal(SIGINT);
     REQUIRE(queued.waitExit(std::chrono::seconds(30)));
     INFO("queued client:\n" << queued.output() << "\nplanner:\n" << planner.output());
-    CHECK(queued.exitCode() != 0);
+    CHECK(queued.exitCode() == 130);
     CHECK(queued.output().find("interrupted: cancelled request 1 (the planner: cancelled before planning started "
                                "(it waited in the queue))") != std::string::npos);
     CHECK(ahead.running());  // the job ahead goes on

@@ -205,7 +205,7 @@ TEST_CASE("on a secured domain, a participant without a certificate sees none of
   const auto [call_code, call_out] =
       attempt({"call", "plan", "--scene", "builtin:house", "--wait-service", "4"}, d / "call_plain.log");
   INFO(call_out);
-  CHECK(call_code != 0);
+  CHECK(call_code == 3);  // no planning service it may talk to: no answer
   CHECK(call_out.find("no planning service") != std::string::npos);
 
   // A certificate of another station's CA (same station name, same identity) does not get in either.

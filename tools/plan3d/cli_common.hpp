@@ -3,6 +3,7 @@
 /// field by field (bind.hpp), and the pipeline's stages (pipeline/prepare.hpp).
 
 #include <CLI/CLI.hpp>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -14,6 +15,16 @@
 #include "pipeline/prepare.hpp"
 
 namespace plan3d::cli {
+
+/// A call that ended without an answer. main() exits with `exit_code`, so that a script can tell
+/// "try again" from a failure (1) or a bad input (2): kNoAnswer when no service, no reply within
+/// the timeout or the service left the domain; kInterrupted on Ctrl-C / SIGTERM (128 + SIGINT,
+/// as shells report it).
+struct Unanswered : std::runtime_error {
+  enum Code { kNoAnswer = 3, kInterrupted = 130 };
+  Unanswered(Code c, const std::string& what) : std::runtime_error(what), exit_code(c) {}
+  int exit_code;
+};
 
 /// The PrepareOptions keys each command binds.
 inline const std::vector<std::string> kMapKeys = {"site", "scan", "resolution_m", "max_range_m", "bounded_map"};

@@ -228,14 +228,14 @@ void addCallCommand(CLI::App& app) {
     const auto service_until =
         std::chrono::steady_clock::now() + std::chrono::milliseconds(static_cast<int64_t>(a->wait_s * 1000));
     const bool found = waitUntil([&] { return client.serviceMatched(); }, service_until);
-    if (g_stop) throw std::runtime_error("interrupted before the request was sent");
-    if (!found) throw std::runtime_error("no planning service (plan3d/plan) within " + toText(a->wait_s) + " s");
+    if (g_stop) throw Unanswered(Unanswered::kInterrupted, "interrupted before the request was sent");
+    if (!found) throw Unanswered(Unanswered::kNoAnswer, "no planning service (plan3d/plan) within " + toText(a->wait_s) + " s");
     // The planner's cancel reader and progress writer are discovered apart from its service
     // endpoints; on a loaded machine that can take seconds, and a sample sent before the match
     // is lost (a cancel that never arrives, reports the client never sees).
     const auto match_until = std::chrono::steady_clock::now() + 10s;
     waitUntil([&] { return cancels.matched() > 0 && (!a->progress || progress.matched() > 0); }, match_until);
-    if (g_stop) throw std::runtime_error("interrupted before the request was sent");
+    if (g_stop) throw Unanswered(Unanswered::kInterrupted, "interrupted before the request was sent");
     dds::Owned<plan3d_msgs_srv_dds__Plan_Request_> req;
     services::toRequest(a->request, req);
     Stopwatch w;
@@ -279,13 +279,14 @@ void addCallCommand(CLI::App& app) {
         });
     }
     if (gone)
-      throw std::runtime_error("the planner went away before replying (its request reader and reply writer left "
+      throw Unanswered(Unanswered::kNoAnswer, "the planner went away before replying (its request reader and reply writer left "
                                "the DDS domain after " + toText(w.seconds()) + " s): it stopped or was killed; "
                                "call again once a planner runs");
     if (!got) got = client.waitForReply(seq, 0ms, take);  // a reply that came with the deadline
     std::string late_note;
     if (!got) {
       const std::string why = g_stop ? "interrupted" : "no reply within " + toText(a->timeout_s) + " s";
+      const Unanswered::Code unanswered = g_stop ? Unanswered::kInterrupted : Unanswered::kNoAnswer;
       plan3d_msgs_msg_dds__Cancel_ cancel{client.guid(), seq};
       cancels.write(cancel);
       // The planner honours a cancel only from the request's participant, which it looks up
@@ -296,10 +297,10 @@ void addCallCommand(CLI::App& app) {
       while (!answered && std::chrono::steady_clock::now() < until && client.serviceMatched())
         answered = client.waitForReply(seq, 20ms, take);
       if (!answered)
-        throw std::runtime_error(why + ": cancelled request " + toText(seq) + "; the planner did not confirm within " +
+        throw Unanswered(unanswered, why + ": cancelled request " + toText(seq) + "; the planner did not confirm within " +
                                  toText(std::chrono::duration<double>(kConfirmWait).count()) + " s" +
                                  (client.serviceMatched() ? "" : " (it left the domain)"));
-      if (!ok) throw std::runtime_error(why + ": cancelled request " + toText(seq) + " (the planner: " + error + ")");
+      if (!ok) throw Unanswered(unanswered, why + ": cancelled request " + toText(seq) + " (the planner: " + error + ")");
       // The plan was done before the cancel arrived, and the planner has published it on its
       // topics already: it is written too, so what the client says matches what others see.
       late_note = why + ": cancelled request " + toText(seq) + ", but the plan came first (the planner had "

@@ -30,6 +30,9 @@ int main(int argc, char** argv) {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
     return app.exit(e);
+  } catch (const plan3d::cli::Unanswered& e) {
+    std::cerr << "error: " << e.what() << std::endl;
+    return e.exit_code;
   } catch (const plan3d::InputError& e) {
     std::cerr << "error: " << e.what() << std::endl;
     return 2;

@@ -161,11 +161,13 @@ std::string planMethodNames() {
 std::string planMethodHelp() {
   std::string seeds;
   for (const std::string& s : portfolioSeeds()) seeds += (seeds.empty() ? "" : ", ") + s;
-  // The MILP as published is weak (docs/RESULTS.md): its reduced set and additive rewards, and
-  // CBC's time limit, not the greedy methods' help.
-  return "planning method: NAME is the method as published, NAME+improved the same with 2-opt, budget filling "
-         "and local search, portfolio the best improved path of " + seeds +
-         "; milp: CBC on a reduced candidate set within the MILP time limit (compare it as milp+improved). One of " +
+  // The MILP gets a word of its own: as published it is weak (docs/RESULTS.md) through its
+  // reduced set and CBC's time limit, not through the solver.
+  return "planning method: NAME is the method as published, NAME+improved the same with 2-opt, "
+         "budget filling and local search, portfolio the best improved path of " +
+         seeds +
+         "; milp: CBC on a reduced candidate set within the MILP time limit (compare it as "
+         "milp+improved). One of " +
          planMethodNames();
 }
 

@@ -229,7 +229,9 @@ void addCallCommand(CLI::App& app) {
         std::chrono::steady_clock::now() + std::chrono::milliseconds(static_cast<int64_t>(a->wait_s * 1000));
     const bool found = waitUntil([&] { return client.serviceMatched(); }, service_until);
     if (g_stop) throw Unanswered(Unanswered::kInterrupted, "interrupted before the request was sent");
-    if (!found) throw Unanswered(Unanswered::kNoAnswer, "no planning service (plan3d/plan) within " + toText(a->wait_s) + " s");
+    if (!found)
+      throw Unanswered(Unanswered::kNoAnswer,
+                       "no planning service (plan3d/plan) within " + toText(a->wait_s) + " s");
     // The planner's cancel reader and progress writer are discovered apart from its service
     // endpoints; on a loaded machine that can take seconds, and a sample sent before the match
     // is lost (a cancel that never arrives, reports the client never sees).
@@ -279,9 +281,11 @@ void addCallCommand(CLI::App& app) {
         });
     }
     if (gone)
-      throw Unanswered(Unanswered::kNoAnswer, "the planner went away before replying (its request reader and reply writer left "
-                               "the DDS domain after " + toText(w.seconds()) + " s): it stopped or was killed; "
-                               "call again once a planner runs");
+      throw Unanswered(Unanswered::kNoAnswer,
+                       "the planner went away before replying (its request reader and reply writer "
+                       "left the DDS domain after " +
+                           toText(w.seconds()) +
+                           " s): it stopped or was killed; call again once a planner runs");
     if (!got) got = client.waitForReply(seq, 0ms, take);  // a reply that came with the deadline
     std::string late_note;
     if (!got) {
@@ -297,10 +301,13 @@ void addCallCommand(CLI::App& app) {
       while (!answered && std::chrono::steady_clock::now() < until && client.serviceMatched())
         answered = client.waitForReply(seq, 20ms, take);
       if (!answered)
-        throw Unanswered(unanswered, why + ": cancelled request " + toText(seq) + "; the planner did not confirm within " +
-                                 toText(std::chrono::duration<double>(kConfirmWait).count()) + " s" +
-                                 (client.serviceMatched() ? "" : " (it left the domain)"));
-      if (!ok) throw Unanswered(unanswered, why + ": cancelled request " + toText(seq) + " (the planner: " + error + ")");
+        throw Unanswered(unanswered, why + ": cancelled request " + toText(seq) +
+                                         "; the planner did not confirm within " +
+                                         toText(std::chrono::duration<double>(kConfirmWait).count()) + " s" +
+                                         (client.serviceMatched() ? "" : " (it left the domain)"));
+      if (!ok)
+        throw Unanswered(unanswered,
+                         why + ": cancelled request " + toText(seq) + " (the planner: " + error + ")");
       // The plan was done before the cancel arrived, and the planner has published it on its
       // topics already: it is written too, so what the client says matches what others see.
       late_note = why + ": cancelled request " + toText(seq) + ", but the plan came first (the planner had "

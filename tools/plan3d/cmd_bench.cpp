@@ -306,15 +306,17 @@ void run(const Args& a) {
   for (size_t i = outputs.size(); i-- > 0;) {
     Output& out = outputs[i];
     const std::string md = resultsTable(out.rows, heading);
-    const std::string wrote = "\n" + md + "\nwrote " + out.dir + "/{results.md,results.csv,objective.png,plan_*.png,plan_*.json}";
+    const std::string wrote =
+        "\n" + md + "\nwrote " + out.dir + "/{results.md,results.csv,objective.png,plan_*.png,plan_*.json}";
     if (i > 0) {
       tell(out, wrote + "; planned in the run writing " + a.out + ", whose time includes this one's (0 s)");
       writeFileAtomic(out.dir + "/bench.txt", [&](std::ostream& o) { o << out.log; });
+    } else {
+      say(wrote + " (" + toText(std::round(total.seconds())) + " s)");  // the caller's log of the run
     }
     writeFileAtomic(out.dir + "/results.md", [&](std::ostream& o) { o << md; });
     lineChart(out.dir + "/objective.png", "objective vs budget", "budget (m)", "objective", out.curves);
     writeFileAtomic(out.dir + "/results.csv", [&](std::ostream& o) { o << out.csv; });
-    if (i == 0) say(wrote + " (" + toText(std::round(total.seconds())) + " s)");
   }
 }
 
